@@ -1,0 +1,45 @@
+// Integration of one ray segment under the emission-absorption model of the
+// rendering contract. Front to back: C += T * C_seg, T *= transmittance.
+#pragma once
+
+#include "zsweep/zsweep.h"
+
+namespace zsweep {
+
+// The state carried along one ray.
+struct RayAccum {
+  double r = 0, g = 0, b = 0;  // accumulated colour C
+  double T = 1;                // transmittance so far (alpha = 1 - T)
+};
+
+// A validated transfer function in a form fast to evaluate. tau already
+// includes the scale factor.
+class TFTable {
+ public:
+  // Validates (sorted, finite, rgb in [0,1], tau >= 0, at least one point).
+  static Status build(const TransferFunction& tf, TFTable* out);
+  size_t size() const { return s_.size(); }
+  // Colour and tau at s (the later point holds at a step).
+  void eval(double s, double rgbt[4]) const;
+  double minS() const { return s_.front(); }
+  double maxS() const { return s_.back(); }
+  // Largest tau over the scalar interval [lo, hi] (0 means invisible).
+  double maxTau(double lo, double hi) const;
+
+  std::vector<double> s_, r_, g_, b_, tau_;
+};
+
+// Exact: the contract's integral from scalar s0 at the front to s1 at the
+// back over path length len >= 0, split at transfer-function breakpoints.
+// Within 1e-4 absolute per channel at any optical depth and any length.
+void integrateExact(const TFTable& tf, double s0, double s1, double len, RayAccum& acc);
+
+// The seed paper's closed form (its O_n and C_n) with o = tau, c = c * tau at
+// the segment ends; no breakpoint splitting. An approximation kept for comparison.
+void integratePaper(const TFTable& tf, double s0, double s1, double len, RayAccum& acc);
+
+// Colour weights of one linear piece: tau_f D = a, tau_b D = b (a, b >= 0).
+// C_seg = C_f * wf + C_b * wb, transmittance zeta = exp(-(a + b) / 2).
+void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta);
+
+}  // namespace zsweep

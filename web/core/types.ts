@@ -1,0 +1,82 @@
+/** Plain data that crosses between the loaders, the WASM wrapper and the viewer. */
+
+/** VTK cell type ids: 10 tetra, 12 hexahedron, 13 wedge, 14 pyramid. */
+export type CellTypeId = 10 | 12 | 13 | 14;
+
+export interface MeshLoadReport {
+  format: 'toff' | 'vtk-ascii' | 'vtk-binary' | 'vtu';
+  points: number;
+  cells: number;
+  cellCounts: { tetra: number; pyramid: number; wedge: number; hexahedron: number };
+  scalarName: string;
+  /** Names of every one-component array found (point or cell), for a scalar picker. */
+  availableScalars: string[];
+  /** e.g. "cell scalar 'X' averaged to points" */
+  conversions: string[];
+  warnings: string[];
+}
+
+/** A mesh as typed arrays, ready for the renderer. */
+export interface MeshData {
+  points: Float64Array; // xyz interleaved
+  scalars: Float32Array; // one per point
+  cellTypes: Uint8Array; // VTK ids
+  connectivity: Uint32Array; // vertex ids of all cells, concatenated
+  scalarRange: [number, number];
+  bounds: [number, number, number, number, number, number]; // xmin xmax ymin ymax zmin zmax
+  report: MeshLoadReport;
+}
+
+/** The contract's transfer-function JSON: points [s, r, g, b, tau], sorted by s. */
+export interface TransferFunctionJSON {
+  points: [number, number, number, number, number][];
+  scale?: number;
+}
+
+/** The contract's camera JSON. */
+export type CameraJSON =
+  | { eye: number[]; target: number[]; up: number[]; projection: 'orthographic'; height: number }
+  | { eye: number[]; target: number[]; up: number[]; projection: 'perspective'; fovy: number };
+
+export type IntegratorName = 'exact' | 'paper';
+
+export interface RenderOptions {
+  width: number;
+  height: number;
+  integrator: IntegratorName;
+  background: [number, number, number];
+  initialK: number;
+  reuseOrder: boolean;
+}
+
+/** What the C++ core reports after setMesh. */
+export interface CoreLoadReport {
+  points: number;
+  cells: number;
+  invertedCellsReordered: number;
+  zeroVolumeCells: number;
+  collapsedTrianglesDropped: number;
+  triangles: number;
+  boundaryTriangles: number;
+  boundaryVertices: number;
+  cellsKept: number;
+  preprocessMs: number;
+}
+
+export interface RenderStats {
+  preprocessMs: number;
+  renderMs: number;
+  sortMs: number;
+  orderReused: boolean;
+  facesProjected: number;
+  intersections: number;
+  maxListLength: number;
+  thresholdDoublings: number;
+  finalK: number;
+  compositingPasses: number;
+  cellsKept: number;
+  cellsTotal: number;
+  /** Insertions landing 0, 1, 2, 3+ places before the list tail. */
+  insertionDepthHistogram: [number, number, number, number];
+  peakMemoryBytes: number;
+}
