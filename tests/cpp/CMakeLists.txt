@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
 file(GLOB ZSWEEP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/reference/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_executable(zsweep_tests ${ZSWEEP_TEST_SOURCES})
 target_link_libraries(zsweep_tests PRIVATE zsweep_core GTest::gtest GTest::gtest_main)
 target_include_directories(zsweep_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
