@@ -1,0 +1,65 @@
+/** Shared test helpers: file locations and error assertions. */
+import { readFileSync } from 'node:fs';
+import { dirname, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { expect } from 'vitest';
+import { ZSweepError } from '../../web/core/errors';
+import type { ZSweepErrorCode } from '../../web/core/errors';
+
+export const REPO = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+/** The project's real meshes, beside the repository (CI has them there too). */
+export const SHARED_DATA = resolve(REPO, '../shared/data');
+export const PUBLIC_DATA = resolve(REPO, 'public/data');
+export const FIXTURES = resolve(REPO, 'tests/loaders/fixtures');
+
+export function readShared(rel: string): Uint8Array {
+  return new Uint8Array(readFileSync(resolve(SHARED_DATA, rel)));
+}
+
+export function readPublic(rel: string): Uint8Array {
+  return new Uint8Array(readFileSync(resolve(PUBLIC_DATA, rel)));
+}
+
+export function readFixture(rel: string): Uint8Array {
+  return new Uint8Array(readFileSync(resolve(FIXTURES, rel)));
+}
+
+export const enc = (s: string): Uint8Array => new TextEncoder().encode(s);
+
+/** Runs fn, expects a ZSweepError with this code whose message matches every pattern. */
+export function expectZError(fn: () => unknown, code: ZSweepErrorCode, ...patterns: (RegExp | string)[]): ZSweepError {
+  let caught: unknown;
+  try {
+    fn();
+  } catch (e) {
+    caught = e;
+  }
+  expect(caught, 'expected a ZSweepError to be thrown').toBeInstanceOf(ZSweepError);
+  const err = caught as ZSweepError;
+  expect(err.code, `code of: ${err.message}`).toBe(code);
+  for (const p of patterns) {
+    if (typeof p === 'string') expect(err.message).toContain(p);
+    else expect(err.message).toMatch(p);
+  }
+  return err;
+}
+
+export function minMax(a: ArrayLike<number>, stride = 1, offset = 0): [number, number] {
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (let i = offset; i < a.length; i += stride) {
+    if (a[i] < lo) lo = a[i];
+    if (a[i] > hi) hi = a[i];
+  }
+  return [lo, hi];
+}
+
+/** Asserts x equals a README figure printed with `digits` significant digits. */
+export function expectSig(x: number, readme: number, digits: number): void {
+  if (readme === 0) {
+    expect(Math.abs(x)).toBeLessThan(10 ** -digits);
+    return;
+  }
+  const scale = 10 ** (Math.floor(Math.log10(Math.abs(readme))) - digits + 1);
+  expect(Math.abs(x - readme), `${x} vs README ${readme} (${digits} significant digits)`).toBeLessThanOrEqual(scale / 2 + Math.abs(readme) * 1e-12);
+}

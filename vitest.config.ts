@@ -1,0 +1,11 @@
+import { defineConfig } from 'vitest/config';
+
+// Unit tests run in Node; browser tests (tests/browser) belong to Playwright.
+export default defineConfig({
+  test: {
+    include: ['tests/loaders/**/*.test.ts', 'tests/**/*.test.ts'],
+    exclude: ['tests/browser/**', '**/node_modules/**'],
+    environment: 'node',
+    testTimeout: 30000,
+  },
+});
