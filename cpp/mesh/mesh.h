@@ -1,0 +1,48 @@
+// The preprocessed mesh: validated arrays, boundary classification of every
+// cell triangle, the sparsified cell set (paper section 3.5.1) and the vertex
+// use sets of the kept cells. Independent of view and transfer function.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/cell_faces.h"
+#include "zsweep/zsweep.h"
+
+namespace zsweep {
+
+struct Mesh {
+  size_t num_points = 0;
+  std::vector<double> points;  // xyz
+  std::vector<float> scalars;
+  // All cells (validated, inverted ones reordered). Kept so a camera inside a
+  // cell that sparsification dropped can still be located.
+  std::vector<uint8_t> cell_types;
+  std::vector<uint32_t> cell_offsets;  // num_cells + 1 entries into connectivity
+  std::vector<uint32_t> connectivity;
+  // The kept cells (a subset whose faces are every face of the mesh) and, per
+  // kept cell, a bit per triangle slot (cellTriangles order): 1 = boundary.
+  std::vector<uint32_t> kept;
+  std::vector<uint16_t> kept_boundary_mask;
+  // Vertex use sets over kept cells: use_cells[use_offsets[v] .. use_offsets[v+1]) index `kept`.
+  std::vector<uint32_t> use_offsets;
+  std::vector<uint32_t> use_cells;
+  // Per-vertex scalar range of the kept cells incident... (not needed) and bounds.
+  double bounds[6] = {0, 0, 0, 0, 0, 0};
+  double scalar_min = 0, scalar_max = 0;
+  // Per kept cell: scalar range over its vertices, for skipping invisible cells.
+  std::vector<float> kept_smin, kept_smax;
+
+  size_t numCells() const { return cell_types.size(); }
+  const uint32_t* cellVertices(size_t c) const { return connectivity.data() + cell_offsets[c]; }
+  size_t memoryBytes() const;
+};
+
+// Validates and preprocesses. On error `out` is untouched.
+Status buildMesh(const MeshInput& in, Mesh* out, LoadReport* report);
+
+// Signed volume with the sign convention of VTK's reference cells (positive for
+// a correctly ordered cell).
+double cellSignedVolume(uint8_t type, const uint32_t* v, const double* points);
+
+}  // namespace zsweep

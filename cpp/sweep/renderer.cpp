@@ -1,0 +1,114 @@
+// zsweep::Renderer: owns the preprocessed mesh, the transfer function, the
+// camera and the framebuffer, and runs the sweep of sweep.cpp.
+#include <chrono>
+#include <cmath>
+#include <new>
+#include <string>
+
+#include "integrate/integrate.h"
+#include "mesh/mesh.h"
+#include "sweep/sweep.h"
+#include "zsweep/zsweep.h"
+
+namespace zsweep {
+
+struct Renderer::Impl {
+  Mesh mesh;
+  bool has_mesh = false;
+  TFTable tf;
+  bool has_tf = false;
+  Camera camera;
+  bool has_camera = false;
+  RenderOptions options;
+  Sweep sweep;
+  RenderStats stats;
+  LoadReport report;
+};
+
+Renderer::Renderer() : impl_(new Impl) {}
+Renderer::~Renderer() = default;
+
+Status Renderer::setMesh(const MeshInput& in, LoadReport* report) {
+  Mesh m;
+  LoadReport rep;
+  Status st = buildMesh(in, &m, &rep);
+  if (!st.ok()) return st;
+  impl_->mesh = std::move(m);
+  impl_->report = rep;
+  impl_->has_mesh = true;
+  impl_->sweep.meshChanged();
+  impl_->stats.preprocess_ms = rep.preprocess_ms;
+  if (report) *report = rep;
+  return Status::success();
+}
+
+Status Renderer::setTransferFunction(const TransferFunction& tf) {
+  TFTable t;
+  Status st = TFTable::build(tf, &t);
+  if (!st.ok()) return st;
+  impl_->tf = std::move(t);
+  impl_->has_tf = true;
+  return Status::success();
+}
+
+Status Renderer::setCamera(const Camera& camera) {
+  View v;
+  Status st = makeView(camera, impl_->options.width, impl_->options.height, &v);
+  if (!st.ok()) return st;
+  impl_->camera = camera;
+  impl_->has_camera = true;
+  return Status::success();
+}
+
+Status Renderer::setOptions(const RenderOptions& o) {
+  auto bad = [](std::string m) { return Status::error(StatusCode::InvalidArgument, std::move(m)); };
+  if (o.width < 1 || o.height < 1 || o.width > kMaxImageSize || o.height > kMaxImageSize)
+    return bad("image size must be between 1 and " + std::to_string(kMaxImageSize) + " pixels per side");
+  if (o.integrator != Integrator::Exact && o.integrator != Integrator::Paper &&
+      int(o.integrator) != 2)
+    return bad("unknown integrator " + std::to_string(int(o.integrator)));
+  for (double b : o.background)
+    if (!(b >= 0 && b <= 1)) return bad("background components must be in [0, 1]");
+  if (o.initial_k < 1 || o.initial_k > (1 << 20)) return bad("initial K must be between 1 and 2^20");
+  impl_->options = o;
+  return Status::success();
+}
+
+Status Renderer::render() {
+  Impl& I = *impl_;
+  if (!I.has_mesh) return Status::error(StatusCode::NoMesh, "no mesh has been set");
+  if (!I.has_tf) return Status::error(StatusCode::InvalidTransferFunction, "no transfer function has been set");
+  if (!I.has_camera) return Status::error(StatusCode::InvalidCamera, "no camera has been set");
+  View view;
+  Status st = makeView(I.camera, I.options.width, I.options.height, &view);
+  if (!st.ok()) return st;
+  RenderStats s;
+  s.preprocess_ms = I.report.preprocess_ms;
+  auto t0 = std::chrono::steady_clock::now();
+#if defined(__cpp_exceptions)
+  try {
+    I.sweep.render(I.mesh, I.tf, view, I.options, &s);
+  } catch (const std::bad_alloc&) {
+    I.sweep.releaseFrame();
+    return Status::error(StatusCode::OutOfMemory, "not enough memory to render a " +
+                                                      std::to_string(I.options.width) + "x" +
+                                                      std::to_string(I.options.height) + " image of this mesh");
+  }
+#else
+  I.sweep.render(I.mesh, I.tf, view, I.options, &s);
+#endif
+  s.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  s.cells_total = I.mesh.numCells();
+  s.cells_kept = I.mesh.kept.size();
+  s.peak_memory_bytes += I.mesh.memoryBytes();
+  I.stats = s;
+  return Status::success();
+}
+
+const uint8_t* Renderer::rgba8() const { return impl_->sweep.rgba8(); }
+const float* Renderer::rgbaFloat() const { return impl_->sweep.rgbaFloat(); }
+int Renderer::width() const { return impl_->sweep.width(); }
+int Renderer::height() const { return impl_->sweep.height(); }
+const RenderStats& Renderer::stats() const { return impl_->stats; }
+
+}  // namespace zsweep
