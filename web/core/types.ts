@@ -53,6 +53,8 @@ export interface RenderOptions {
 export interface CoreLoadReport {
   points: number;
   cells: number;
+  /** Cells of each type as the core counted them (the WASM wrapper always fills this). */
+  cellCounts?: { tetra: number; pyramid: number; wedge: number; hexahedron: number };
   invertedCellsReordered: number;
   zeroVolumeCells: number;
   collapsedTrianglesDropped: number;

@@ -1,0 +1,51 @@
+# The WebAssembly module: dist/wasm/zsweep_core.js (ES6 factory
+# createZSweepModule) + zsweep_core.wasm. Added by the top-level CMakeLists only
+# under Emscripten; this directory is the only place with Emscripten code.
+
+set(ZSWEEP_WASM_OUTPUT_DIR ${PROJECT_SOURCE_DIR}/dist/wasm CACHE PATH
+  "Directory that receives zsweep_core.js and zsweep_core.wasm")
+
+# Native WebAssembly exceptions (zero cost until thrown) in the core and here,
+# instead of -fno-exceptions: a failed memory growth makes operator new throw
+# std::bad_alloc inside the core's std::vectors, and wasm_api.cpp turns it into
+# StatusCode::OutOfMemory. With -fno-exceptions it would abort the module.
+target_compile_options(zsweep_core PUBLIC -fwasm-exceptions)
+
+add_executable(zsweep_wasm wasm_api.cpp)
+target_link_libraries(zsweep_wasm PRIVATE zsweep_core)
+set_target_properties(zsweep_wasm PROPERTIES
+  OUTPUT_NAME zsweep_core
+  SUFFIX ".js"
+  RUNTIME_OUTPUT_DIRECTORY ${ZSWEEP_WASM_OUTPUT_DIR})
+
+set(ZSWEEP_WASM_EXPORTS
+  _zs_abi_version _zs_stats_fields _zs_load_report_fields _zs_camera_fields
+  _zs_create _zs_destroy _zs_last_error_code _zs_last_error_message
+  _zs_set_mesh _zs_get_load_report _zs_set_transfer_function _zs_set_camera
+  _zs_set_options _zs_render _zs_rgba8 _zs_rgba_float _zs_width _zs_height
+  _zs_get_stats _malloc _free)
+list(JOIN ZSWEEP_WASM_EXPORTS "," ZSWEEP_WASM_EXPORTS_CSV)
+
+set(ZSWEEP_PRE_JS ${CMAKE_CURRENT_SOURCE_DIR}/node_shim.pre.js)
+target_link_options(zsweep_wasm PRIVATE
+  -O3
+  -fwasm-exceptions
+  -sMODULARIZE=1
+  -sEXPORT_ES6=1
+  -sEXPORT_NAME=createZSweepModule
+  -sENVIRONMENT=web,worker,node
+  -sALLOW_MEMORY_GROWTH=1
+  -sMAXIMUM_MEMORY=4GB
+  # With memory growth malloc returns null instead of aborting; say so explicitly.
+  -sABORTING_MALLOC=0
+  -sFILESYSTEM=0
+  # No eval / new Function: the module must run under a strict CSP.
+  -sDYNAMIC_EXECUTION=0
+  # A library must not install process-wide handlers in its host.
+  -sNODEJS_CATCH_EXIT=0
+  -sNODEJS_CATCH_REJECTION=0
+  -sTEXTDECODER=2
+  -sEXPORTED_FUNCTIONS=${ZSWEEP_WASM_EXPORTS_CSV}
+  -sEXPORTED_RUNTIME_METHODS=HEAPU8
+  "SHELL:--pre-js ${ZSWEEP_PRE_JS}")
+set_property(TARGET zsweep_wasm APPEND PROPERTY LINK_DEPENDS ${ZSWEEP_PRE_JS})

@@ -1,0 +1,455 @@
+/**
+ * ZSweepRenderer: the one TS owner of one C++ zsweep::Renderer inside the WASM
+ * module (cpp/bindings/wasm_api.cpp). Arguments are checked here before they
+ * cross; arrays are copied into WASM memory and freed right after the call (the
+ * core copies what it keeps). Pointers and heap views never leave this file, and
+ * HEAPU8 is re-read after every call that may grow memory (growth replaces the
+ * buffer). Every method throws ZSweepError and leaves the previous state intact.
+ */
+import createZSweepModule from '#zsweep-core';
+import type { ZSweepModuleOverrides, ZSweepWasmExports } from '#zsweep-core';
+import { STATUS_CODES, ZSweepError } from './errors';
+import type {
+  CameraJSON,
+  CoreLoadReport,
+  MeshData,
+  RenderOptions,
+  RenderStats,
+  TransferFunctionJSON,
+} from './types';
+import { checkMesh, mergeOptions, parseCamera, parseTransferFunction } from './validate';
+
+export { parseCamera, parseTransferFunction } from './validate';
+
+/** Where the .wasm comes from. By default it is found next to the glue (browser)
+ *  or relative to this module (Node: the repo's dist/wasm, or the installed package's). */
+export interface ModuleOptions {
+  wasmUrl?: string | URL;
+  wasmBinary?: ArrayBuffer | Uint8Array;
+}
+
+/** Layout versions this wrapper reads (cpp/bindings/wasm_api.cpp). */
+const ABI_VERSION = 1;
+const STATS_FIELDS = 17;
+const LOAD_REPORT_FIELDS = 14;
+const CAMERA_FIELDS = 12;
+/** f64 slots of the per-renderer scratch block (stats, report, camera). */
+const SCRATCH_F64 = 32;
+
+/** The core's defaults (cpp/include/zsweep/zsweep.h RenderOptions); set on create. */
+const DEFAULT_OPTIONS: RenderOptions = {
+  width: 512,
+  height: 512,
+  integrator: 'exact',
+  background: [0, 0, 0],
+  initialK: 16,
+  reuseOrder: true,
+};
+
+function isNode(): boolean {
+  return (
+    typeof process === 'object' &&
+    process !== null &&
+    typeof process.versions === 'object' &&
+    typeof process.versions.node === 'string' &&
+    typeof (globalThis as { window?: unknown }).window === 'undefined'
+  );
+}
+
+/** Node built-ins, imported through a variable so browser bundlers leave them alone. */
+async function nodeFs(): Promise<typeof import('node:fs/promises')> {
+  const name = 'node:fs/promises';
+  return import(/* @vite-ignore */ name);
+}
+
+async function nodeReadFile(url: URL): Promise<Uint8Array> {
+  return new Uint8Array(await (await nodeFs()).readFile(url));
+}
+
+async function nodeFileExists(url: URL): Promise<boolean> {
+  const fs = await nodeFs();
+  try {
+    await fs.access(url);
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+/** Candidate places of the .wasm relative to this module: the source tree
+ *  (web/core/), the compiled package (dist/core/), and a bundle at dist/. */
+function defaultWasmUrls(): URL[] {
+  return [
+    new URL('../../dist/wasm/zsweep_core.wasm', import.meta.url),
+    new URL('../wasm/zsweep_core.wasm', import.meta.url),
+    new URL('./wasm/zsweep_core.wasm', import.meta.url),
+  ];
+}
+
+async function nodeWasmBinary(options: ModuleOptions): Promise<Uint8Array> {
+  if (options.wasmUrl !== undefined) {
+    const s = String(options.wasmUrl);
+    if (/^https?:/i.test(s)) {
+      const res = await fetch(s);
+      if (!res.ok) throw new ZSweepError('INVALID_ARGUMENT', `cannot fetch ${s}: HTTP ${res.status}`);
+      return new Uint8Array(await res.arrayBuffer());
+    }
+    if (/^file:/i.test(s)) return nodeReadFile(new URL(s));
+    const urlName = 'node:url';
+    const { pathToFileURL } = (await import(/* @vite-ignore */ urlName)) as typeof import('node:url');
+    return nodeReadFile(pathToFileURL(s));
+  }
+  for (const url of defaultWasmUrls()) {
+    if (await nodeFileExists(url)) return nodeReadFile(url);
+  }
+  throw new ZSweepError(
+    'INTERNAL',
+    `zsweep_core.wasm not found (looked at ${defaultWasmUrls()
+      .map((u) => u.pathname)
+      .join(', ')}); run "npm run build:wasm"`,
+  );
+}
+
+let modulePromise: Promise<ZSweepWasmExports> | null = null;
+
+async function instantiate(options: ModuleOptions): Promise<ZSweepWasmExports> {
+  const overrides: ZSweepModuleOverrides = {
+    // The core prints nothing in normal operation; keep anything it does print visible.
+    print: (t) => console.log(t),
+    printErr: (t) => console.warn(t),
+  };
+  if (options.wasmBinary !== undefined) {
+    const b = options.wasmBinary;
+    if (!(b instanceof ArrayBuffer) && !(b instanceof Uint8Array)) {
+      throw new ZSweepError('INVALID_ARGUMENT', 'wasmBinary must be an ArrayBuffer or Uint8Array');
+    }
+    overrides.wasmBinary = b;
+  } else if (isNode()) {
+    // The glue cannot read files from an ES module under Node (no __dirname/require).
+    overrides.wasmBinary = await nodeWasmBinary(options);
+  } else if (options.wasmUrl !== undefined) {
+    const url = String(options.wasmUrl);
+    overrides.locateFile = (path) => (path.endsWith('.wasm') ? url : path);
+  }
+  let m: ZSweepWasmExports;
+  try {
+    m = await createZSweepModule(overrides);
+  } catch (e) {
+    throw new ZSweepError('INTERNAL', `cannot instantiate the zsweep WebAssembly module: ${(e as Error)?.message ?? e}`);
+  }
+  if (
+    m._zs_abi_version() !== ABI_VERSION ||
+    m._zs_stats_fields() !== STATS_FIELDS ||
+    m._zs_load_report_fields() !== LOAD_REPORT_FIELDS ||
+    m._zs_camera_fields() !== CAMERA_FIELDS
+  ) {
+    throw new ZSweepError('INTERNAL', 'zsweep_core.wasm does not match this wrapper (rebuild with "npm run build")');
+  }
+  return m;
+}
+
+/** Loads the module once per realm; later options are ignored once it is loaded. */
+function loadModule(options: ModuleOptions): Promise<ZSweepWasmExports> {
+  if (!modulePromise) {
+    modulePromise = instantiate(options);
+    modulePromise.catch(() => {
+      modulePromise = null; // a failed load may be retried
+    });
+  }
+  return modulePromise;
+}
+
+/** A module that trapped or aborted is unusable; the next create() loads a fresh one. */
+const deadModules = new WeakSet<ZSweepWasmExports>();
+
+const registry =
+  typeof FinalizationRegistry === 'function'
+    ? new FinalizationRegistry<{ m: ZSweepWasmExports; handle: number; scratch: number }>((h) => {
+        if (deadModules.has(h.m)) return;
+        h.m._free(h.scratch);
+        h.m._zs_destroy(h.handle);
+      })
+    : null;
+
+function statsFrom(v: Float64Array): RenderStats {
+  return {
+    preprocessMs: v[0],
+    renderMs: v[1],
+    sortMs: v[2],
+    orderReused: v[3] !== 0,
+    facesProjected: v[4],
+    intersections: v[5],
+    maxListLength: v[6],
+    thresholdDoublings: v[7],
+    finalK: v[8],
+    compositingPasses: v[9],
+    cellsKept: v[10],
+    cellsTotal: v[11],
+    insertionDepthHistogram: [v[12], v[13], v[14], v[15]],
+    peakMemoryBytes: v[16],
+  };
+}
+
+function reportFrom(v: Float64Array): CoreLoadReport {
+  return {
+    points: v[0],
+    cells: v[1],
+    cellCounts: { tetra: v[2], pyramid: v[3], wedge: v[4], hexahedron: v[5] },
+    invertedCellsReordered: v[6],
+    zeroVolumeCells: v[7],
+    collapsedTrianglesDropped: v[8],
+    triangles: v[9],
+    boundaryTriangles: v[10],
+    boundaryVertices: v[11],
+    cellsKept: v[12],
+    preprocessMs: v[13],
+  };
+}
+
+/** One owner of one C++ zsweep::Renderer. All methods throw ZSweepError on
+ *  failure and leave the previous state intact. */
+export class ZSweepRenderer {
+  #m: ZSweepWasmExports;
+  #handle: number;
+  /** SCRATCH_F64 doubles owned by this renderer, so reading stats never allocates. */
+  #scratch: number;
+  #disposed = false;
+  #options: RenderOptions = { ...DEFAULT_OPTIONS, background: [...DEFAULT_OPTIONS.background] };
+  #width = 0;
+  #height = 0;
+  #rendered = false;
+  #token = {};
+
+  private constructor(m: ZSweepWasmExports, handle: number, scratch: number) {
+    this.#m = m;
+    this.#handle = handle;
+    this.#scratch = scratch;
+    registry?.register(this, { m, handle, scratch }, this.#token);
+  }
+
+  /** Loads the module (once per realm) and creates a renderer with the core's default options. */
+  static async create(options: ModuleOptions = {}): Promise<ZSweepRenderer> {
+    if (typeof options !== 'object' || options === null) {
+      throw new ZSweepError('INVALID_ARGUMENT', 'create options must be an object');
+    }
+    let m = await loadModule(options);
+    if (deadModules.has(m)) {
+      modulePromise = null;
+      m = await loadModule(options);
+    }
+    const handle = m._zs_create() >>> 0;
+    if (!handle) throw new ZSweepError('OUT_OF_MEMORY', 'cannot create a renderer: out of WebAssembly memory');
+    const scratch = m._malloc(SCRATCH_F64 * 8) >>> 0;
+    if (!scratch) {
+      m._zs_destroy(handle);
+      throw new ZSweepError('OUT_OF_MEMORY', 'cannot create a renderer: out of WebAssembly memory');
+    }
+    const r = new ZSweepRenderer(m, handle, scratch);
+    r.#applyOptions(r.#options);
+    return r;
+  }
+
+  /** Width of the last rendered image in pixels (0 before the first render). */
+  get width(): number {
+    return this.#width;
+  }
+
+  /** Height of the last rendered image in pixels (0 before the first render). */
+  get height(): number {
+    return this.#height;
+  }
+
+  /** The options the next render uses (a copy). */
+  get options(): RenderOptions {
+    return { ...this.#options, background: [...this.#options.background] };
+  }
+
+  /** Replaces the mesh; returns the core's report of its preprocessing. */
+  setMesh(mesh: MeshData): CoreLoadReport {
+    this.#live();
+    checkMesh(mesh);
+    const m = this.#m;
+    const arrays = [mesh.points, mesh.scalars, mesh.cellTypes, mesh.connectivity];
+    const ptrs: number[] = [];
+    try {
+      for (const a of arrays) {
+        const p = m._malloc(Math.max(a.byteLength, 8)) >>> 0;
+        if (!p) throw new ZSweepError('OUT_OF_MEMORY', `out of WebAssembly memory copying a mesh of ${mesh.scalars.length} points`);
+        ptrs.push(p);
+      }
+      const heap = m.HEAPU8; // after the mallocs, which may have grown memory
+      arrays.forEach((a, i) => heap.set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength), ptrs[i]));
+      const status = this.#call(() =>
+        m._zs_set_mesh(
+          this.#handle,
+          ptrs[0],
+          ptrs[1],
+          mesh.scalars.length,
+          ptrs[2],
+          mesh.cellTypes.length,
+          ptrs[3],
+          mesh.connectivity.length,
+          this.#scratch,
+        ),
+      );
+      this.#check(status);
+      return reportFrom(this.#readScratch(LOAD_REPORT_FIELDS));
+    } finally {
+      if (!deadModules.has(m)) for (const p of ptrs) m._free(p);
+    }
+  }
+
+  /** The core's report of the current mesh (zeros before the first setMesh). */
+  loadReport(): CoreLoadReport {
+    this.#live();
+    this.#m._zs_get_load_report(this.#handle, this.#scratch);
+    return reportFrom(this.#readScratch(LOAD_REPORT_FIELDS));
+  }
+
+  /** Validates the JSON shape (parseTransferFunction) and hands it to the core. */
+  setTransferFunction(tf: TransferFunctionJSON): void {
+    this.#live();
+    const clean = parseTransferFunction(tf);
+    const m = this.#m;
+    const n = clean.points.length;
+    const p = m._malloc(n * 5 * 8) >>> 0;
+    if (!p) throw new ZSweepError('OUT_OF_MEMORY', 'out of WebAssembly memory copying the transfer function');
+    try {
+      const flat = new Float64Array(n * 5);
+      clean.points.forEach((q, i) => flat.set(q, i * 5));
+      m.HEAPU8.set(new Uint8Array(flat.buffer), p);
+      this.#check(this.#call(() => m._zs_set_transfer_function(this.#handle, p, n, clean.scale ?? 1)));
+    } finally {
+      if (!deadModules.has(m)) m._free(p);
+    }
+  }
+
+  /** Validates the JSON shape (parseCamera) and hands it to the core. */
+  setCamera(camera: CameraJSON): void {
+    this.#live();
+    const c = parseCamera(camera);
+    const v = new Float64Array(CAMERA_FIELDS);
+    v.set(c.eye, 0);
+    v.set(c.target, 3);
+    v.set(c.up, 6);
+    v[9] = c.projection === 'orthographic' ? 0 : 1;
+    v[10] = c.projection === 'orthographic' ? c.height : 2;
+    v[11] = c.projection === 'perspective' ? c.fovy : 30;
+    this.#m.HEAPU8.set(new Uint8Array(v.buffer), this.#scratch);
+    this.#check(this.#call(() => this.#m._zs_set_camera(this.#handle, this.#scratch)));
+  }
+
+  /** Changes some options; the others keep their current values. */
+  setOptions(options: Partial<RenderOptions>): void {
+    this.#live();
+    const merged = mergeOptions(this.#options, options);
+    this.#applyOptions(merged);
+  }
+
+  /** Renders with the current mesh, transfer function, camera and options. */
+  render(): RenderStats {
+    this.#live();
+    this.#check(this.#call(() => this.#m._zs_render(this.#handle)));
+    const m = this.#m;
+    this.#width = m._zs_width(this.#handle);
+    this.#height = m._zs_height(this.#handle);
+    this.#rendered = true;
+    m._zs_get_stats(this.#handle, this.#scratch);
+    return statsFrom(this.#readScratch(STATS_FIELDS));
+  }
+
+  /** RGBA8 of the last render, row 0 at the top. A fresh copy (safe to transfer). */
+  readPixels(): Uint8ClampedArray {
+    const ptr = this.#framebuffer(() => this.#m._zs_rgba8(this.#handle));
+    const n = this.#width * this.#height * 4;
+    return new Uint8ClampedArray(this.#m.HEAPU8.slice(ptr, ptr + n).buffer);
+  }
+
+  /** Float RGBA of the last render before quantisation (alpha = 1 - transmittance); a copy. */
+  readFloatPixels(): Float32Array {
+    const ptr = this.#framebuffer(() => this.#m._zs_rgba_float(this.#handle));
+    const n = this.#width * this.#height * 4;
+    return new Float32Array(this.#m.HEAPU8.slice(ptr, ptr + n * 4).buffer);
+  }
+
+  /** Frees the C++ renderer; further calls throw. Calling it twice is harmless. */
+  dispose(): void {
+    if (this.#disposed) return;
+    this.#disposed = true;
+    registry?.unregister(this.#token);
+    if (deadModules.has(this.#m)) return;
+    this.#m._free(this.#scratch);
+    this.#m._zs_destroy(this.#handle);
+  }
+
+  #applyOptions(o: RenderOptions): void {
+    const status = this.#call(() =>
+      this.#m._zs_set_options(
+        this.#handle,
+        o.width,
+        o.height,
+        o.integrator === 'exact' ? 0 : 1,
+        o.background[0],
+        o.background[1],
+        o.background[2],
+        o.initialK,
+        o.reuseOrder ? 1 : 0,
+      ),
+    );
+    this.#check(status);
+    this.#options = o;
+  }
+
+  #framebuffer(get: () => number): number {
+    this.#live();
+    if (!this.#rendered) throw new ZSweepError('NO_MESH', 'nothing rendered yet: call render() first');
+    const ptr = get() >>> 0;
+    if (!ptr) throw new ZSweepError('INTERNAL', 'the core has no framebuffer after a successful render');
+    return ptr;
+  }
+
+  #readScratch(n: number): Float64Array {
+    return new Float64Array(this.#m.HEAPU8.slice(this.#scratch, this.#scratch + n * 8).buffer);
+  }
+
+  #live(): void {
+    if (this.#disposed) throw new ZSweepError('INVALID_ARGUMENT', 'this ZSweepRenderer has been disposed');
+    if (deadModules.has(this.#m)) {
+      throw new ZSweepError('INTERNAL', 'the WebAssembly module aborted earlier; create a new ZSweepRenderer');
+    }
+  }
+
+  /** Runs one WASM call; a trap or abort kills the module for every renderer in it. */
+  #call<T>(f: () => T): T {
+    try {
+      return f();
+    } catch (e) {
+      if (e instanceof ZSweepError) throw e;
+      deadModules.add(this.#m);
+      if (modulePromise) modulePromise = null;
+      const msg = e instanceof Error ? e.message : String(e);
+      const oom = /memory|allocat/i.test(msg);
+      throw new ZSweepError(oom ? 'OUT_OF_MEMORY' : 'INTERNAL', `WebAssembly module aborted: ${msg}`);
+    }
+  }
+
+  #check(status: number): void {
+    if (status === 0) return;
+    const code = STATUS_CODES[status] ?? 'INTERNAL';
+    const m = this.#m;
+    const ptr = m._zs_last_error_message(this.#handle) >>> 0;
+    let msg = '';
+    if (ptr) {
+      const heap = m.HEAPU8;
+      let end = ptr;
+      while (end < heap.length && heap[end] !== 0) end++;
+      msg = new TextDecoder().decode(heap.slice(ptr, end));
+    }
+    throw new ZSweepError(code, msg || `zsweep core returned status ${status}`);
+  }
+}
+
+/** Loads the WASM module ahead of the first create() (e.g. while a file is being read). */
+export async function preloadModule(options: ModuleOptions = {}): Promise<void> {
+  await loadModule(options);
+}

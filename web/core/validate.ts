@@ -1,0 +1,230 @@
+/**
+ * Checks of everything that crosses into the WASM core, done in TS first so a
+ * mistake is reported as a ZSweepError that names the field (and index) at
+ * fault. The core validates again; these checks only make errors clearer and
+ * keep malformed data (wrong array types, NaN) from reaching it.
+ */
+import { ZSweepError, type ZSweepErrorCode } from './errors';
+import type { CameraJSON, MeshData, RenderOptions, TransferFunctionJSON } from './types';
+
+function describe(v: unknown): string {
+  if (v === null) return 'null';
+  if (Array.isArray(v)) return `an array of length ${v.length}`;
+  if (typeof v === 'number') return String(v);
+  if (typeof v === 'string') return JSON.stringify(v.length > 40 ? v.slice(0, 40) + '...' : v);
+  if (ArrayBuffer.isView(v)) return `a ${Object.prototype.toString.call(v).slice(8, -1)}`;
+  return typeof v;
+}
+
+function isRecord(v: unknown): v is Record<string, unknown> {
+  return typeof v === 'object' && v !== null && !Array.isArray(v);
+}
+
+function finiteNumber(code: ZSweepErrorCode, name: string, v: unknown): number {
+  if (typeof v !== 'number' || !Number.isFinite(v)) {
+    throw new ZSweepError(code, `${name} must be a finite number, got ${describe(v)}`);
+  }
+  return v;
+}
+
+function vec3(code: ZSweepErrorCode, name: string, v: unknown): [number, number, number] {
+  if (!Array.isArray(v) || v.length !== 3) {
+    throw new ZSweepError(code, `${name} must be an array of 3 numbers, got ${describe(v)}`);
+  }
+  return [
+    finiteNumber(code, `${name}[0]`, v[0]),
+    finiteNumber(code, `${name}[1]`, v[1]),
+    finiteNumber(code, `${name}[2]`, v[2]),
+  ];
+}
+
+/**
+ * Validates the contract's transfer-function JSON ({ points: [[s, r, g, b, tau], ...],
+ * scale? }) and returns a clean copy. Throws INVALID_TRANSFER_FUNCTION naming the
+ * field and index at fault. Unknown keys are ignored (room for metadata).
+ */
+export function parseTransferFunction(json: unknown): TransferFunctionJSON {
+  const code = 'INVALID_TRANSFER_FUNCTION';
+  if (!isRecord(json)) {
+    throw new ZSweepError(code, `transfer function must be an object, got ${describe(json)}`);
+  }
+  const pts = json.points;
+  if (!Array.isArray(pts) || pts.length === 0) {
+    throw new ZSweepError(code, `transfer function "points" must be a non-empty array, got ${describe(pts)}`);
+  }
+  const names = ['s', 'r', 'g', 'b', 'tau'];
+  const points: [number, number, number, number, number][] = [];
+  for (let i = 0; i < pts.length; i++) {
+    const p = pts[i];
+    if (!Array.isArray(p) || p.length !== 5) {
+      throw new ZSweepError(code, `transfer function points[${i}] must be [s, r, g, b, tau], got ${describe(p)}`);
+    }
+    const q = p.map((v, k) => finiteNumber(code, `transfer function points[${i}][${k}] (${names[k]})`, v)) as [
+      number,
+      number,
+      number,
+      number,
+      number,
+    ];
+    for (let k = 1; k <= 3; k++) {
+      if (q[k] < 0 || q[k] > 1) {
+        throw new ZSweepError(code, `transfer function points[${i}][${k}] (${names[k]}) must be in [0, 1], got ${q[k]}`);
+      }
+    }
+    if (q[4] < 0) {
+      throw new ZSweepError(code, `transfer function points[${i}][4] (tau) must be >= 0, got ${q[4]}`);
+    }
+    if (i > 0 && q[0] < points[i - 1][0]) {
+      throw new ZSweepError(
+        code,
+        `transfer function points must be sorted by s: points[${i}] has s = ${q[0]} < points[${i - 1}] s = ${points[i - 1][0]}`,
+      );
+    }
+    points.push(q);
+  }
+  const out: TransferFunctionJSON = { points };
+  if (json.scale !== undefined) {
+    const scale = finiteNumber(code, 'transfer function "scale"', json.scale);
+    if (scale < 0) throw new ZSweepError(code, `transfer function "scale" must be >= 0, got ${scale}`);
+    out.scale = scale;
+  }
+  return out;
+}
+
+/**
+ * Validates the contract's camera JSON and returns a clean copy. Throws
+ * INVALID_CAMERA naming the field at fault (also for eye == target or up
+ * parallel to the view direction, which leave the image undefined).
+ */
+export function parseCamera(json: unknown): CameraJSON {
+  const code = 'INVALID_CAMERA';
+  if (!isRecord(json)) throw new ZSweepError(code, `camera must be an object, got ${describe(json)}`);
+  const eye = vec3(code, 'camera "eye"', json.eye);
+  const target = vec3(code, 'camera "target"', json.target);
+  const up = vec3(code, 'camera "up"', json.up);
+  const f = [target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]];
+  const fl = Math.hypot(f[0], f[1], f[2]);
+  if (!(fl > 0)) throw new ZSweepError(code, 'camera "eye" and "target" must differ');
+  const c = [f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]];
+  const ul = Math.hypot(up[0], up[1], up[2]);
+  if (!(ul > 0) || !(Math.hypot(c[0], c[1], c[2]) > 1e-12 * fl * ul)) {
+    throw new ZSweepError(code, 'camera "up" must be non-zero and not parallel to target - eye');
+  }
+  if (json.projection === 'orthographic') {
+    const height = finiteNumber(code, 'camera "height"', json.height);
+    if (!(height > 0)) throw new ZSweepError(code, `camera "height" must be > 0, got ${height}`);
+    return { eye, target, up, projection: 'orthographic', height };
+  }
+  if (json.projection === 'perspective') {
+    const fovy = finiteNumber(code, 'camera "fovy"', json.fovy);
+    if (!(fovy > 0 && fovy < 180)) {
+      throw new ZSweepError(code, `camera "fovy" must be in (0, 180) degrees, got ${fovy}`);
+    }
+    return { eye, target, up, projection: 'perspective', fovy };
+  }
+  throw new ZSweepError(
+    code,
+    `camera "projection" must be "orthographic" or "perspective", got ${describe(json.projection)}`,
+  );
+}
+
+/** Vertex count per VTK cell type id the core renders. */
+export const CELL_VERTEX_COUNT: Readonly<Record<number, number>> = { 10: 4, 12: 8, 13: 6, 14: 5 };
+
+function typedArrayOf(v: unknown, tag: string): boolean {
+  // toString tag, not instanceof: arrays that came from another realm (a worker) count too.
+  return Object.prototype.toString.call(v) === `[object ${tag}]`;
+}
+
+/** Checks a MeshData before it crosses: types, lengths, finite values, ids in range. */
+export function checkMesh(mesh: unknown): asserts mesh is MeshData {
+  const code = 'INVALID_MESH';
+  if (!isRecord(mesh)) throw new ZSweepError('INVALID_ARGUMENT', `mesh must be an object, got ${describe(mesh)}`);
+  const fields: [string, string][] = [
+    ['points', 'Float64Array'],
+    ['scalars', 'Float32Array'],
+    ['cellTypes', 'Uint8Array'],
+    ['connectivity', 'Uint32Array'],
+  ];
+  for (const [name, tag] of fields) {
+    if (!typedArrayOf(mesh[name], tag)) {
+      throw new ZSweepError('INVALID_ARGUMENT', `mesh.${name} must be a ${tag}, got ${describe(mesh[name])}`);
+    }
+  }
+  const points = mesh.points as Float64Array;
+  const scalars = mesh.scalars as Float32Array;
+  const cellTypes = mesh.cellTypes as Uint8Array;
+  const conn = mesh.connectivity as Uint32Array;
+  if (points.length % 3 !== 0) {
+    throw new ZSweepError(code, `mesh.points length ${points.length} is not a multiple of 3`);
+  }
+  const n = points.length / 3;
+  if (scalars.length !== n) {
+    throw new ZSweepError(code, `mesh.scalars has ${scalars.length} values for ${n} points`);
+  }
+  if (n === 0 || cellTypes.length === 0) throw new ZSweepError(code, 'mesh has no points or no cells');
+  if (n > 0xffffffff || cellTypes.length > 0xffffffff) throw new ZSweepError(code, 'mesh is too large');
+  for (let i = 0; i < points.length; i++) {
+    if (!Number.isFinite(points[i])) {
+      throw new ZSweepError(code, `mesh.points[${i}] (point ${Math.floor(i / 3)}) is not finite: ${points[i]}`);
+    }
+  }
+  for (let i = 0; i < n; i++) {
+    if (!Number.isFinite(scalars[i])) throw new ZSweepError(code, `mesh.scalars[${i}] is not finite: ${scalars[i]}`);
+  }
+  let need = 0;
+  for (let c = 0; c < cellTypes.length; c++) {
+    const k = CELL_VERTEX_COUNT[cellTypes[c]];
+    if (k === undefined) {
+      throw new ZSweepError(code, `mesh.cellTypes[${c}] = ${cellTypes[c]} is not 10, 12, 13 or 14`);
+    }
+    need += k;
+  }
+  if (need !== conn.length) {
+    throw new ZSweepError(code, `mesh.connectivity has ${conn.length} ids but the cell types need ${need}`);
+  }
+  for (let i = 0; i < conn.length; i++) {
+    if (conn[i] >= n) {
+      throw new ZSweepError(code, `mesh.connectivity[${i}] = ${conn[i]} is out of range (${n} points)`);
+    }
+  }
+}
+
+/** Merges a partial options object into the current one, validating each given field. */
+export function mergeOptions(current: RenderOptions, partial: unknown): RenderOptions {
+  const code = 'INVALID_ARGUMENT';
+  if (!isRecord(partial)) throw new ZSweepError(code, `options must be an object, got ${describe(partial)}`);
+  const out: RenderOptions = { ...current, background: [...current.background] };
+  const known = new Set(['width', 'height', 'integrator', 'background', 'initialK', 'reuseOrder']);
+  for (const key of Object.keys(partial)) {
+    if (!known.has(key)) throw new ZSweepError(code, `unknown render option "${key}"`);
+  }
+  for (const key of ['width', 'height', 'initialK'] as const) {
+    const v = partial[key];
+    if (v === undefined) continue;
+    if (typeof v !== 'number' || !Number.isInteger(v) || v < 1 || v > 0x7fffffff) {
+      throw new ZSweepError(code, `option "${key}" must be a positive integer, got ${describe(v)}`);
+    }
+    out[key] = v;
+  }
+  if (partial.integrator !== undefined) {
+    if (partial.integrator !== 'exact' && partial.integrator !== 'paper') {
+      throw new ZSweepError(code, `option "integrator" must be "exact" or "paper", got ${describe(partial.integrator)}`);
+    }
+    out.integrator = partial.integrator;
+  }
+  if (partial.background !== undefined) {
+    const bg = vec3(code, 'option "background"', partial.background);
+    bg.forEach((v, i) => {
+      if (v < 0 || v > 1) throw new ZSweepError(code, `option "background"[${i}] must be in [0, 1], got ${v}`);
+    });
+    out.background = bg;
+  }
+  if (partial.reuseOrder !== undefined) {
+    if (typeof partial.reuseOrder !== 'boolean') {
+      throw new ZSweepError(code, `option "reuseOrder" must be a boolean, got ${describe(partial.reuseOrder)}`);
+    }
+    out.reuseOrder = partial.reuseOrder;
+  }
+  return out;
+}
