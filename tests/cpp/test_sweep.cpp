@@ -1,0 +1,140 @@
+// Behaviour of the sweep itself: the K threshold, order reuse, statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "zsweep/zsweep.h"
+
+using namespace zsweep;
+
+namespace {
+
+struct Scene {
+  std::vector<double> p;
+  std::vector<float> s;
+  std::vector<uint8_t> t;
+  std::vector<uint32_t> c;
+  MeshInput in() const {
+    MeshInput m;
+    m.points = p.data();
+    m.scalars = s.data();
+    m.num_points = s.size();
+    m.cell_types = t.data();
+    m.num_cells = t.size();
+    m.connectivity = c.data();
+    m.connectivity_size = c.size();
+    return m;
+  }
+};
+
+// The paper's pathological case: needles whose apex is met early in the sweep
+// but whose faces cross the centre pixel only far behind, so the centre list
+// cannot be flushed and K must double.
+Scene needles(int n) {
+  Scene sc;
+  for (int i = 0; i < n; ++i) {
+    uint32_t base = uint32_t(sc.s.size());
+    double a = 2 * M_PI * i / n;
+    // Apex far to the side, near the front.
+    sc.p.insert(sc.p.end(), {8 * std::cos(a), 8 * std::sin(a), 0.01 * i});
+    // Small base triangle around the view axis, far behind, one per depth.
+    double z = 50 + 1.0 * i, r = 0.3;
+    for (int k = 0; k < 3; ++k) {
+      double b = a + 2 * M_PI * k / 3;
+      sc.p.insert(sc.p.end(), {r * std::cos(b), r * std::sin(b), z});
+    }
+    for (int k = 0; k < 4; ++k) sc.s.push_back(float(k) / 3);
+    sc.t.push_back(10);
+    sc.c.insert(sc.c.end(), {base, base + 1, base + 2, base + 3});
+  }
+  return sc;
+}
+
+void setup(Renderer& r, const Scene& sc, int k, int size) {
+  ASSERT_TRUE(r.setMesh(sc.in()).ok());
+  TransferFunction tf;
+  tf.points = {{0, 1, 0.5, 0, 0.05}, {1, 0, 0.5, 1, 0.2}};
+  ASSERT_TRUE(r.setTransferFunction(tf).ok());
+  RenderOptions o;
+  o.width = o.height = size;
+  o.initial_k = k;
+  ASSERT_TRUE(r.setOptions(o).ok());
+  Camera cam;
+  cam.eye[0] = 0; cam.eye[1] = 0; cam.eye[2] = -10;
+  cam.target[0] = 0; cam.target[1] = 0; cam.target[2] = 0;
+  cam.height = 1.0;
+  ASSERT_TRUE(r.setCamera(cam).ok());
+}
+
+}  // namespace
+
+TEST(Sweep, ThresholdDoublesOnNeedlesAndImageIsUnchanged) {
+  Scene sc = needles(64);
+  Renderer a, b;
+  setup(a, sc, 4, 16);
+  setup(b, sc, 1 << 20, 16);
+  ASSERT_TRUE(a.render().ok());
+  ASSERT_TRUE(b.render().ok());
+  EXPECT_GT(a.stats().threshold_doublings, 0u);
+  EXPECT_GT(a.stats().final_k, 4u);
+  EXPECT_EQ(b.stats().threshold_doublings, 0u);
+  EXPECT_GT(a.stats().max_list_length, 32u);
+  size_t n = 16 * 16 * 4, differing = 0, lit = 0;
+  for (size_t i = 0; i < n; ++i) {
+    differing += a.rgbaFloat()[i] != b.rgbaFloat()[i];
+    lit += i % 4 == 3 && a.rgbaFloat()[i] > 0.01f;
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_GT(lit, 0u);
+  std::printf("needles: K 4 -> %u after %u doublings, max list %u\n", a.stats().final_k,
+              a.stats().threshold_doublings, a.stats().max_list_length);
+}
+
+TEST(Sweep, OrderReuseGivesTheSameImage) {
+  Scene sc = needles(20);
+  Renderer a, b;
+  setup(a, sc, 16, 32);
+  setup(b, sc, 16, 32);
+  RenderOptions o;
+  o.width = o.height = 32;
+  o.reuse_order = false;
+  ASSERT_TRUE(b.setOptions(o).ok());
+  ASSERT_TRUE(a.render().ok());
+  Camera cam;
+  cam.eye[0] = 0.1; cam.eye[1] = 0; cam.eye[2] = -10;
+  cam.height = 1.0;
+  ASSERT_TRUE(a.setCamera(cam).ok());
+  ASSERT_TRUE(b.setCamera(cam).ok());
+  ASSERT_TRUE(a.render().ok());
+  ASSERT_TRUE(b.render().ok());
+  EXPECT_TRUE(a.stats().order_reused);
+  EXPECT_FALSE(b.stats().order_reused);
+  for (size_t i = 0; i < 32 * 32 * 4; ++i) ASSERT_EQ(a.rgba8()[i], b.rgba8()[i]);
+}
+
+TEST(Sweep, ErrorsKeepThePreviousState) {
+  Scene sc = needles(8);
+  Renderer r;
+  setup(r, sc, 16, 16);
+  ASSERT_TRUE(r.render().ok());
+  std::vector<uint8_t> before(r.rgba8(), r.rgba8() + 16 * 16 * 4);
+  Scene bad = sc;
+  bad.c[5] = 12345;
+  EXPECT_EQ(r.setMesh(bad.in()).code, StatusCode::InvalidMesh);
+  TransferFunction tf;
+  tf.points = {{1, 0, 0, 0, 1}, {0, 0, 0, 0, 1}};
+  EXPECT_EQ(r.setTransferFunction(tf).code, StatusCode::InvalidTransferFunction);
+  Camera cam;
+  cam.eye[0] = cam.target[0];
+  cam.eye[1] = cam.target[1];
+  cam.eye[2] = cam.target[2];
+  EXPECT_EQ(r.setCamera(cam).code, StatusCode::InvalidCamera);
+  ASSERT_TRUE(r.render().ok());
+  for (size_t i = 0; i < before.size(); ++i) ASSERT_EQ(before[i], r.rgba8()[i]);
+}
+
+TEST(Sweep, RenderWithoutMeshIsAnError) {
+  Renderer r;
+  EXPECT_EQ(r.render().code, StatusCode::NoMesh);
+}
