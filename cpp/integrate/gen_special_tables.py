@@ -111,22 +111,23 @@ def thin_series(order):
     return wf, wb
 
 
-def series_code(name, coef, order):
-    # Horner in a of polynomials in b: sum_i a^i Q_i(b).
+def series_code(wf, wb, order):
+    # Both weights at once as 2-lane vectors (wf, wb): Horner in a of polynomials in b,
+    # sum_i a^i Q_i(b). Halves the instruction count where the vector lanes exist.
+    def pair(i, j):
+        return f"V{{{float(wf.get((i, j), 0))!r}, {float(wb.get((i, j), 0))!r}}}"
     lines = []
-    qs = []
     for i in range(order + 1):
-        terms = [coef.get((i, j), 0) for j in range(order + 1 - i)]
         expr = ""
-        for j in reversed(range(len(terms))):
-            c = repr(float(terms[j]))
-            expr = c if expr == "" else f"{c} + b * ({expr})"
-        qs.append(f"    const double {name}{i} = {expr};")
-    lines += qs
-    expr = f"{name}{order}"
+        for j in reversed(range(order + 1 - i)):
+            expr = pair(i, j) if expr == "" else f"{pair(i, j)} + vb * ({expr})"
+        lines.append(f"  const V q{i} = {expr};")
+    expr = f"q{order}"
     for i in reversed(range(order)):
-        expr = f"{name}{i} + a * ({expr})"
-    lines.append(f"    *{name} = {expr};")
+        expr = f"q{i} + va * ({expr})"
+    lines.append(f"  const V w = {expr};")
+    lines.append("  *wf = w[0];")
+    lines.append("  *wb = w[1];")
     return "\n".join(lines)
 
 
@@ -169,8 +170,9 @@ def main():
         w("};\n\n")
     w("// Colour weights of a thin linear piece as a series in the optical depths a, b.\n")
     w("inline void thinWeights(double a, double b, double* wf, double* wb) {\n")
-    w(series_code("wf", wf, THIN_ORDER) + "\n")
-    w(series_code("wb", wb, THIN_ORDER) + "\n")
+    w("  typedef double V __attribute__((vector_size(16)));\n")
+    w("  const V va = {a, a}, vb = {b, b};\n")
+    w(series_code(wf, wb, THIN_ORDER) + "\n")
     w("}\n\n}  // namespace special\n}  // namespace zsweep\n")
 
 

@@ -31,31 +31,53 @@ inline Value pointValue(const TFTable& tf, size_t i) {
 
 // Linear interpolation between points i-1 and i, which have s_[i-1] < s_[i].
 inline Value lerpValue(const TFTable& tf, size_t i, double s) {
-  const double w = (s - tf.s_[i - 1]) / (tf.s_[i] - tf.s_[i - 1]);
+  const double w = (s - tf.s_[i - 1]) * tf.inv_ds_[i];
   const size_t j = i - 1;
   return {tf.r_[j] + w * (tf.r_[i] - tf.r_[j]), tf.g_[j] + w * (tf.g_[i] - tf.g_[j]),
           tf.b_[j] + w * (tf.b_[i] - tf.b_[j]), tf.tau_[j] + w * (tf.tau_[i] - tf.tau_[j])};
 }
 
+// Branch-free binary searches (the branches of std::upper_bound mispredict
+// on random input): number of points with s_[i] <= s, resp. s_[i] < s.
+inline size_t upperBound(const std::vector<double>& v, double s) {
+  const double* base = v.data();
+  size_t n = v.size();
+  while (n > 1) {
+    const size_t half = n / 2;
+    base = base[half - 1] <= s ? base + half : base;
+    n -= half;
+  }
+  return static_cast<size_t>(base - v.data()) + (n == 1 && base[0] <= s);
+}
+inline size_t lowerBound(const std::vector<double>& v, double s) {
+  const double* base = v.data();
+  size_t n = v.size();
+  while (n > 1) {
+    const size_t half = n / 2;
+    base = base[half - 1] < s ? base + half : base;
+    n -= half;
+  }
+  return static_cast<size_t>(base - v.data()) + (n == 1 && base[0] < s);
+}
+
+// Value at s from the interval [i-1, i] that contains it (i = 0 or n: constant ends).
+inline Value valueIn(const TFTable& tf, size_t i, double s) {
+  if (i == 0) return pointValue(tf, 0);
+  if (i == tf.s_.size()) return pointValue(tf, i - 1);
+  return lerpValue(tf, i, s);
+}
+
 // Value on the right of s (the contract's value at s: the later point holds at a
 // step). *ub = first index with s_[i] > s.
 inline Value rightLimit(const TFTable& tf, double s, size_t* ub) {
-  const size_t n = tf.s_.size();
-  const size_t i = static_cast<size_t>(std::upper_bound(tf.s_.begin(), tf.s_.end(), s) - tf.s_.begin());
-  *ub = i;
-  if (i == 0) return pointValue(tf, 0);
-  if (i == n) return pointValue(tf, n - 1);
-  return lerpValue(tf, i, s);
+  *ub = upperBound(tf.s_, s);
+  return valueIn(tf, *ub, s);
 }
 
 // Value on the left of s (the first point holds at a step). *lb = first index with s_[i] >= s.
 inline Value leftLimit(const TFTable& tf, double s, size_t* lb) {
-  const size_t n = tf.s_.size();
-  const size_t i = static_cast<size_t>(std::lower_bound(tf.s_.begin(), tf.s_.end(), s) - tf.s_.begin());
-  *lb = i;
-  if (i == 0) return pointValue(tf, 0);
-  if (i == n) return pointValue(tf, n - 1);
-  return lerpValue(tf, i, s);
+  *lb = lowerBound(tf.s_, s);
+  return valueIn(tf, *lb, s);
 }
 
 // Composes one linear piece of path length len, front value f, back value k.
@@ -82,7 +104,7 @@ Status TFTable::build(const TransferFunction& tf, TFTable* out) {
   }
   const size_t n = tf.points.size();
   TFTable t;
-  t.s_.resize(n), t.r_.resize(n), t.g_.resize(n), t.b_.resize(n), t.tau_.resize(n);
+  t.s_.resize(n), t.r_.resize(n), t.g_.resize(n), t.b_.resize(n), t.tau_.resize(n), t.inv_ds_.assign(n, 0.0);
   for (size_t i = 0; i < n; ++i) {
     const TFPoint& p = tf.points[i];
     if (!std::isfinite(p.s)) return bad(pointError(i, "s is not finite", p.s));
@@ -96,18 +118,28 @@ Status TFTable::build(const TransferFunction& tf, TFTable* out) {
     const double tau = p.tau * tf.scale;
     if (!std::isfinite(tau)) return bad(pointError(i, "tau * scale overflows", p.tau));
     t.s_[i] = p.s, t.r_[i] = p.r, t.g_[i] = p.g, t.b_[i] = p.b, t.tau_[i] = tau;
+    if (i > 0 && p.s > tf.points[i - 1].s) {
+      const double inv = 1.0 / (p.s - tf.points[i - 1].s);
+      // Points closer than 1/DBL_MAX: interpolate as a step (the later point holds).
+      t.inv_ds_[i] = std::isfinite(inv) ? inv : 0.0;
+    }
   }
   *out = std::move(t);
   return Status::success();
 }
 
 void TFTable::eval(double s, double rgbt[4]) const {
+  if (s_.empty()) {  // an unbuilt table is invisible
+    rgbt[0] = rgbt[1] = rgbt[2] = rgbt[3] = 0;
+    return;
+  }
   size_t ub;
   const Value v = rightLimit(*this, s, &ub);
   rgbt[0] = v.r, rgbt[1] = v.g, rgbt[2] = v.b, rgbt[3] = v.t;
 }
 
 double TFTable::maxTau(double lo, double hi) const {
+  if (s_.empty()) return 0;
   if (lo > hi) std::swap(lo, hi);
   if (!(lo <= hi)) return std::numeric_limits<double>::infinity();  // NaN: never claim invisible
   // Piecewise linear: the maximum is at an end or at a point inside. Points
@@ -172,7 +204,7 @@ void linearSegmentWeights(double a, double b, double* wf, double* wb, double* ze
 }
 
 void integrateExact(const TFTable& tf, double s0, double s1, double len, RayAccum& acc) {
-  if (!(len > 0) || acc.T == 0) return;
+  if (!(len > 0) || acc.T == 0 || tf.s_.empty()) return;
   if (s0 == s1) {
     size_t ub;
     const Value v = rightLimit(tf, s0, &ub);
@@ -181,16 +213,17 @@ void integrateExact(const TFTable& tf, double s0, double s1, double len, RayAccu
   }
   if (!(s0 == s0 && s1 == s1)) return;  // NaN scalar: nothing to integrate
   const double inv = 1.0 / (s1 - s0);
+  const size_t n = tf.s_.size();
   double x = 0;  // fraction of the segment done
-  Value front, back;
-  size_t lo, hi;  // breakpoints strictly inside: indices [lo, hi)
+  Value front;
+  size_t k;
+  // One binary search for the front; the breakpoints inside are then walked
+  // one by one (each costs a piece anyway) up to the back.
   if (s0 < s1) {
-    front = rightLimit(tf, s0, &lo);
-    back = leftLimit(tf, s1, &hi);
-    size_t k = lo;
-    while (k < hi) {
+    front = rightLimit(tf, s0, &k);  // k: first point with s > s0
+    while (k < n && tf.s_[k] < s1) {
       size_t k2 = k;
-      while (k2 + 1 < hi && tf.s_[k2 + 1] == tf.s_[k]) ++k2;  // a step: points k..k2 share s
+      while (k2 + 1 < n && tf.s_[k2 + 1] == tf.s_[k]) ++k2;  // a step: points k..k2 share s
       const double xk = (tf.s_[k] - s0) * inv;
       composePiece(front, pointValue(tf, k), len * (xk - x), acc);
       front = pointValue(tf, k2);
@@ -198,14 +231,13 @@ void integrateExact(const TFTable& tf, double s0, double s1, double len, RayAccu
       k = k2 + 1;
       if (acc.T == 0) return;
     }
+    // k: first point with s >= s1; the back takes the left limit at s1.
   } else {
-    front = leftLimit(tf, s0, &hi);
-    back = rightLimit(tf, s1, &lo);
-    size_t k = hi;  // walk down from hi - 1 to lo
-    while (k > lo) {
-      size_t k2 = k - 1;
+    front = leftLimit(tf, s0, &k);  // k: first point with s >= s0; walk down from k - 1
+    while (k > 0 && tf.s_[k - 1] > s1) {
+      const size_t k2 = k - 1;
       size_t k1 = k2;
-      while (k1 > lo && tf.s_[k1 - 1] == tf.s_[k2]) --k1;  // a step: points k1..k2 share s
+      while (k1 > 0 && tf.s_[k1 - 1] == tf.s_[k2]) --k1;  // a step: points k1..k2 share s
       const double xk = (tf.s_[k2] - s0) * inv;
       composePiece(front, pointValue(tf, k2), len * (xk - x), acc);
       front = pointValue(tf, k1);
@@ -213,12 +245,14 @@ void integrateExact(const TFTable& tf, double s0, double s1, double len, RayAccu
       k = k1;
       if (acc.T == 0) return;
     }
+    // k: first point with s > s1; the back takes the right limit at s1.
   }
+  const Value back = valueIn(tf, k, s1);
   composePiece(front, back, len * (1.0 - x), acc);
 }
 
 void integratePaper(const TFTable& tf, double s0, double s1, double len, RayAccum& acc) {
-  if (!(len > 0) || acc.T == 0) return;
+  if (!(len > 0) || acc.T == 0 || tf.s_.empty()) return;
   double f[4], k[4];
   tf.eval(s0, f);
   tf.eval(s1, k);

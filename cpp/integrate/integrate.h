@@ -27,6 +27,7 @@ class TFTable {
   double maxTau(double lo, double hi) const;
 
   std::vector<double> s_, r_, g_, b_, tau_;
+  std::vector<double> inv_ds_;  // 1 / (s_[i] - s_[i-1]); 0 at i = 0 and at steps
 };
 
 // Exact: the contract's integral from scalar s0 at the front to s1 at the
