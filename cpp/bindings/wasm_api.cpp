@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <exception>
 #include <new>
+#include <stdexcept>
 #include <string>
 
 #include "zsweep/zsweep.h"
@@ -67,7 +68,8 @@ int32_t fail(Handle* h, StatusCode code, const char* message) {
 }
 
 // Runs a core call, turning any escaping exception into a Status: bad_alloc
-// (failed memory growth) into OutOfMemory, anything else into Internal.
+// (failed memory growth) and length_error (a vector larger than the 32-bit
+// address space) into OutOfMemory, anything else into Internal.
 template <typename F>
 int32_t guarded(Handle* h, F&& f) {
   try {
@@ -77,6 +79,15 @@ int32_t guarded(Handle* h, F&& f) {
     h->last_code = StatusCode::OutOfMemory;
     try {
       h->last_message = "out of memory (WebAssembly memory could not grow)";
+    } catch (...) {
+      h->last_message.clear();
+    }
+    return static_cast<int32_t>(StatusCode::OutOfMemory);
+  } catch (const std::length_error&) {
+    // A std::vector asked for more than a 32-bit address space holds.
+    h->last_code = StatusCode::OutOfMemory;
+    try {
+      h->last_message = "out of memory (a buffer this large does not fit in 32-bit WebAssembly memory)";
     } catch (...) {
       h->last_message.clear();
     }

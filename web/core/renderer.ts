@@ -76,14 +76,22 @@ async function nodeFileExists(url: URL): Promise<boolean> {
   }
 }
 
-/** Candidate places of the .wasm relative to this module: the source tree
- *  (web/core/), the compiled package (dist/core/), and a bundle at dist/. */
+/** Candidate places of the .wasm under Node: next to the glue as package.json
+ *  "imports" resolves it (plain Node), else relative to this module in the source
+ *  tree (web/core/) or the build (dist/lib/). */
 function defaultWasmUrls(): URL[] {
-  return [
-    new URL('../../dist/wasm/zsweep_core.wasm', import.meta.url),
-    new URL('../wasm/zsweep_core.wasm', import.meta.url),
-    new URL('./wasm/zsweep_core.wasm', import.meta.url),
-  ];
+  const urls: URL[] = [];
+  try {
+    const resolveFn = (import.meta as { resolve?: (s: string) => string }).resolve;
+    if (typeof resolveFn === 'function') {
+      urls.push(new URL(resolveFn('#zsweep-core').replace(/\.js$/, '.wasm')));
+    }
+  } catch {
+    // not available here (e.g. under a bundler's module runner): use the fixed places
+  }
+  urls.push(new URL('../../dist/wasm/zsweep_core.wasm', import.meta.url));
+  urls.push(new URL('../wasm/zsweep_core.wasm', import.meta.url));
+  return urls;
 }
 
 async function nodeWasmBinary(options: ModuleOptions): Promise<Uint8Array> {

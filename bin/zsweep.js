@@ -1,0 +1,12 @@
+#!/usr/bin/env node
+// Launcher of the zsweep command line; the CLI itself is web/cli/, built to
+// dist/lib/cli.js by `npm run build`.
+import { existsSync } from 'node:fs';
+
+const cli = new URL('../dist/lib/cli.js', import.meta.url);
+if (!existsSync(cli)) {
+  process.stderr.write('zsweep: not built yet; run "npm run build" first\n');
+  process.exit(1);
+}
+const { main } = await import(cli.href);
+process.exitCode = await main(process.argv.slice(2));
