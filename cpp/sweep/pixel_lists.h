@@ -4,7 +4,9 @@
 // is kept in the pixel's state, which is what the next segment starts from.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace zsweep {
@@ -20,7 +22,7 @@ struct ListNode {
 
 struct PixelState {
   uint32_t head = kNil, tail = kNil, count = 0;
-  uint8_t has_last = 0, inside = 0, dirty = 0, pad = 0;
+  uint8_t has_last = 0, inside = 0, pad0 = 0, pad1 = 0;
   float last_s = 0;
   double last_z = 0;
   float r = 0, g = 0, b = 0, T = 1;
@@ -28,20 +30,26 @@ struct PixelState {
 
 class PixelLists {
  public:
-  void reset(size_t num_pixels) {
-    pixels_.assign(num_pixels, PixelState());
+  void reset(int width, int height) {
+    width_ = width;
+    pixels_.assign(size_t(width) * size_t(height), PixelState());
+    head_z_.assign(pixels_.size(), std::numeric_limits<double>::infinity());
     nodes_.clear();
     free_ = kNil;
-    dirty_.clear();
+    clearBox();
   }
+  // Bounding box of the pixels holding pending intersections (paper 3.3):
+  // compositing scans only this box, and only the dense head-depth array.
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  void clearBox() { x0 = y0 = 1 << 30; x1 = y1 = -1; }
+  double headZ(size_t p) const { return head_z_[p]; }
   PixelState& pixel(size_t p) { return pixels_[p]; }
   const PixelState& pixel(size_t p) const { return pixels_[p]; }
   ListNode& node(uint32_t i) { return nodes_[i]; }
-  std::vector<uint32_t>& dirty() { return dirty_; }
   size_t nodeCapacity() const { return nodes_.capacity(); }
   size_t bytes() const {
     return pixels_.capacity() * sizeof(PixelState) + nodes_.capacity() * sizeof(ListNode) +
-           dirty_.capacity() * sizeof(uint32_t);
+           head_z_.capacity() * sizeof(double);
   }
 
   // Inserts from the tail; returns how many places before the tail it landed.
@@ -69,6 +77,7 @@ class PixelLists {
       nd.next = px.head;
       if (px.head != kNil) nodes_[px.head].prev = n;
       px.head = n;
+      head_z_[p] = z;
     } else {
       nd.next = nodes_[after].next;
       if (nd.next != kNil) nodes_[nd.next].prev = n;
@@ -76,10 +85,9 @@ class PixelLists {
     }
     if (nd.next == kNil) px.tail = n;
     ++px.count;
-    if (!px.dirty) {
-      px.dirty = 1;
-      dirty_.push_back(p);
-    }
+    const int ix = int(p % uint32_t(width_)), iy = int(p / uint32_t(width_));
+    x0 = std::min(x0, ix); x1 = std::max(x1, ix);
+    y0 = std::min(y0, iy); y1 = std::max(y1, iy);
     return depth;
   }
 
@@ -88,7 +96,13 @@ class PixelLists {
     PixelState& px = pixels_[p];
     uint32_t h = px.head;
     px.head = nodes_[h].next;
-    if (px.head != kNil) nodes_[px.head].prev = kNil; else px.tail = kNil;
+    if (px.head != kNil) {
+      nodes_[px.head].prev = kNil;
+      head_z_[p] = nodes_[px.head].z;
+    } else {
+      px.tail = kNil;
+      head_z_[p] = std::numeric_limits<double>::infinity();
+    }
     --px.count;
     nodes_[h].next = free_;
     free_ = h;
@@ -97,8 +111,9 @@ class PixelLists {
  private:
   std::vector<PixelState> pixels_;
   std::vector<ListNode> nodes_;
+  std::vector<double> head_z_;  // +inf for an empty list
   uint32_t free_ = kNil;
-  std::vector<uint32_t> dirty_;
+  int width_ = 0;
 };
 
 }  // namespace zsweep

@@ -63,8 +63,9 @@ inline bool inside(double v, bool tie_in) { return v > 0 || (v == 0 && tie_in); 
 // Attributes are interpolated with the unsnapped vertex positions and clamped
 // to the vertices' range (an edge-on sliver may cover a sample its exact plane
 // would extrapolate wildly at).
+// Only pixels in the inclusive rectangle [rx0, rx1] x [ry0, ry1] are visited.
 template <class Sink>
-inline void rasterTriangle(const RasterVertex v[3], int width, int height, Sink&& sink) {
+inline void rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink) {
   using namespace raster_detail;
   double qx[3], qy[3];
   for (int i = 0; i < 3; ++i) {
@@ -74,10 +75,10 @@ inline void rasterTriangle(const RasterVertex v[3], int width, int height, Sink&
   const double half = kSubpixel / 2;
   double minx = std::min({qx[0], qx[1], qx[2]}), maxx = std::max({qx[0], qx[1], qx[2]});
   double miny = std::min({qy[0], qy[1], qy[2]}), maxy = std::max({qy[0], qy[1], qy[2]});
-  int ix0 = std::max(0, int(std::ceil((minx - half) / kSubpixel)));
-  int ix1 = std::min(width - 1, int(std::floor((maxx - half) / kSubpixel)));
-  int iy0 = std::max(0, int(std::ceil((miny - half) / kSubpixel)));
-  int iy1 = std::min(height - 1, int(std::floor((maxy - half) / kSubpixel)));
+  int ix0 = std::max(rx0, int(std::ceil((minx - half) / kSubpixel)));
+  int ix1 = std::min(rx1, int(std::floor((maxx - half) / kSubpixel)));
+  int iy0 = std::max(ry0, int(std::ceil((miny - half) / kSubpixel)));
+  int iy1 = std::min(ry1, int(std::floor((maxy - half) / kSubpixel)));
   if (ix0 > ix1 || iy0 > iy1) return;
 
   const double sx0 = ix0 * kSubpixel + half, sy0 = iy0 * kSubpixel + half;
@@ -118,6 +119,25 @@ inline void rasterTriangle(const RasterVertex v[3], int width, int height, Sink&
       sink(ix, iy, a1, a2);
     }
   }
+}
+
+template <class Sink>
+inline void rasterTriangle(const RasterVertex v[3], int width, int height, Sink&& sink) {
+  rasterTriangle(v, 0, 0, width - 1, height - 1, static_cast<Sink&&>(sink));
+}
+
+// Pixel rectangle a triangle may cover (inclusive; empty if x1 < x0).
+inline void rasterBounds(const RasterVertex v[3], int* x0, int* y0, int* x1, int* y1) {
+  const double half = kSubpixel / 2;
+  double qx[3], qy[3];
+  for (int i = 0; i < 3; ++i) {
+    qx[i] = std::nearbyint(v[i].x * kSubpixel);
+    qy[i] = std::nearbyint(v[i].y * kSubpixel);
+  }
+  *x0 = int(std::ceil((std::min({qx[0], qx[1], qx[2]}) - half) / kSubpixel));
+  *x1 = int(std::floor((std::max({qx[0], qx[1], qx[2]}) - half) / kSubpixel));
+  *y0 = int(std::ceil((std::min({qy[0], qy[1], qy[2]}) - half) / kSubpixel));
+  *y1 = int(std::floor((std::max({qy[0], qy[1], qy[2]}) - half) / kSubpixel));
 }
 
 }  // namespace zsweep

@@ -68,12 +68,15 @@ bool lexLess(const glm::dvec3& a, const glm::dvec3& b) {
 }  // namespace
 
 void Sweep::releaseFrame() {
-  lists_ = PixelLists();
   vq_ = {};
   sx_ = {};
   sy_ = {};
   simple_ = {};
-  keys_ = {};
+  faces_ = {};
+  tile_offsets_ = {};
+  tile_faces_ = {};
+  seed_z_ = {};
+  seed_s_ = {};
 }
 
 void Sweep::transformVertices(const Mesh& mesh, const View& view) {
@@ -185,60 +188,36 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
   if (!(zn_ > 1e-12 * diag)) zn_ = 1e-12 * std::max(diag, 1e-300);
 }
 
-void Sweep::rasterize(const RasterVertex rv[3], uint32_t boundary, double smin, double smax) {
+int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const {
   const bool persp = view_->perspective;
-  RenderStats& st = *stats_;
-  PixelLists& L = lists_;
-  const uint32_t w = uint32_t(width_);
-  const uint32_t K = k_;
-  rasterTriangle(rv, width_, height_, [&](int ix, int iy, double a1, double a2) {
-    double z = persp ? 1.0 / a1 : a1;
-    double s = persp ? a2 / a1 : a2;
-    s = std::min(smax, std::max(smin, s));
-    uint32_t p = uint32_t(iy) * w + uint32_t(ix);
-    uint32_t depth = L.insert(p, z, float(s), boundary);
-    ++st.insertion_depth_histogram[depth < 3 ? depth : 3];
-    ++st.intersections;
-    uint32_t cnt = L.pixel(p).count;
-    if (cnt > st.max_list_length) st.max_list_length = cnt;
-    if (cnt > K) k_trigger_ = true;
-  });
-}
-
-void Sweep::projectTriangle(const uint32_t t[3], uint32_t boundary) {
-  ++stats_->faces_projected;
-  if (!(simple_[t[0]] && simple_[t[1]] && simple_[t[2]])) {
-    projectClipped(t, boundary);
-    return;
-  }
-  const bool persp = view_->perspective;
-  RasterVertex rv[3];
-  double smin = 1e300, smax = -1e300;
+  *smin = 1e300;
+  *smax = -1e300;
   for (int i = 0; i < 3; ++i) {
-    const double z = vq_[t[i]].z, s = mesh_->scalars[t[i]];
-    rv[i].x = sx_[t[i]];
-    rv[i].y = sy_[t[i]];
-    rv[i].a1 = persp ? 1.0 / z : z;
-    rv[i].a2 = persp ? s / z : s;
-    smin = std::min(smin, s);
-    smax = std::max(smax, s);
+    const double s = mesh_->scalars[t[i]];
+    *smin = std::min(*smin, s);
+    *smax = std::max(*smax, s);
   }
-  rasterize(rv, boundary, smin, smax);
-}
-
-void Sweep::projectClipped(const uint32_t t[3], uint32_t boundary) {
+  if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
+    for (int i = 0; i < 3; ++i) {
+      const double z = vq_[t[i]].z, s = mesh_->scalars[t[i]];
+      out[0][i] = {sx_[t[i]], sy_[t[i]], persp ? 1.0 / z : z, persp ? s / z : s};
+    }
+    return 1;
+  }
+  // Clip planes c + n.q >= 0 in view space: the perspective near plane and a
+  // guard band that keeps snapped coordinates exact. The new edges lie
+  // outside the image, so no sample sees them.
   const View& v = *view_;
-  // Clip planes as a + b.q >= 0 in view space.
   struct Plane { double c, x, y, z; };
   Plane planes[5];
   int np = 0;
   const double G = kGuardBand;
-  if (v.perspective) {
+  if (persp) {
     planes[np++] = {-zn_, 0, 0, 1};
-    planes[np++] = {0, v.focal, 0, v.half_w + G};                  // px >= -G
-    planes[np++] = {0, -v.focal, 0, width_ + G - v.half_w};        // px <= W + G
-    planes[np++] = {0, 0, -v.focal, v.half_h + G};                 // py >= -G
-    planes[np++] = {0, 0, v.focal, height_ + G - v.half_h};        // py <= H + G
+    planes[np++] = {0, v.focal, 0, v.half_w + G};            // px >= -G
+    planes[np++] = {0, -v.focal, 0, width_ + G - v.half_w};  // px <= W + G
+    planes[np++] = {0, 0, -v.focal, v.half_h + G};           // py >= -G
+    planes[np++] = {0, 0, v.focal, height_ + G - v.half_h};  // py <= H + G
   } else {
     planes[np++] = {v.half_w + G, v.scale, 0, 0};
     planes[np++] = {width_ + G - v.half_w, -v.scale, 0, 0};
@@ -247,12 +226,7 @@ void Sweep::projectClipped(const uint32_t t[3], uint32_t boundary) {
   }
   ClipVertex poly[12], tmp[12];
   int n = 3;
-  double smin = 1e300, smax = -1e300;
-  for (int i = 0; i < 3; ++i) {
-    poly[i] = {vq_[t[i]], double(mesh_->scalars[t[i]])};
-    smin = std::min(smin, poly[i].s);
-    smax = std::max(smax, poly[i].s);
-  }
+  for (int i = 0; i < 3; ++i) poly[i] = {vq_[t[i]], double(mesh_->scalars[t[i]])};
   for (int p = 0; p < np && n > 0; ++p) {
     const Plane& P = planes[p];
     auto dist = [&](const glm::dvec3& q) { return P.c + P.x * q.x + P.y * q.y + P.z * q.z; };
@@ -260,159 +234,71 @@ void Sweep::projectClipped(const uint32_t t[3], uint32_t boundary) {
     for (int i = 0; i < n; ++i) {
       const ClipVertex& a = poly[i];
       const ClipVertex& b = poly[(i + 1) % n];
-      double da = dist(a.q), db = dist(b.q);
+      const double da = dist(a.q), db = dist(b.q);
       if (da >= 0) tmp[m++] = a;
       if ((da >= 0) != (db >= 0)) {
-        // Canonical endpoint order so the neighbour computes the same point.
-        const ClipVertex& u = lexLess(a.q, b.q) ? a : b;
-        const ClipVertex& w = lexLess(a.q, b.q) ? b : a;
-        double du = dist(u.q), dw = dist(w.q);
-        double f = du / (du - dw);
+        // From the lexicographically smaller endpoint, so the face on the
+        // other side of this edge computes the very same point.
+        const bool ab = lexLess(a.q, b.q);
+        const ClipVertex& u = ab ? a : b;
+        const ClipVertex& w = ab ? b : a;
+        const double du = dist(u.q), dw = dist(w.q);
+        const double f = du / (du - dw);
         tmp[m++] = {u.q + (w.q - u.q) * f, u.s + (w.s - u.s) * f};
       }
     }
     n = m;
     std::copy(tmp, tmp + m, poly);
   }
-  if (n < 3) return;
+  if (n < 3) return 0;
   RasterVertex rv[12];
   for (int i = 0; i < n; ++i) {
     v.toScreen(poly[i].q, &rv[i].x, &rv[i].y);
-    rv[i].a1 = v.perspective ? 1.0 / poly[i].q.z : poly[i].q.z;
-    rv[i].a2 = v.perspective ? poly[i].s / poly[i].q.z : poly[i].s;
+    rv[i].a1 = persp ? 1.0 / poly[i].q.z : poly[i].q.z;
+    rv[i].a2 = persp ? poly[i].s / poly[i].q.z : poly[i].s;
   }
-  for (int i = 1; i + 1 < n; ++i) {
-    RasterVertex tri[3] = {rv[0], rv[i], rv[i + 1]};
-    rasterize(tri, boundary, smin, smax);
+  int k = 0;
+  for (int i = 1; i + 1 < n; ++i, ++k) {
+    out[k][0] = rv[0];
+    out[k][1] = rv[i];
+    out[k][2] = rv[i + 1];
   }
+  return k;
 }
 
-uint32_t Sweep::composite(double zlimit, bool final) {
-  ++stats_->compositing_passes;
-  PixelLists& L = lists_;
-  std::vector<uint32_t>& dirty = L.dirty();
-  const bool paper = integrator_ == Integrator::Paper;
-  const TFTable& tf = *tf_;
-  uint32_t max_left = 0;
-  size_t keep = 0;
-  for (size_t di = 0; di < dirty.size(); ++di) {
-    const uint32_t p = dirty[di];
-    PixelState& px = L.pixel(p);
-    if (px.head != kNil && (final || L.node(px.head).z <= zlimit)) {
-      const double tscale = view_->depthToPath(int(p % uint32_t(width_)), int(p / uint32_t(width_)));
-      RayAccum acc;
-      acc.r = px.r; acc.g = px.g; acc.b = px.b; acc.T = px.T;
-      while (px.head != kNil) {
-        const ListNode& nd = L.node(px.head);
-        if (!final && nd.z > zlimit) break;
-        if (px.has_last && px.inside) {
-          double t0 = px.last_z * tscale, t1 = nd.z * tscale;
-          double s0 = px.last_s, s1 = nd.s;
-          if (t1 > 0 && t1 > t0) {
-            if (t0 < 0) {  // only the part in front of the eye counts
-              s0 = s0 + (s1 - s0) * (-t0 / (t1 - t0));
-              t0 = 0;
-            }
-            if (paper) integratePaper(tf, s0, s1, t1 - t0, acc);
-            else integrateExact(tf, s0, s1, t1 - t0, acc);
-          }
-        }
-        px.inside ^= uint8_t(nd.boundary);
-        px.last_z = nd.z;
-        px.last_s = nd.s;
-        px.has_last = 1;
-        L.popHead(p);
-      }
-      px.r = float(acc.r); px.g = float(acc.g); px.b = float(acc.b); px.T = float(acc.T);
-    }
-    if (px.count == 0) {
-      px.dirty = 0;
-    } else {
-      max_left = std::max(max_left, px.count);
-      dirty[keep++] = p;
-    }
-  }
-  dirty.resize(keep);
-  return max_left;
-}
-
-void Sweep::writeFramebuffer(const RenderOptions& opt) {
-  const size_t np = size_t(width_) * size_t(height_);
-  rgba8_.resize(np * 4);
-  rgbaf_.resize(np * 4);
-  for (size_t p = 0; p < np; ++p) {
-    const PixelState& px = lists_.pixel(p);
-    double T = std::min(1.0, std::max(0.0, double(px.T)));
-    double c[3] = {px.r + T * opt.background[0], px.g + T * opt.background[1], px.b + T * opt.background[2]};
-    for (int k = 0; k < 3; ++k) {
-      double v = std::isfinite(c[k]) ? std::min(1.0, std::max(0.0, c[k])) : 0.0;
-      rgbaf_[4 * p + k] = float(v);
-      rgba8_[4 * p + k] = uint8_t(std::floor(255.0 * v + 0.5));
-    }
-    rgbaf_[4 * p + 3] = float(1.0 - T);
-    rgba8_[4 * p + 3] = 255;
-  }
-}
-
-void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const RenderOptions& opt,
-                   RenderStats* stats) {
-  mesh_ = &mesh;
-  tf_ = &tf;
-  view_ = &view;
-  stats_ = stats;
-  integrator_ = opt.integrator;
-  width_ = view.width;
-  height_ = view.height;
-  k_ = uint32_t(opt.initial_k);
-  k_trigger_ = false;
-
-  zn_ = 0;
-  if (view.perspective) setupPerspective(mesh, view);
-  transformVertices(mesh, view);
-  sortVertices(opt.reuse_order, stats);
-  lists_.reset(size_t(width_) * size_t(height_));
-  if (view.perspective) seedEyeCell(mesh, view);
-
-  // The sweep (paper section 2).
+void Sweep::collectFaces() {
+  // The sweep proper (paper section 2): vertices in depth order; at each, the
+  // faces for which it is the first vertex in the order. A face shared by two
+  // kept cells is met twice at its event and recorded once.
+  const Mesh& mesh = *mesh_;
+  faces_.clear();
   uint32_t tri[kMaxCellTriangles][3];
   struct Seen { uint32_t a, b, c; };
-  std::vector<Seen> seen;
+  Seen seen[64 * kMaxCellTriangles];
   double ztarget = -std::numeric_limits<double>::infinity();
-  const size_t nv = order_.size();
-  for (size_t i = 0; i < nv; ++i) {
+  uint32_t epoch = 0;
+  for (size_t i = 0; i < order_.size(); ++i) {
     const uint32_t v = order_[i];
     const double zv = vq_[v].z;
-    // Every face with a vertex before v in the order is projected, and an
-    // unprojected face lies wholly at depth >= zv: entries up to zv are final.
-    if (zv >= ztarget || k_trigger_) {
-      uint32_t left = composite(zv, false);
-      if (k_trigger_) {
-        // The lists could not be flushed below K: let them grow (paper: 2K, 4K, ...).
-        while (left > k_) {
-          k_ *= 2;
-          ++stats->threshold_doublings;
-        }
-        k_trigger_ = false;
-      }
-      if (zv >= ztarget) {
-        ztarget = zv;
-        for (uint32_t u = mesh.use_offsets[v]; u < mesh.use_offsets[v + 1]; ++u) {
-          size_t c = mesh.kept[mesh.use_cells[u]];
-          const uint32_t* cv = mesh.cellVertices(c);
-          int n = cellVertexCount(mesh.cell_types[c]);
-          for (int k = 0; k < n; ++k) ztarget = std::max(ztarget, vq_[cv[k]].z);
-        }
+    if (zv >= ztarget) {
+      // z-target reached: compositing up to here is safe; the next target is
+      // the farthest vertex adjacent to v.
+      ++epoch;
+      ztarget = zv;
+      for (uint32_t u = mesh.use_offsets[v]; u < mesh.use_offsets[v + 1]; ++u) {
+        const size_t c = mesh.kept[mesh.use_cells[u]];
+        const uint32_t* cv = mesh.cellVertices(c);
+        const int n = cellVertexCount(mesh.cell_types[c]);
+        for (int k = 0; k < n; ++k) ztarget = std::max(ztarget, vq_[cv[k]].z);
       }
     }
-    // Project the faces for which v is the first vertex in the order; a face
-    // shared by two kept cells is met twice at this event and drawn once.
-    seen.clear();
+    int nseen = 0;
     const uint32_t rv = rank_[v];
     for (uint32_t u = mesh.use_offsets[v]; u < mesh.use_offsets[v + 1]; ++u) {
       const uint32_t kc = mesh.use_cells[u];
       const size_t c = mesh.kept[kc];
       const uint16_t mask = mesh.kept_boundary_mask[kc];
-      int n = cellTriangles(*cellFaces(mesh.cell_types[c]), mesh.cellVertices(c), tri);
+      const int n = cellTriangles(*cellFaces(mesh.cell_types[c]), mesh.cellVertices(c), tri);
       for (int j = 0; j < n; ++j) {
         const uint32_t* t = tri[j];
         if (t[0] != v && t[1] != v && t[2] != v) continue;
@@ -423,21 +309,231 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
         if (b > cc) std::swap(b, cc);
         if (a > b) std::swap(a, b);
         bool dup = false;
-        for (const Seen& s : seen)
-          if (s.a == a && s.b == b && s.c == cc) { dup = true; break; }
+        for (int q = 0; q < nseen; ++q)
+          if (seen[q].a == a && seen[q].b == b && seen[q].c == cc) { dup = true; break; }
         if (dup) continue;
-        seen.push_back({a, b, cc});
-        projectTriangle(t, (mask >> j) & 1u);
+        if (nseen < int(sizeof(seen) / sizeof(seen[0]))) seen[nseen++] = {a, b, cc};
+        faces_.push_back({{t[0], t[1], t[2]}, (epoch << 1) | ((mask >> j) & 1u)});
       }
     }
   }
-  composite(0, true);
-  stats->final_k = k_;
-  writeFramebuffer(opt);
-  stats->peak_memory_bytes = lists_.bytes() + vq_.capacity() * sizeof(glm::dvec3) +
+}
+
+void Sweep::binFaces() {
+  // Bucket the faces by image tile, keeping sweep order within each tile, so
+  // every tile runs its own sweep over a working set that fits in cache.
+  const size_t ntiles = size_t(tiles_x_) * size_t(tiles_y_);
+  tile_offsets_.assign(ntiles + 1, 0);
+  std::vector<int16_t> range(faces_.size() * 4);
+  RasterVertex tris[10][3];
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    double smin, smax;
+    const int nt = projectFace(faces_[f].v, tris, &smin, &smax);
+    int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+    for (int k = 0; k < nt; ++k) {
+      int a0, b0, a1, b1;
+      rasterBounds(tris[k], &a0, &b0, &a1, &b1);
+      x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
+    }
+    x0 = std::max(x0, 0); y0 = std::max(y0, 0);
+    x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
+    int16_t* r = &range[4 * f];
+    if (x0 > x1 || y0 > y1) {
+      r[0] = 1; r[2] = 0; r[1] = 1; r[3] = 0;
+      continue;
+    }
+    r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
+    r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
+    for (int ty = r[1]; ty <= r[3]; ++ty)
+      for (int tx = r[0]; tx <= r[2]; ++tx) ++tile_offsets_[size_t(ty) * tiles_x_ + tx + 1];
+  }
+  for (size_t t = 0; t < ntiles; ++t) tile_offsets_[t + 1] += tile_offsets_[t];
+  tile_faces_.resize(tile_offsets_[ntiles]);
+  std::vector<uint32_t> fill(tile_offsets_.begin(), tile_offsets_.end() - 1);
+  for (size_t f = 0; f < faces_.size(); ++f) {
+    const int16_t* r = &range[4 * f];
+    for (int ty = r[1]; ty <= r[3]; ++ty)
+      for (int tx = r[0]; tx <= r[2]; ++tx) tile_faces_[fill[size_t(ty) * tiles_x_ + tx]++] = uint32_t(f);
+  }
+}
+
+void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t boundary, double smin, double smax) {
+  const bool persp = view_->perspective;
+  RenderStats& st = w.stats;
+  PixelLists& L = w.lists;
+  const uint32_t K = w.k;
+  const int ox = w.ox, oy = w.oy, tw = w.w;
+  rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) {
+    const double z = persp ? 1.0 / a1 : a1;
+    double s = persp ? a2 / a1 : a2;
+    s = std::min(smax, std::max(smin, s));
+    const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
+    const uint32_t depth = L.insert(p, z, float(s), boundary);
+    ++st.insertion_depth_histogram[depth < 3 ? depth : 3];
+    ++st.intersections;
+    const uint32_t cnt = L.pixel(p).count;
+    if (cnt > st.max_list_length) st.max_list_length = cnt;
+    if (cnt > K) w.k_trigger = true;
+  });
+}
+
+uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
+  ++w.stats.compositing_passes;
+  PixelLists& L = w.lists;
+  const bool paper = integrator_ == Integrator::Paper;
+  const TFTable& tf = *tf_;
+  const double zl = final ? std::numeric_limits<double>::max() : zlimit;
+  uint32_t max_left = 0;
+  const int bx0 = L.x0, bx1 = L.x1, by0 = L.y0, by1 = L.y1;
+  L.clearBox();
+  for (int iy = by0; iy <= by1; ++iy) {
+    for (int ix = bx0; ix <= bx1; ++ix) {
+      const uint32_t p = uint32_t(iy) * uint32_t(w.w) + uint32_t(ix);
+      const double hz = L.headZ(p);
+      if (hz == std::numeric_limits<double>::infinity()) continue;
+      PixelState& px = L.pixel(p);
+      if (hz <= zl) {
+        const double tscale = view_->depthToPath(ix + w.ox, iy + w.oy);
+        RayAccum acc;
+        acc.r = px.r; acc.g = px.g; acc.b = px.b; acc.T = px.T;
+        while (px.head != kNil) {
+          const ListNode& nd = L.node(px.head);
+          if (nd.z > zl) break;
+          if (px.has_last && px.inside) {
+            double t0 = px.last_z * tscale, t1 = nd.z * tscale;
+            double s0 = px.last_s, s1 = nd.s;
+            if (t1 > 0 && t1 > t0) {
+              if (t0 < 0) {  // only the part in front of the eye counts
+                s0 = s0 + (s1 - s0) * (-t0 / (t1 - t0));
+                t0 = 0;
+              }
+              if (paper) integratePaper(tf, s0, s1, t1 - t0, acc);
+              else integrateExact(tf, s0, s1, t1 - t0, acc);
+            }
+          }
+          px.inside ^= uint8_t(nd.boundary);
+          px.last_z = nd.z;
+          px.last_s = nd.s;
+          px.has_last = 1;
+          L.popHead(p);
+        }
+        px.r = float(acc.r); px.g = float(acc.g); px.b = float(acc.b); px.T = float(acc.T);
+      }
+      if (px.count > 0) {
+        max_left = std::max(max_left, px.count);
+        L.x0 = std::min(L.x0, ix); L.x1 = std::max(L.x1, ix);
+        L.y0 = std::min(L.y0, iy); L.y1 = std::max(L.y1, iy);
+      }
+    }
+  }
+  return max_left;
+}
+
+void Sweep::writeTile(const TileWorker& w, const RenderOptions& opt) {
+  for (int iy = 0; iy < w.h; ++iy)
+    for (int ix = 0; ix < w.w; ++ix) {
+      const PixelState& px = w.lists.pixel(size_t(iy) * w.w + ix);
+      const size_t p = size_t(iy + w.oy) * size_t(width_) + size_t(ix + w.ox);
+      const double T = std::min(1.0, std::max(0.0, double(px.T)));
+      const double c[3] = {px.r + T * opt.background[0], px.g + T * opt.background[1], px.b + T * opt.background[2]};
+      for (int k = 0; k < 3; ++k) {
+        const double v = std::isfinite(c[k]) ? std::min(1.0, std::max(0.0, c[k])) : 0.0;
+        rgbaf_[4 * p + k] = float(v);
+        rgba8_[4 * p + k] = uint8_t(std::floor(255.0 * v + 0.5));
+      }
+      rgbaf_[4 * p + 3] = float(1.0 - T);
+      rgba8_[4 * p + 3] = 255;
+    }
+}
+
+void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
+  w.ox = (tile % tiles_x_) * kTileSize;
+  w.oy = (tile / tiles_x_) * kTileSize;
+  w.w = std::min(kTileSize, width_ - w.ox);
+  w.h = std::min(kTileSize, height_ - w.oy);
+  w.k = uint32_t(opt.initial_k);
+  w.k_trigger = false;
+  w.lists.reset(w.w, w.h);
+  if (!seed_z_.empty())
+    for (int iy = 0; iy < w.h; ++iy)
+      for (int ix = 0; ix < w.w; ++ix) {
+        const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
+        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], 1);
+      }
+  RasterVertex tris[10][3];
+  uint32_t epoch = 0;
+  for (uint32_t i = tile_offsets_[tile]; i < tile_offsets_[tile + 1]; ++i) {
+    const FaceRec& f = faces_[tile_faces_[i]];
+    const uint32_t e = f.epoch_boundary >> 1;
+    if (e != epoch || w.k_trigger) {
+      // Every face of this tile before f is projected and every later one
+      // lies at depth >= f's first vertex: entries up to there are final.
+      const double ze = std::min({vq_[f.v[0]].z, vq_[f.v[1]].z, vq_[f.v[2]].z});
+      const uint32_t left = composite(w, ze, false);
+      if (w.k_trigger) {
+        // A list could not be flushed below K: let K grow (paper: 2K, 4K, ...).
+        while (left > w.k) {
+          w.k *= 2;
+          ++w.stats.threshold_doublings;
+        }
+        w.k_trigger = false;
+      }
+      epoch = e;
+    }
+    double smin, smax;
+    const int nt = projectFace(f.v, tris, &smin, &smax);
+    for (int k = 0; k < nt; ++k) rasterize(w, tris[k], f.epoch_boundary & 1u, smin, smax);
+  }
+  composite(w, 0, true);
+  w.stats.final_k = std::max(w.stats.final_k, w.k);
+  writeTile(w, opt);
+}
+
+void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const RenderOptions& opt,
+                   RenderStats* stats) {
+  mesh_ = &mesh;
+  tf_ = &tf;
+  view_ = &view;
+  integrator_ = opt.integrator;
+  width_ = view.width;
+  height_ = view.height;
+  tiles_x_ = (width_ + kTileSize - 1) / kTileSize;
+  tiles_y_ = (height_ + kTileSize - 1) / kTileSize;
+
+  zn_ = 0;
+  if (view.perspective) setupPerspective(mesh, view);
+  transformVertices(mesh, view);
+  sortVertices(opt.reuse_order, stats);
+  seed_z_.clear();
+  seed_s_.clear();
+  if (view.perspective) seedEyeCell(mesh, view);
+  collectFaces();
+  binFaces();
+  stats->faces_projected = faces_.size();
+
+  const size_t np = size_t(width_) * size_t(height_);
+  rgba8_.resize(np * 4);
+  rgbaf_.resize(np * 4);
+  TileWorker w;
+  size_t lists_peak = 0;
+  for (int t = 0; t < tiles_x_ * tiles_y_; ++t) {
+    renderTile(w, t, opt);
+    lists_peak = std::max(lists_peak, w.lists.bytes());
+  }
+  const RenderStats& ws = w.stats;
+  stats->intersections = ws.intersections;
+  stats->max_list_length = ws.max_list_length;
+  stats->threshold_doublings = ws.threshold_doublings;
+  stats->final_k = ws.final_k;
+  stats->compositing_passes = ws.compositing_passes;
+  for (int k = 0; k < 4; ++k) stats->insertion_depth_histogram[k] = ws.insertion_depth_histogram[k];
+  stats->peak_memory_bytes = lists_peak + vq_.capacity() * sizeof(glm::dvec3) +
                              (sx_.capacity() + sy_.capacity()) * sizeof(double) + simple_.capacity() +
                              (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
-                             rgba8_.capacity() + rgbaf_.capacity() * sizeof(float);
+                             faces_.capacity() * sizeof(FaceRec) +
+                             (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +
+                             faces_.size() * 4 * sizeof(int16_t) + rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
+                             seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float);
 }
 
 void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
@@ -457,11 +553,11 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
       hi = glm::max(hi, q);
     }
     if (lo.x > 0 || lo.y > 0 || lo.z > 0 || hi.x < 0 || hi.y < 0 || hi.z < 0) continue;
-    int nt = cellTriangles(cf, v, tri);
+    const int nt = cellTriangles(cf, v, tri);
     glm::dvec3 q[kMaxCellTriangles][3];
     for (int t = 0; t < nt; ++t)
       for (int k = 0; k < 3; ++k) q[t][k] = view.toView(&mesh.points[3 * size_t(tri[t][k])]);
-    // Inside test: parity of crossings along the forward half-line.
+    // Inside test: parity of crossings along one (slightly tilted) half-line.
     int crossings = 0;
     for (int t = 0; t < nt; ++t) {
       if (triangleCollapsed(tri[t])) continue;
@@ -469,9 +565,11 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
       if (lineTriangle(1e-7, 3e-7, q[t][0], q[t][1], q[t][2], &z, w) && z > 0) ++crossings;
     }
     if (crossings % 2 == 0) continue;
+    seed_z_.assign(size_t(width_) * height_, std::numeric_limits<double>::quiet_NaN());
+    seed_s_.assign(size_t(width_) * height_, 0.f);
     for (int iy = 0; iy < height_; ++iy)
       for (int ix = 0; ix < width_; ++ix) {
-        double xs = (ix + 0.5 - view.half_w) / view.focal, ys = -(iy + 0.5 - view.half_h) / view.focal;
+        const double xs = (ix + 0.5 - view.half_w) / view.focal, ys = -(iy + 0.5 - view.half_h) / view.focal;
         double bz = -std::numeric_limits<double>::infinity(), bs = 0;
         bool found = false;
         for (int t = 0; t < nt; ++t) {
@@ -484,7 +582,10 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
             found = true;
           }
         }
-        if (found) lists_.insert(uint32_t(iy) * uint32_t(width_) + uint32_t(ix), bz, float(bs), 1);
+        if (found) {
+          seed_z_[size_t(iy) * width_ + ix] = bz;
+          seed_s_[size_t(iy) * width_ + ix] = float(bs);
+        }
       }
     return;
   }

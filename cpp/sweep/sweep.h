@@ -18,6 +18,8 @@ namespace zsweep {
 
 class Sweep {
  public:
+  static constexpr int kTileSize = 32;
+
   void meshChanged() { prev_order_.clear(); }
   void render(const Mesh& mesh, const TFTable& tf, const View& view, const RenderOptions& opt, RenderStats* stats);
   void releaseFrame();
@@ -31,32 +33,49 @@ class Sweep {
     glm::dvec3 q;  // view space
     double s;
   };
+  // A face to project, in sweep order. epoch counts the z-targets reached
+  // before its event (paper section 2); a tile composites when it changes.
+  struct FaceRec {
+    uint32_t v[3];
+    uint32_t epoch_boundary;  // epoch << 1 | boundary bit
+  };
+  // The state of one worker rendering one tile at a time.
+  struct TileWorker {
+    PixelLists lists;
+    RenderStats stats;
+    uint32_t k = 16;
+    bool k_trigger = false;
+    int ox = 0, oy = 0, w = 0, h = 0;  // the tile's rectangle
+  };
+
   void transformVertices(const Mesh& mesh, const View& view);
   void sortVertices(bool reuse, RenderStats* stats);
   void setupPerspective(const Mesh& mesh, const View& view);
-  void projectTriangle(const uint32_t t[3], uint32_t boundary);
-  void projectClipped(const uint32_t t[3], uint32_t boundary);
-  void rasterize(const RasterVertex rv[3], uint32_t boundary, double smin, double smax);
-  uint32_t composite(double zlimit, bool final);
   void seedEyeCell(const Mesh& mesh, const View& view);
-  void writeFramebuffer(const RenderOptions& opt);
+  void collectFaces();
+  void binFaces();
+  // Screen triangles of a face after near-plane and guard-band clipping.
+  int projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const;
+  void renderTile(TileWorker& w, int tile, const RenderOptions& opt);
+  void rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t boundary, double smin, double smax);
+  uint32_t composite(TileWorker& w, double zlimit, bool final);
+  void writeTile(const TileWorker& w, const RenderOptions& opt);
 
   // Per frame.
   const Mesh* mesh_ = nullptr;
   const TFTable* tf_ = nullptr;
   const View* view_ = nullptr;
   Integrator integrator_ = Integrator::Exact;
-  int width_ = 0, height_ = 0;
+  int width_ = 0, height_ = 0, tiles_x_ = 0, tiles_y_ = 0;
   double zn_ = 0;  // perspective near plane (view depth), chosen so no face is lost
   std::vector<glm::dvec3> vq_;  // view-space vertices
   std::vector<double> sx_, sy_;
   std::vector<uint8_t> simple_;  // vertex projects directly (in front, inside guard band)
   std::vector<uint32_t> order_, rank_, prev_order_;
-  std::vector<double> keys_;
-  PixelLists lists_;
-  RenderStats* stats_ = nullptr;
-  uint32_t k_ = 16;
-  bool k_trigger_ = false;
+  std::vector<FaceRec> faces_;
+  std::vector<uint32_t> tile_offsets_, tile_faces_;
+  std::vector<double> seed_z_;  // eye inside a cell: per pixel, the crossing behind the eye
+  std::vector<float> seed_s_;
   std::vector<uint8_t> rgba8_;
   std::vector<float> rgbaf_;
 };
