@@ -6,3 +6,8 @@ target_link_libraries(zsweep_tests PRIVATE zsweep_core GTest::gtest GTest::gtest
 target_include_directories(zsweep_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 include(GoogleTest)
 gtest_discover_tests(zsweep_tests DISCOVERY_TIMEOUT 60)
+
+# Native renderer of dumped scenes for the WASM/native parity test
+# (tests/wasm/native-parity.test.ts); not part of zsweep_tests.
+add_executable(zsweep_render_native ${CMAKE_CURRENT_SOURCE_DIR}/../native-render/render_native.cpp)
+target_link_libraries(zsweep_render_native PRIVATE zsweep_core)
