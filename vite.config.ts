@@ -1,0 +1,72 @@
+// The demo app (web/demo) for `npm start` / `npm run dev`, `npm run build:web` (into
+// dist/demo) and `npm run preview`. The page runs under a strict Content-Security-Policy
+// (no eval; WebAssembly allowed by 'wasm-unsafe-eval'), sent as headers by the dev and
+// preview servers (the worker gets its policy from its own response) and also written into
+// the built index.html as a meta tag for static hosting. COOP/COEP make the page
+// cross-origin isolated, ready for SharedArrayBuffer threads later.
+import { fileURLToPath } from 'node:url';
+import { defineConfig, type Plugin } from 'vite';
+
+const root = fileURLToPath(new URL('.', import.meta.url));
+
+const strictDirectives = {
+  'default-src': ["'self'"],
+  'script-src': ["'self'", "'wasm-unsafe-eval'"],
+  'worker-src': ["'self'"],
+  'style-src': ["'self'"],
+  'img-src': ["'self'", 'blob:', 'data:'],
+  'connect-src': ["'self'"],
+  'object-src': ["'none'"],
+  'base-uri': ["'self'"],
+  'form-action': ["'none'"],
+};
+
+function csp(dev: boolean): string {
+  const d: Record<string, string[]> = structuredClone(strictDirectives);
+  // Only the dev server injects CSS as <style> elements (HMR); scripts stay strict.
+  if (dev) d['style-src'].push("'unsafe-inline'");
+  return Object.entries(d)
+    .map(([k, v]) => `${k} ${v.join(' ')}`)
+    .join('; ');
+}
+
+function headers(dev: boolean): Record<string, string> {
+  return {
+    'Content-Security-Policy': csp(dev),
+    'Cross-Origin-Opener-Policy': 'same-origin',
+    'Cross-Origin-Embedder-Policy': 'require-corp',
+    'Cross-Origin-Resource-Policy': 'same-origin',
+  };
+}
+
+/** Fills the CSP meta tag of index.html with the policy of this mode. */
+function cspMeta(dev: boolean): Plugin {
+  return {
+    name: 'zsweep-csp-meta',
+    transformIndexHtml: (html) => html.replaceAll('%ZSWEEP_CSP%', csp(dev)),
+  };
+}
+
+export default defineConfig(({ command }) => {
+  const dev = command === 'serve' && !process.argv.includes('preview');
+  return {
+    root: `${root}web/demo`,
+    publicDir: `${root}public`,
+    base: './',
+    plugins: [cspMeta(dev)],
+    worker: { format: 'es' },
+    build: {
+      outDir: `${root}dist/demo`,
+      emptyOutDir: true,
+      target: 'es2022',
+      // The .wasm must stay a file (CSP: no data: URLs for scripts or wasm).
+      assetsInlineLimit: 0,
+    },
+    server: {
+      headers: headers(true),
+      // The demo imports web/core, web/viewer, web/widgets and dist/wasm outside its root.
+      fs: { allow: [root] },
+    },
+    preview: { headers: headers(false) },
+  };
+});

@@ -1,0 +1,8 @@
+/** The zsweep viewer entry point: createViewer and the camera helpers. */
+export { createViewer, Viewer } from './viewer';
+export type { ViewerOptions, LoadOptions, RenderResult, ProgressDetail, ViewerEventMap, LoadReport, Phase } from './viewer';
+export type { Histogram } from './protocol';
+export { frameBounds, orbit, pan, zoom, cameraFrame, DEFAULT_VIEW } from './camera';
+export type { Bounds, FrameOptions } from './camera';
+export { defaultTransferFunction } from './defaults';
+export { ZSweepError } from '../core/errors';

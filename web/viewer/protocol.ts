@@ -1,0 +1,78 @@
+/** Messages between the viewer (main thread) and its worker. Internal to web/viewer. */
+import type {
+  CameraJSON,
+  CoreLoadReport,
+  IntegratorName,
+  MeshLoadReport,
+  RenderStats,
+  TransferFunctionJSON,
+} from '../core/types';
+import type { ZSweepErrorCode } from '../core/errors';
+
+export interface Histogram {
+  /** Counts of point scalars in equal bins over range. */
+  counts: number[];
+  range: [number, number];
+}
+
+/** What viewer.load resolves with. */
+export interface LoadReport {
+  fileName: string;
+  bytes: number;
+  mesh: MeshLoadReport;
+  core: CoreLoadReport;
+  bounds: [number, number, number, number, number, number];
+  scalarRange: [number, number];
+  histogram: Histogram;
+  parseMs: number;
+  preprocessMs: number;
+}
+
+export interface CoreOptions {
+  integrator: IntegratorName;
+  background: [number, number, number];
+  initialK: number;
+  reuseOrder: boolean;
+}
+
+export type Phase = 'read' | 'parse' | 'preprocess' | 'render';
+
+export type ToWorker =
+  | { type: 'init'; id: number; canvas?: OffscreenCanvas; wasmUrl?: string; options: CoreOptions }
+  | {
+      type: 'load';
+      id: number;
+      buffer: ArrayBuffer;
+      fileName: string;
+      format?: 'toff' | 'vtk' | 'vtu';
+      scalar?: string;
+      linearizeQuadratic?: boolean;
+    }
+  | { type: 'tf'; id: number; tf: TransferFunctionJSON }
+  | { type: 'camera'; id: number; camera: CameraJSON }
+  | { type: 'options'; id: number; options: Partial<CoreOptions> }
+  /** width/height: the image rendered; displayWidth/Height: the canvas it is drawn onto. */
+  | { type: 'render'; id: number; width: number; height: number; displayWidth: number; displayHeight: number }
+  /** The last full-resolution frame, RGBA8 with alpha 255. */
+  | { type: 'pixels'; id: number }
+  | { type: 'dispose'; id: number };
+
+export interface SerializedError {
+  code: ZSweepErrorCode;
+  message: string;
+}
+
+export interface RenderReply {
+  stats: RenderStats;
+  width: number;
+  height: number;
+  /** Set when the worker does not own the canvas: the pixels for the main thread to draw. */
+  pixels?: Uint8ClampedArray;
+  /** Worker time for render + readback + draw. */
+  frameMs: number;
+}
+
+export type FromWorker =
+  | { type: 'reply'; id: number; ok: true; value?: unknown }
+  | { type: 'reply'; id: number; ok: false; error: SerializedError }
+  | { type: 'progress'; id: number; phase: Phase; fraction: number };

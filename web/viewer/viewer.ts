@@ -1,0 +1,574 @@
+/** The zsweep viewer: one owner object per canvas. The WASM renderer lives in a Web
+ *  Worker; this side keeps the accepted state (mesh report, transfer function, camera),
+ *  schedules frames (latest request wins) and turns worker replies into promises and events. */
+import { ZSweepError } from '../core/errors';
+import { parseCamera, parseTransferFunction } from '../core/validate';
+import type { CameraJSON, IntegratorName, RenderStats, TransferFunctionJSON } from '../core/types';
+import { frameBounds, type FrameOptions } from './camera';
+import { defaultTransferFunction } from './defaults';
+import { InteractionController } from './interaction';
+import type { CoreOptions, FromWorker, LoadReport, Phase, RenderReply, SerializedError, ToWorker } from './protocol';
+
+export type { LoadReport, Phase } from './protocol';
+
+export interface ViewerOptions {
+  /** Image size in pixels; defaults to the canvas's width and height attributes. */
+  width?: number;
+  height?: number;
+  integrator?: IntegratorName;
+  background?: [number, number, number];
+  initialK?: number;
+  /** Start each frame's vertex sort from the previous order (default true). */
+  reuseOrder?: boolean;
+  /** Mouse, touch and keyboard controls on the canvas (default true). */
+  interactive?: boolean;
+  /** Linear scale of the image while the user drags (default 0.5: a quarter of the pixels). */
+  interactionScale?: number;
+  /** Idle time after a wheel or key move before the full-resolution frame (default 150 ms). */
+  refineDelayMs?: number;
+  /** Render on every state change (load, transfer function, camera; default true). */
+  autoRender?: boolean;
+  /** Draw from the worker through transferControlToOffscreen when the browser has it (default true). */
+  offscreen?: boolean;
+  /** Where the .wasm is, when not next to the bundled core. */
+  wasmUrl?: string | URL;
+}
+
+export interface LoadOptions {
+  /** 'toff' | 'vtk' | 'vtu'; otherwise taken from the file name, else from the first bytes. */
+  format?: 'toff' | 'vtk' | 'vtu';
+  fileName?: string;
+  /** Name of the point (or cell) array to render; default the first one. */
+  scalar?: string;
+  /** Keep the corner nodes of quadratic cells instead of rejecting them (reported). */
+  linearizeQuadratic?: boolean;
+  /** Keep the current camera instead of framing the new mesh. */
+  keepCamera?: boolean;
+  /** The camera for the new mesh (instead of framing it); checked before anything is read. */
+  camera?: CameraJSON;
+  /** The transfer function for the new mesh; checked before anything is read. */
+  transferFunction?: TransferFunctionJSON;
+  /** Replace the transfer function with a default one for the new scalar range. */
+  resetTransferFunction?: boolean;
+}
+
+export interface RenderResult {
+  stats: RenderStats;
+  width: number;
+  height: number;
+  /** True for the reduced-resolution frames drawn while the user drags. */
+  reduced: boolean;
+  /** Wall time from sending the request to the frame being drawn. */
+  frameMs: number;
+  /** Worker time for render, readback and drawing. */
+  workerMs: number;
+  /** Counts the frames drawn by this viewer, from 1. */
+  frame: number;
+}
+
+export interface ProgressDetail {
+  phase: Phase;
+  fraction: number;
+}
+
+export interface ViewerEventMap {
+  progress: CustomEvent<ProgressDetail>;
+  render: CustomEvent<RenderResult>;
+  load: CustomEvent<LoadReport>;
+  error: CustomEvent<ZSweepError>;
+}
+
+interface Pending {
+  resolve: (value: unknown) => void;
+  reject: (err: ZSweepError) => void;
+  onProgress?: (phase: Phase, fraction: number) => void;
+}
+
+interface FrameWaiter {
+  needFull: boolean;
+  resolve: (r: RenderResult) => void;
+  reject: (err: ZSweepError) => void;
+}
+
+const toError = (e: SerializedError) => new ZSweepError(e.code, e.message);
+
+export class Viewer extends EventTarget {
+  readonly canvas: HTMLCanvasElement;
+  private readonly worker: Worker;
+  private readonly options: Required<Pick<ViewerOptions, 'interactionScale' | 'refineDelayMs' | 'autoRender'>>;
+  private readonly ready: Promise<unknown>;
+  private readonly pending = new Map<number, Pending>();
+  private nextId = 1;
+  private disposed = false;
+  /** Null when the worker draws onto the canvas itself. */
+  private readonly ctx: CanvasRenderingContext2D | null;
+  private lastFullImage: ImageData | null = null;
+  private controller: InteractionController | null = null;
+  private displayWidth: number;
+  private displayHeight: number;
+
+  private state: { report: LoadReport | null; tf: TransferFunctionJSON | null; camera: CameraJSON | null } = {
+    report: null,
+    tf: null,
+    camera: null,
+  };
+  private lastResult: RenderResult | null = null;
+  private frameCount = 0;
+
+  // Frame scheduling: at most one frame in flight and one wanted; a newer request
+  // replaces the wanted one (its waiters are served by the newer frame).
+  private inFlight = false;
+  private wanted: { reduced: boolean } | null = null;
+  private waiters: FrameWaiter[] = [];
+
+  constructor(canvas: HTMLCanvasElement, options: ViewerOptions = {}) {
+    super();
+    this.canvas = canvas;
+    this.options = {
+      interactionScale: options.interactionScale ?? 0.5,
+      refineDelayMs: options.refineDelayMs ?? 150,
+      autoRender: options.autoRender ?? true,
+    };
+    this.displayWidth = Math.max(1, Math.round(options.width ?? canvas.width));
+    this.displayHeight = Math.max(1, Math.round(options.height ?? canvas.height));
+    canvas.width = this.displayWidth;
+    canvas.height = this.displayHeight;
+
+    this.worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module', name: 'zsweep-viewer' });
+    this.worker.onmessage = (e: MessageEvent<FromWorker>) => this.onWorkerMessage(e.data);
+    this.worker.onerror = (e: ErrorEvent) => this.fail(new ZSweepError('INTERNAL', `viewer worker failed: ${e.message}`));
+    this.worker.onmessageerror = () => this.fail(new ZSweepError('INTERNAL', 'viewer worker sent an unreadable message'));
+
+    const coreOptions: CoreOptions = {
+      integrator: options.integrator ?? 'exact',
+      background: options.background ?? [0, 0, 0],
+      initialK: options.initialK ?? 16,
+      reuseOrder: options.reuseOrder ?? true,
+    };
+    const useOffscreen = (options.offscreen ?? true) && typeof canvas.transferControlToOffscreen === 'function';
+    let offscreen: OffscreenCanvas | undefined;
+    if (useOffscreen) {
+      offscreen = canvas.transferControlToOffscreen();
+      this.ctx = null;
+    } else {
+      this.ctx = canvas.getContext('2d', { alpha: false });
+    }
+    const wasmUrl = options.wasmUrl === undefined ? undefined : String(options.wasmUrl);
+    this.ready = this.call({ type: 'init', id: 0, canvas: offscreen, wasmUrl, options: coreOptions }, offscreen ? [offscreen] : []);
+    // A failed start is reported once through 'error'; every later call rejects with it.
+    this.ready.catch((err: ZSweepError) => this.emit('error', err));
+
+    if (options.interactive ?? true) {
+      this.controller = new InteractionController(canvas, {
+        camera: () => this.state.camera,
+        imageHeight: () => canvas.clientHeight || this.displayHeight,
+        move: (camera) => this.interactiveCamera(camera, true),
+        end: () => this.requestFrame(false),
+        reset: () => {
+          if (this.state.report) this.interactiveCamera(this.framedCamera(), false);
+        },
+        refineDelayMs: this.options.refineDelayMs,
+      });
+    }
+  }
+
+  /** Whether frames are drawn by the worker onto a transferred OffscreenCanvas. */
+  get usesOffscreenCanvas(): boolean {
+    return this.ctx === null;
+  }
+  get loadReport(): LoadReport | null {
+    return this.state.report;
+  }
+  get transferFunction(): TransferFunctionJSON | null {
+    return this.state.tf && structuredClone(this.state.tf);
+  }
+  get camera(): CameraJSON | null {
+    return this.state.camera && structuredClone(this.state.camera);
+  }
+  get lastRender(): RenderResult | null {
+    return this.lastResult;
+  }
+  get width(): number {
+    return this.displayWidth;
+  }
+  get height(): number {
+    return this.displayHeight;
+  }
+
+  /** Typed addEventListener that returns its own remover. */
+  on<K extends keyof ViewerEventMap>(type: K, listener: (event: ViewerEventMap[K]) => void): () => void {
+    const l = listener as EventListener;
+    this.addEventListener(type, l);
+    return () => this.removeEventListener(type, l);
+  }
+
+  /** Reads the file (a File, a URL, or bytes: an ArrayBuffer is transferred to the worker and
+   *  detached), parses it in the worker and hands it to the renderer. On failure the previous
+   *  mesh, transfer function, camera and image stay. */
+  async load(source: File | Blob | string | URL | ArrayBuffer | Uint8Array, opts: LoadOptions = {}): Promise<LoadReport> {
+    try {
+      this.alive();
+      // Checked first so a bad camera or TF cannot leave a new mesh with the old ones.
+      const camera = opts.camera && parseCamera(opts.camera);
+      const tf = opts.transferFunction && parseTransferFunction(opts.transferFunction);
+      await this.ready;
+      const fileName = opts.fileName ?? defaultName(source);
+      this.emit('progress', { phase: 'read', fraction: 0 });
+      const buffer = await readBytes(source, (f) => this.emit('progress', { phase: 'read', fraction: f }));
+      this.emit('progress', { phase: 'read', fraction: 1 });
+      const report = (await this.call(
+        {
+          type: 'load',
+          id: 0,
+          buffer,
+          fileName,
+          format: opts.format,
+          scalar: opts.scalar,
+          linearizeQuadratic: opts.linearizeQuadratic,
+        },
+        [buffer],
+        (phase, fraction) => this.emit('progress', { phase, fraction }),
+      )) as LoadReport;
+      this.state.report = report;
+      // The new mesh needs a camera and a transfer function before it can be drawn.
+      if (camera) await this.setCameraState(camera);
+      else if (!opts.keepCamera || !this.state.camera) await this.setCameraState(this.framedCamera());
+      if (tf) await this.setTransferState(tf);
+      else if (opts.resetTransferFunction || !this.state.tf) {
+        await this.setTransferState(defaultTransferFunction(report.scalarRange, report.bounds));
+      }
+      this.emit('load', report);
+      this.autoFrame();
+      return report;
+    } catch (err) {
+      throw this.report(err);
+    }
+  }
+
+  /** Sets the transfer function (the contract's JSON); on failure the previous one stays.
+   *  `preview` (while a widget is dragged) makes the automatic frame a reduced one. */
+  async setTransferFunction(tf: TransferFunctionJSON, opts: { preview?: boolean } = {}): Promise<void> {
+    try {
+      this.alive();
+      await this.ready;
+      await this.setTransferState(tf);
+      this.autoFrame(opts.preview ?? false);
+    } catch (err) {
+      throw this.report(err);
+    }
+  }
+
+  /** Sets the camera (the contract's JSON); on failure the previous one stays. */
+  async setCamera(camera: CameraJSON): Promise<void> {
+    try {
+      this.alive();
+      await this.ready;
+      await this.setCameraState(camera);
+      this.autoFrame();
+    } catch (err) {
+      throw this.report(err);
+    }
+  }
+
+  /** Frames the mesh bounds (default direction, perspective 30 degrees unless given). */
+  async resetCamera(opts: Omit<FrameOptions, 'aspect'> = {}): Promise<void> {
+    if (!this.state.report) throw this.report(new ZSweepError('NO_MESH', 'no mesh loaded: nothing to frame'));
+    await this.setCamera(this.framedCamera(opts));
+  }
+
+  /** Integrator, background, K and order reuse for the following frames. */
+  async setOptions(options: Partial<CoreOptions>): Promise<void> {
+    try {
+      this.alive();
+      await this.ready;
+      await this.call({ type: 'options', id: 0, options });
+      this.autoFrame();
+    } catch (err) {
+      throw this.report(err);
+    }
+  }
+
+  /** Changes the image size (the canvas backing size follows). */
+  setSize(width: number, height: number): void {
+    this.displayWidth = Math.max(1, Math.round(width));
+    this.displayHeight = Math.max(1, Math.round(height));
+    if (this.ctx) {
+      this.canvas.width = this.displayWidth;
+      this.canvas.height = this.displayHeight;
+    }
+    this.autoFrame();
+  }
+
+  /** Renders the current state; resolves when that frame is on the canvas. A request made
+   *  while another frame is being computed waits, merged with any later requests into one
+   *  frame (latest wins). `preview` accepts a reduced-resolution frame (as while dragging). */
+  render(opts: { preview?: boolean } = {}): Promise<RenderResult> {
+    const preview = opts.preview ?? false;
+    return new Promise<RenderResult>((resolve, reject) => {
+      this.waiters.push({ needFull: !preview, resolve, reject });
+      this.requestFrame(preview);
+    });
+  }
+
+  /** The last full-resolution frame: RGBA8, alpha 255, row 0 at the top. */
+  async readPixels(): Promise<ImageData> {
+    this.alive();
+    await this.ready;
+    if (this.ctx) {
+      if (!this.lastFullImage) throw new ZSweepError('NO_MESH', 'no full-resolution frame has been rendered yet');
+      const img = this.lastFullImage;
+      return new ImageData(img.data.slice(), img.width, img.height);
+    }
+    const v = (await this.call({ type: 'pixels', id: 0 })) as { width: number; height: number; pixels: Uint8ClampedArray<ArrayBuffer> };
+    return new ImageData(v.pixels, v.width, v.height);
+  }
+
+  /** The last full-resolution frame as a PNG (8-bit RGBA, alpha 255). */
+  async toPNG(): Promise<Blob> {
+    const img = await this.readPixels();
+    if (typeof OffscreenCanvas !== 'undefined') {
+      const c = new OffscreenCanvas(img.width, img.height);
+      c.getContext('2d')!.putImageData(img, 0, 0);
+      return c.convertToBlob({ type: 'image/png' });
+    }
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    c.getContext('2d')!.putImageData(img, 0, 0);
+    return new Promise((resolve, reject) =>
+      c.toBlob((b) => (b ? resolve(b) : reject(new ZSweepError('INTERNAL', 'PNG encoding failed'))), 'image/png'),
+    );
+  }
+
+  /** Stops the worker and frees the renderer; the viewer cannot be used afterwards. */
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    this.controller?.dispose();
+    this.controller = null;
+    const err = new ZSweepError('ABORTED', 'the viewer was disposed');
+    // Ask the worker to free the C++ renderer, then stop it whatever it answers.
+    const id = this.nextId++;
+    this.worker.postMessage({ type: 'dispose', id } satisfies ToWorker);
+    setTimeout(() => this.worker.terminate(), 1000);
+    for (const p of this.pending.values()) p.reject(err);
+    this.pending.clear();
+    for (const w of this.waiters) w.reject(err);
+    this.waiters = [];
+    this.wanted = null;
+  }
+
+  // ---- internals ----
+
+  private framedCamera(opts: Omit<FrameOptions, 'aspect'> = {}): CameraJSON {
+    const report = this.state.report!;
+    return frameBounds(report.bounds, { ...opts, aspect: this.displayWidth / this.displayHeight });
+  }
+
+  private async setTransferState(json: TransferFunctionJSON): Promise<void> {
+    const tf = parseTransferFunction(json); // a clean copy; extra keys (editor metadata) dropped
+    await this.call({ type: 'tf', id: 0, tf });
+    this.state.tf = tf;
+  }
+
+  private async setCameraState(json: CameraJSON): Promise<void> {
+    const camera = parseCamera(json);
+    await this.call({ type: 'camera', id: 0, camera });
+    this.state.camera = camera;
+  }
+
+  /** A camera computed by the interaction (valid by construction): adopt it at once. */
+  private interactiveCamera(camera: CameraJSON, reduced: boolean): void {
+    if (this.disposed || !this.state.report) return;
+    this.state.camera = camera;
+    this.call({ type: 'camera', id: 0, camera }).catch((err) => this.report(err));
+    this.requestFrame(reduced);
+  }
+
+  private autoFrame(reduced = false): void {
+    if (this.options.autoRender && this.state.report) this.requestFrame(reduced);
+  }
+
+  private requestFrame(reduced: boolean): void {
+    if (this.disposed) return;
+    this.wanted = { reduced };
+    this.pump();
+  }
+
+  private pump(): void {
+    if (this.inFlight || !this.wanted || this.disposed) return;
+    const { reduced } = this.wanted;
+    this.wanted = null;
+    if (!this.state.report) {
+      this.settle(null, new ZSweepError('NO_MESH', 'no mesh loaded: load a file first'));
+      return;
+    }
+    const scale = reduced ? this.options.interactionScale : 1;
+    const dw = this.displayWidth;
+    const dh = this.displayHeight;
+    const width = Math.max(1, Math.round(dw * scale));
+    const height = Math.max(1, Math.round(dh * scale));
+    const full = width === dw && height === dh;
+    this.inFlight = true;
+    const t0 = performance.now();
+    this.emit('progress', { phase: 'render', fraction: 0 });
+    this.ready
+      .then(() => this.call({ type: 'render', id: 0, width, height, displayWidth: dw, displayHeight: dh }))
+      .then((value) => {
+        const r = value as RenderReply;
+        if (r.pixels && this.ctx) this.drawHere(r.pixels, width, height, dw, dh, full);
+        const result: RenderResult = {
+          stats: r.stats,
+          width,
+          height,
+          reduced: !full,
+          frameMs: performance.now() - t0,
+          workerMs: r.frameMs,
+          frame: ++this.frameCount,
+        };
+        this.lastResult = result;
+        this.emit('progress', { phase: 'render', fraction: 1 });
+        this.emit('render', result);
+        this.settle(result, null);
+      })
+      .catch((err) => this.settle(null, this.report(err)))
+      .finally(() => {
+        this.inFlight = false;
+        this.pump();
+      });
+  }
+
+  /** Serves the waiters a frame satisfies; waiters that need a full frame keep waiting. */
+  private settle(result: RenderResult | null, err: ZSweepError | null): void {
+    const left: FrameWaiter[] = [];
+    for (const w of this.waiters) {
+      if (err) w.reject(err);
+      else if (result && (!w.needFull || !result.reduced)) w.resolve(result);
+      else left.push(w);
+    }
+    this.waiters = left;
+    if (left.length && !this.wanted) this.wanted = { reduced: false };
+  }
+
+  private drawHere(pixels: Uint8ClampedArray, w: number, h: number, dw: number, dh: number, full: boolean): void {
+    const ctx = this.ctx!;
+    const image = new ImageData(pixels as Uint8ClampedArray<ArrayBuffer>, w, h);
+    if (this.canvas.width !== dw || this.canvas.height !== dh) {
+      this.canvas.width = dw;
+      this.canvas.height = dh;
+    }
+    if (full) {
+      ctx.putImageData(image, 0, 0);
+      this.lastFullImage = image;
+      return;
+    }
+    const scratch = typeof OffscreenCanvas !== 'undefined' ? new OffscreenCanvas(w, h) : Object.assign(document.createElement('canvas'), { width: w, height: h });
+    (scratch.getContext('2d') as CanvasRenderingContext2D).putImageData(image, 0, 0);
+    ctx.imageSmoothingEnabled = true;
+    ctx.drawImage(scratch, 0, 0, dw, dh);
+  }
+
+  private call(msg: ToWorker, transfer: Transferable[] = [], onProgress?: Pending['onProgress']): Promise<unknown> {
+    if (this.disposed) return Promise.reject(new ZSweepError('ABORTED', 'the viewer was disposed'));
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject, onProgress });
+      this.worker.postMessage({ ...msg, id }, transfer);
+    });
+  }
+
+  private onWorkerMessage(msg: FromWorker): void {
+    const p = this.pending.get(msg.id);
+    if (!p) return;
+    if (msg.type === 'progress') {
+      p.onProgress?.(msg.phase, msg.fraction);
+      return;
+    }
+    this.pending.delete(msg.id);
+    if (msg.ok) p.resolve(msg.value);
+    else p.reject(toError(msg.error));
+  }
+
+  /** The worker died: every outstanding call fails, and so will later ones. */
+  private fail(err: ZSweepError): void {
+    for (const p of this.pending.values()) p.reject(err);
+    this.pending.clear();
+    this.emit('error', err);
+    this.disposed = true;
+    for (const w of this.waiters) w.reject(err);
+    this.waiters = [];
+  }
+
+  private alive(): void {
+    if (this.disposed) throw new ZSweepError('ABORTED', 'the viewer was disposed');
+  }
+
+  /** Normalises any failure to a ZSweepError and announces it through 'error'. */
+  private report(err: unknown): ZSweepError {
+    const e = err instanceof ZSweepError ? err : new ZSweepError('INTERNAL', err instanceof Error ? err.message : String(err));
+    this.emit('error', e);
+    return e;
+  }
+
+  private emit<K extends keyof ViewerEventMap>(type: K, detail: ViewerEventMap[K]['detail']): void {
+    this.dispatchEvent(new CustomEvent(type, { detail }));
+  }
+}
+
+function defaultName(source: unknown): string {
+  if (typeof File !== 'undefined' && source instanceof File) return source.name;
+  if (typeof source === 'string' || source instanceof URL) {
+    const path = new URL(String(source), globalThis.location?.href ?? 'http://localhost/').pathname;
+    return decodeURIComponent(path.slice(path.lastIndexOf('/') + 1)) || 'mesh';
+  }
+  return 'mesh';
+}
+
+/** The bytes of the source as an ArrayBuffer this viewer may transfer, with read progress. */
+async function readBytes(source: File | Blob | string | URL | ArrayBuffer | Uint8Array, progress: (f: number) => void): Promise<ArrayBuffer> {
+  if (source instanceof ArrayBuffer) return source;
+  if (ArrayBuffer.isView(source)) return source.slice().buffer as ArrayBuffer;
+  let stream: ReadableStream<Uint8Array> | null;
+  let total: number;
+  if (typeof source === 'string' || source instanceof URL) {
+    let response: Response;
+    try {
+      response = await fetch(source);
+    } catch (err) {
+      throw new ZSweepError('INVALID_ARGUMENT', `cannot fetch ${String(source)}: ${(err as Error).message}`);
+    }
+    if (!response.ok) throw new ZSweepError('INVALID_ARGUMENT', `cannot fetch ${String(source)}: HTTP ${response.status}`);
+    // A compressed transfer makes content-length the compressed size: no progress then.
+    const encoded = response.headers.get('content-encoding');
+    total = encoded ? 0 : Number(response.headers.get('content-length') ?? 0);
+    stream = response.body;
+    if (!stream) return response.arrayBuffer();
+  } else if (source instanceof Blob) {
+    total = source.size;
+    stream = source.stream();
+  } else {
+    throw new ZSweepError('INVALID_ARGUMENT', 'load() takes a File, a Blob, a URL or an ArrayBuffer');
+  }
+  const reader = stream.getReader();
+  const chunks: Uint8Array[] = [];
+  let received = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    chunks.push(value);
+    received += value.byteLength;
+    if (total > 0) progress(Math.min(1, received / total));
+  }
+  const out = new Uint8Array(received);
+  let offset = 0;
+  for (const c of chunks) {
+    out.set(c, offset);
+    offset += c.byteLength;
+  }
+  return out.buffer;
+}
+
+/** Creates a viewer drawing onto canvas. */
+export function createViewer(canvas: HTMLCanvasElement, options?: ViewerOptions): Viewer {
+  return new Viewer(canvas, options);
+}

@@ -1,0 +1,168 @@
+/// <reference lib="webworker" />
+/** The viewer's worker: owns the WASM renderer, parses files with the loaders, and
+ *  draws frames onto the transferred OffscreenCanvas (or sends the pixels back). */
+import { ZSweepRenderer } from '../core/renderer';
+import { loadMesh } from '../loaders';
+import { ZSweepError, type ZSweepErrorCode } from '../core/errors';
+import type { FromWorker, LoadReport, RenderReply, SerializedError, ToWorker } from './protocol';
+import { histogram } from './histogram';
+
+declare const self: DedicatedWorkerGlobalScope;
+
+let renderer: ZSweepRenderer | null = null;
+let ctx: OffscreenCanvasRenderingContext2D | null = null;
+let canvas: OffscreenCanvas | null = null;
+let scratch: OffscreenCanvas | null = null;
+/** The last full-resolution frame (only kept when this worker draws onto the canvas). */
+let lastFull: { width: number; height: number; pixels: Uint8ClampedArray } | null = null;
+
+function post(msg: FromWorker, transfer: Transferable[] = []): void {
+  self.postMessage(msg, transfer);
+}
+
+function serialize(err: unknown, fallback: ZSweepErrorCode): SerializedError {
+  if (err instanceof ZSweepError) return { code: err.code, message: err.message };
+  const message = err instanceof Error ? err.message : String(err);
+  return { code: fallback, message };
+}
+
+function need(): ZSweepRenderer {
+  if (!renderer) throw new ZSweepError('INTERNAL', 'the viewer worker is not initialised');
+  return renderer;
+}
+
+function draw(pixels: Uint8ClampedArray, width: number, height: number, dw: number, dh: number): void {
+  if (!ctx || !canvas) return;
+  if (canvas.width !== dw || canvas.height !== dh) {
+    canvas.width = dw;
+    canvas.height = dh;
+  }
+  const image = new ImageData(pixels as Uint8ClampedArray<ArrayBuffer>, width, height);
+  if (width === dw && height === dh) {
+    ctx.putImageData(image, 0, 0);
+    return;
+  }
+  // A reduced frame: upscale it with smoothing so the drag preview is not blocky.
+  if (!scratch) scratch = new OffscreenCanvas(width, height);
+  if (scratch.width !== width || scratch.height !== height) {
+    scratch.width = width;
+    scratch.height = height;
+  }
+  scratch.getContext('2d')!.putImageData(image, 0, 0);
+  ctx.imageSmoothingEnabled = true;
+  ctx.imageSmoothingQuality = 'high';
+  ctx.drawImage(scratch, 0, 0, dw, dh);
+}
+
+async function handle(msg: ToWorker): Promise<void> {
+  const reply = (value?: unknown, transfer: Transferable[] = []) =>
+    post({ type: 'reply', id: msg.id, ok: true, value }, transfer);
+  switch (msg.type) {
+    case 'init': {
+      renderer = await ZSweepRenderer.create(msg.wasmUrl ? { wasmUrl: msg.wasmUrl } : undefined);
+      renderer.setOptions(msg.options);
+      if (msg.canvas) {
+        canvas = msg.canvas;
+        ctx = canvas.getContext('2d', { alpha: false });
+      }
+      reply();
+      return;
+    }
+    case 'load': {
+      const r = need();
+      const progress = (phase: 'parse' | 'preprocess', fraction: number) =>
+        post({ type: 'progress', id: msg.id, phase, fraction });
+      progress('parse', 0);
+      const t0 = performance.now();
+      let mesh;
+      try {
+        mesh = loadMesh(msg.buffer, {
+          fileName: msg.fileName,
+          format: msg.format,
+          scalar: msg.scalar,
+          linearizeQuadratic: msg.linearizeQuadratic,
+        });
+      } catch (err) {
+        // Anything a loader throws that is not a ZSweepError is still a file it could not read.
+        throw err instanceof ZSweepError ? err : new ZSweepError('PARSE_ERROR', `${msg.fileName}: ${serialize(err, 'PARSE_ERROR').message}`);
+      }
+      const parseMs = performance.now() - t0;
+      progress('parse', 1);
+      progress('preprocess', 0);
+      const t1 = performance.now();
+      const core = r.setMesh(mesh);
+      const preprocessMs = performance.now() - t1;
+      progress('preprocess', 1);
+      const report: LoadReport = {
+        fileName: msg.fileName,
+        bytes: msg.buffer.byteLength,
+        mesh: mesh.report,
+        core,
+        bounds: mesh.bounds,
+        scalarRange: mesh.scalarRange,
+        histogram: histogram(mesh.scalars, mesh.scalarRange),
+        parseMs,
+        preprocessMs,
+      };
+      lastFull = null;
+      reply(report);
+      return;
+    }
+    case 'tf':
+      need().setTransferFunction(msg.tf);
+      reply();
+      return;
+    case 'camera':
+      need().setCamera(msg.camera);
+      reply();
+      return;
+    case 'options':
+      need().setOptions(msg.options);
+      reply();
+      return;
+    case 'render': {
+      const r = need();
+      const t0 = performance.now();
+      r.setOptions({ width: msg.width, height: msg.height });
+      const stats = r.render();
+      const pixels = r.readPixels();
+      // The colour already has the background composited in (contract); show it opaque.
+      for (let i = 3; i < pixels.length; i += 4) pixels[i] = 255;
+      const full = msg.width === msg.displayWidth && msg.height === msg.displayHeight;
+      if (ctx) {
+        draw(pixels, msg.width, msg.height, msg.displayWidth, msg.displayHeight);
+        if (full) lastFull = { width: msg.width, height: msg.height, pixels };
+        const value: RenderReply = { stats, width: msg.width, height: msg.height, frameMs: performance.now() - t0 };
+        reply(value);
+      } else {
+        const value: RenderReply = { stats, width: msg.width, height: msg.height, pixels, frameMs: performance.now() - t0 };
+        reply(value, [pixels.buffer]);
+      }
+      return;
+    }
+    case 'pixels': {
+      if (!lastFull) throw new ZSweepError('NO_MESH', 'no full-resolution frame has been rendered yet');
+      const copy = lastFull.pixels.slice();
+      reply({ width: lastFull.width, height: lastFull.height, pixels: copy }, [copy.buffer]);
+      return;
+    }
+    case 'dispose':
+      renderer?.dispose();
+      renderer = null;
+      reply();
+      self.close();
+      return;
+  }
+}
+
+// One message at a time, in order: a load or render must finish before the next
+// command touches the renderer.
+let chain: Promise<void> = Promise.resolve();
+self.onmessage = (event: MessageEvent<ToWorker>) => {
+  const msg = event.data;
+  chain = chain.then(() =>
+    handle(msg).catch((err) => {
+      post({ type: 'reply', id: msg.id, ok: false, error: serialize(err, msg.type === 'load' ? 'PARSE_ERROR' : 'INTERNAL') });
+    }),
+  );
+};
