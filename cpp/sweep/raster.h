@@ -105,12 +105,35 @@ inline void rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
   const double lo1 = std::min({v[0].a1, v[1].a1, v[2].a1}), hi1 = std::max({v[0].a1, v[1].a1, v[2].a1});
   const double lo2 = std::min({v[0].a2, v[1].a2, v[2].a2}), hi2 = std::max({v[0].a2, v[1].a2, v[2].a2});
 
+  // Per row, the span where all three edge functions pass, found by exact
+  // evaluation (the values are integers), so slivers cost their area, not
+  // their bounding box.
+  const int nx = ix1 - ix0;
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double dyr = iy - iy0;
-    double w0 = e[0].e0 + dyr * e[0].dy, w1 = e[1].e0 + dyr * e[1].dy, w2 = e[2].e0 + dyr * e[2].dy;
+    int lo = 0, hi = nx;
+    for (int k = 0; k < 3 && lo <= hi; ++k) {
+      const double w = e[k].e0 + dyr * e[k].dy, d = e[k].dx;
+      const bool tie = e[k].tie_in;
+      if (d == 0) {
+        if (!inside(w, tie)) hi = -1;
+      } else if (d > 0) {  // passes from some i on
+        double g = std::ceil(-w / d);
+        int i = g < 0 ? 0 : g > nx + 1 ? nx + 1 : int(g);
+        while (i > 0 && inside(w + (i - 1) * d, tie)) --i;
+        while (i <= nx && !inside(w + i * d, tie)) ++i;
+        lo = std::max(lo, i);
+      } else {  // passes up to some i
+        double g = std::floor(w / -d);
+        int i = g < -1 ? -1 : g > nx ? nx : int(g);
+        while (i < nx && inside(w + (i + 1) * d, tie)) ++i;
+        while (i >= 0 && !inside(w + i * d, tie)) --i;
+        hi = std::min(hi, i);
+      }
+    }
     const double cy = iy + 0.5 - v[0].y;
-    for (int ix = ix0; ix <= ix1; ++ix, w0 += e[0].dx, w1 += e[1].dx, w2 += e[2].dx) {
-      if (!inside(w0, e[0].tie_in) || !inside(w1, e[1].tie_in) || !inside(w2, e[2].tie_in)) continue;
+    for (int i = lo; i <= hi; ++i) {
+      const int ix = ix0 + i;
       const double cx = ix + 0.5 - v[0].x;
       double a1 = v[0].a1 + g1x * cx + g1y * cy;
       double a2 = v[0].a2 + g2x * cx + g2y * cy;
