@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace zsweep {
@@ -102,6 +103,46 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   }
 }
 
+namespace {
+
+// Order-preserving map of a double to an unsigned integer.
+inline uint64_t sortableBits(double d) {
+  uint64_t u;
+  std::memcpy(&u, &d, sizeof u);
+  return (u >> 63) ? ~u : (u | 0x8000000000000000ull);
+}
+
+// Stable LSD radix sort of `idx` by key(idx): linear time whatever the input
+// order; digits on which all keys agree cost one histogram pass only.
+void radixSortByKey(std::vector<uint32_t>& idx, const std::vector<glm::dvec3>& vq) {
+  const size_t n = idx.size();
+  std::vector<uint64_t> key(n), key2(n);
+  std::vector<uint32_t> idx2(n);
+  for (size_t i = 0; i < n; ++i) key[i] = sortableBits(vq[idx[i]].z);
+  constexpr int kBits = 11, kBuckets = 1 << kBits;
+  std::vector<uint32_t> count(kBuckets);
+  for (int shift = 0; shift < 64; shift += kBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (size_t i = 0; i < n; ++i) ++count[(key[i] >> shift) & (kBuckets - 1)];
+    if (count[(key[0] >> shift) & (kBuckets - 1)] == n) continue;
+    uint32_t sum = 0;
+    for (int b = 0; b < kBuckets; ++b) {
+      uint32_t c = count[b];
+      count[b] = sum;
+      sum += c;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      uint32_t d = count[(key[i] >> shift) & (kBuckets - 1)]++;
+      key2[d] = key[i];
+      idx2[d] = idx[i];
+    }
+    key.swap(key2);
+    idx.swap(idx2);
+  }
+}
+
+}  // namespace
+
 void Sweep::sortVertices(bool reuse, RenderStats* stats) {
   auto t0 = Clock::now();
   const Mesh& m = *mesh_;
@@ -109,42 +150,39 @@ void Sweep::sortVertices(bool reuse, RenderStats* stats) {
   // Only vertices of kept cells take part in the sweep.
   size_t used = 0;
   for (size_t v = 0; v < n; ++v) used += m.use_offsets[v + 1] > m.use_offsets[v];
-  auto less = [&](uint32_t a, uint32_t b) { return vq_[a].z < vq_[b].z || (vq_[a].z == vq_[b].z && a < b); };
+  const bool have_prev = reuse && prev_order_.size() == used;
   bool done = false;
-  if (reuse && prev_order_.size() == used) {
-    // Start from the last frame's order (paper 3.5.2): insertion sort, which is
-    // linear when the order barely changed; give up past a budget of moves.
-    order_ = prev_order_;
-    size_t budget = 8 * used + 1024, moves = 0;
+  if (have_prev) {
+    // Start from the last frame's order (paper 3.5.2). A pan or zoom keeps it
+    // sorted (one linear check); a small turn leaves few inversions, which an
+    // insertion sort with a linear budget of moves fixes.
+    order_.swap(prev_order_);
+    size_t budget = 2 * used + 1024, moves = 0;
     bool ok = true;
     for (size_t i = 1; i < used && ok; ++i) {
-      uint32_t x = order_[i];
+      const uint32_t x = order_[i];
+      const double zx = vq_[x].z;
       size_t j = i;
-      while (j > 0 && less(x, order_[j - 1])) {
+      while (j > 0 && vq_[order_[j - 1]].z > zx) {
         order_[j] = order_[j - 1];
         --j;
         if (++moves > budget) { ok = false; break; }
       }
       order_[j] = x;
     }
-    if (ok) {
-      done = true;
-      stats->order_reused = true;
-    }
+    done = ok;
+    stats->order_reused = ok;
   }
   if (!done) {
-    if (reuse && prev_order_.size() == used) {
-      // Mostly sorted already: std::sort does well on it.
-      order_ = prev_order_;
-    } else {
+    if (!have_prev) {
       order_.clear();
       order_.reserve(used);
       for (size_t v = 0; v < n; ++v)
         if (m.use_offsets[v + 1] > m.use_offsets[v]) order_.push_back(uint32_t(v));
     }
-    std::sort(order_.begin(), order_.end(), less);
+    radixSortByKey(order_, vq_);
   }
-  rank_.assign(n, 0xffffffffu);
+  rank_.resize(n);
   for (size_t i = 0; i < order_.size(); ++i) rank_[order_[i]] = uint32_t(i);
   prev_order_ = order_;
   stats->sort_ms = msSince(t0);
