@@ -34,7 +34,7 @@ export function expectZError(fn: () => unknown, code: ZSweepErrorCode, ...patter
   } catch (e) {
     caught = e;
   }
-  expect(caught, 'expected a ZSweepError to be thrown').toBeInstanceOf(ZSweepError);
+  expect(caught, `expected a ZSweepError to be thrown, got ${String(caught)}`).toBeInstanceOf(ZSweepError);
   const err = caught as ZSweepError;
   expect(err.code, `code of: ${err.message}`).toBe(code);
   for (const p of patterns) {
@@ -62,4 +62,18 @@ export function expectSig(x: number, readme: number, digits: number): void {
   }
   const scale = 10 ** (Math.floor(Math.log10(Math.abs(readme))) - digits + 1);
   expect(Math.abs(x - readme), `${x} vs README ${readme} (${digits} significant digits)`).toBeLessThanOrEqual(scale / 2 + Math.abs(readme) * 1e-12);
+}
+
+/**
+ * Asserts x equals a figure as the data README prints it ("0.1926", "8.1098e6", "-14.987"),
+ * to the precision printed: |x - figure| <= half a unit of its last significant digit.
+ */
+export function expectReadme(x: number, figure: string): void {
+  const m = /^-?(\d*)\.?(\d*)(?:e([-+]?\d+))?$/i.exec(figure);
+  if (!m) throw new Error(`bad README figure ${figure}`);
+  const v = Number(figure);
+  const frac = m[2].length;
+  const exp = m[3] ? Number(m[3]) : 0;
+  const unit = 10 ** (exp - frac);
+  expect(Math.abs(x - v), `${x} vs README ${figure}`).toBeLessThanOrEqual(unit / 2 + Math.abs(v) * 1e-12);
 }

@@ -56,9 +56,20 @@ export class TextScanner {
     this.label = label;
   }
 
-  /** Throws PARSE_ERROR naming the current line. */
+  /**
+   * Name places by byte offset instead of line: set once binary blocks are skipped (their
+   * newline bytes are not counted).
+   */
+  byOffset = false;
+
+  /** Where the scanner is, for messages: "line 12" or "byte 3456". */
+  where(): string {
+    return this.byOffset ? `byte ${this.pos}` : `line ${this.line}`;
+  }
+
+  /** Throws PARSE_ERROR (or `code`) naming the current line or byte offset. */
   fail(msg: string, code: 'PARSE_ERROR' | 'INVALID_MESH' | 'UNSUPPORTED_FORMAT' = 'PARSE_ERROR'): never {
-    throw new ZSweepError(code, `${this.label} line ${this.line}: ${msg}`);
+    throw new ZSweepError(code, `${this.label} ${this.where()}: ${msg}`);
   }
 
   get remaining(): number {
