@@ -23,7 +23,7 @@ export const MODEL_TYPES = [12, 13, 14, 10, 10];
 export const NP = MODEL_POINTS.length / 3;
 export const NC = MODEL_CELLS.length;
 
-const seq = (n: number, f: (i: number) => number) => Array.from({ length: n }, (_, i) => f(i));
+const seq = <T = number>(n: number, f: (i: number) => T): T[] => Array.from({ length: n }, (_, i) => f(i));
 
 /** The one-component arrays every fixture holds, with their values. */
 export const MODEL_POINT_SCALARS: NamedArray[] = [

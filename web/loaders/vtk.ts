@@ -78,7 +78,7 @@ class LegacyReader {
    * the file can hold them. Binary data starts after the newline ending the header line.
    */
   private begin(type: VtkType, count: number, what: string): void {
-    const s = this.s;
+    const s: TextScanner = this.s;
     if (this.binary) {
       s.restOfLine();
       s.byOffset = true;
@@ -97,7 +97,7 @@ class LegacyReader {
 
   /** Skips a block of values (checking ASCII ones are numbers). */
   skip(type: VtkType, count: number, what: string): void {
-    const s = this.s;
+    const s: TextScanner = this.s;
     this.begin(type, count, what);
     if (this.binary) {
       if (type === 'string') {
@@ -141,7 +141,7 @@ class LegacyReader {
 
   /** Reads a numeric block; binary blocks are decoded lazily, when read() is called. */
   values(type: VtkType, count: number, what: string): () => NumArray {
-    const s = this.s;
+    const s: TextScanner = this.s;
     if (type === 'bit' || type === 'string' || type === 'variant') {
       this.skip(type, count, what);
       return () => {
@@ -161,7 +161,7 @@ class LegacyReader {
   }
 
   points(type: VtkType, count: number): Float64Array {
-    const s = this.s;
+    const s: TextScanner = this.s;
     const what = 'POINTS';
     if (type === 'bit' || type === 'string' || type === 'variant') s.fail(`POINTS of type ${type} are not supported`);
     this.begin(type, count, what);
@@ -177,7 +177,7 @@ class LegacyReader {
 
   /** Integer ids (5.1 OFFSETS/CONNECTIVITY). */
   ids(type: VtkType, count: number, what: string): { ids: Uint32Array; bad?: BadId } {
-    const s = this.s;
+    const s: TextScanner = this.s;
     if (type === 'bit' || type === 'string' || type === 'variant' || type === 'float32' || type === 'float64') {
       s.fail(`${what} must be of an integer type, found ${type}`);
     }
@@ -203,7 +203,7 @@ class LegacyReader {
 
   /** Up to 4.2: CELLS n size, then per cell its point count and ids, as int32. */
   inlineCells(n: number, size: number): { offsets: Uint32Array; connectivity: Uint32Array; bad?: BadId } {
-    const s = this.s;
+    const s: TextScanner = this.s;
     if (size < n) s.fail(`CELLS declares ${n} cells in ${size} values; each cell needs at least its count`);
     this.begin('int32', size, 'CELLS');
     const offsets = new Uint32Array(n + 1);
@@ -238,7 +238,7 @@ class LegacyReader {
 
   /** After an array: VTK allows a METADATA block, ended by an empty line. */
   metadata(): void {
-    const s = this.s;
+    const s: TextScanner = this.s;
     if (s.peekToken().toLowerCase() !== 'metadata') return;
     s.token();
     s.restOfLine();
@@ -250,7 +250,7 @@ class LegacyReader {
 }
 
 export function parseLegacyVtk(bytes: Uint8Array): ParsedMesh {
-  const s = new TextScanner(bytes, 'VTK');
+  const s: TextScanner = new TextScanner(bytes, 'VTK');
   const first = s.restOfLine();
   const m = /^# vtk DataFile Version\s+([0-9]+(?:\.[0-9]+)?)/i.exec(first);
   if (!m) {
