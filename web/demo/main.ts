@@ -84,10 +84,12 @@ tfBox.append(presets.element, editor.element, range.element, scale.element, file
 
 // Every model change goes to the viewer; drags give reduced previews, the release a full frame.
 // Before a mesh is loaded there is nothing to apply it to.
+// `synced` settles when the viewer shows the model's latest state.
+let synced: Promise<unknown> = Promise.resolve();
 model.on('change', (e) => {
   if (!viewer.loadReport) return;
   const preview = e.detail.interactive;
-  viewer
+  synced = viewer
     .setTransferFunction(model.toJSON())
     .then(() => viewer.render({ preview }))
     .catch(() => {}); // shown through the 'error' event
@@ -224,6 +226,7 @@ async function loadSource(
     model.setDataRange(report.scalarRange, false);
     model.update({ range: report.scalarRange, scale: 4 / diag, opacity: [{ x: 0, y: 0 }, { x: 1, y: 1 }] });
   }
+  await synced;
   return report;
 }
 
@@ -320,7 +323,6 @@ async function start(): Promise<void> {
     datasetSelect.value = entry.id;
     await loadDataset(entry);
   }
-  await viewer.render();
 }
 
 handle.ready = start().catch((err) => {

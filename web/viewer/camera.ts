@@ -47,27 +47,44 @@ export interface FrameOptions {
   margin?: number;
 }
 
-/** A camera that looks at the centre of the bounds and shows all of their bounding sphere. */
+/** A camera that looks at the centre of the bounds and fits the eight box corners into the
+ *  image (tighter than the bounding sphere for long or flat meshes). */
 export function frameBounds(bounds: Bounds, opts: FrameOptions = {}): CameraJSON {
   const center: Vec3 = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2];
   const radius = Math.max(0.5 * Math.hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]), 1e-12);
   const aspect = opts.aspect ?? 1;
   const margin = opts.margin ?? 1.05;
   let dir = normalize(opts.direction ?? DEFAULT_VIEW.direction);
+  if (!Number.isFinite(dir[0])) dir = normalize(DEFAULT_VIEW.direction);
   let up: readonly number[] = opts.up ?? DEFAULT_VIEW.up;
   // An up parallel to the view direction has no frame; pick another axis.
-  if (norm(cross(dir, up)) < 1e-6) up = Math.abs(dir[1]) < 0.9 ? [0, 1, 0] : [1, 0, 0];
-  if (!Number.isFinite(dir[0])) dir = normalize(DEFAULT_VIEW.direction);
-  if ((opts.projection ?? 'perspective') === 'orthographic') {
-    const height = 2 * radius * margin * Math.max(1, 1 / aspect);
-    return { eye: add(center, mul(dir, 3 * radius)), target: center, up: [...up], projection: 'orthographic', height };
+  if (norm(cross(dir, up)) < 1e-6 * norm(up)) up = Math.abs(dir[1]) < 0.9 ? [0, 1, 0] : [1, 0, 0];
+  const right = normalize(cross(mul(dir, -1), up));
+  const upOrtho = cross(right, mul(dir, -1));
+  // Box corners in the view frame: x right, y up, z towards the eye.
+  const corners: Vec3[] = [];
+  for (const x of [bounds[0], bounds[1]])
+    for (const y of [bounds[2], bounds[3]])
+      for (const z of [bounds[4], bounds[5]]) {
+        const p = sub([x, y, z], center);
+        corners.push([dot(p, right), dot(p, upOrtho), dot(p, dir)]);
+      }
+  const projection = opts.projection ?? 'perspective';
+  if (projection === 'orthographic') {
+    let half = 1e-12;
+    for (const [x, y] of corners) half = Math.max(half, Math.abs(y), Math.abs(x) / aspect);
+    const height = 2 * half * margin;
+    return { eye: add(center, mul(dir, 2 * radius)), target: center, up: [...up], projection, height };
   }
   const fovy = opts.fovy ?? 30;
-  const tanHalfY = Math.tan((fovy * Math.PI) / 360);
-  // The narrower of the two fields of view decides the distance.
-  const halfAngle = Math.atan(tanHalfY * Math.min(1, aspect));
-  const distance = (radius * margin) / Math.sin(halfAngle);
-  return { eye: add(center, mul(dir, distance)), target: center, up: [...up], projection: 'perspective', fovy };
+  const tanY = Math.tan((fovy * Math.PI) / 360) / margin;
+  const tanX = tanY * aspect;
+  // Each corner must lie inside the frustum: |x| <= (d - z) tanX and |y| <= (d - z) tanY.
+  let distance = 0;
+  for (const [x, y, z] of corners) distance = Math.max(distance, z + Math.abs(x) / tanX, z + Math.abs(y) / tanY);
+  // Keep the eye outside the box so nothing of the mesh is behind it.
+  distance = Math.max(distance, 1.01 * Math.max(...corners.map((c) => c[2])));
+  return { eye: add(center, mul(dir, distance)), target: center, up: [...up], projection, fovy };
 }
 
 /** Orbits the eye about the target: dx turns about up', dy about right (radians). */
