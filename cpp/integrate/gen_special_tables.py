@@ -20,6 +20,8 @@ DAW_DIVX_FROM = 80  # for y >= 0.8 (x <= 1) the Dawson table holds F(x) / x
 DEG = {"erfcx": 6, "dawson": 8}
 BOUND = 4e-16    # max relative error accepted for each table
 THIN_ORDER = 9   # total degree of the thin-segment series in (a, b)
+LOW_ORDER = 4    # the table integrator's short series, for max(a, b) <= LOW_R
+LOW_R = 2.0 ** -6
 
 
 def erfcx(x):
@@ -173,6 +175,18 @@ def main():
     w("  typedef double V __attribute__((vector_size(16)));\n")
     w("  const V va = {a, a}, vb = {b, b};\n")
     w(series_code(wf, wb, THIN_ORDER) + "\n")
+    w("}\n\n")
+    lo_f, lo_b = thin_series(LOW_ORDER)
+    lo_w = check_thin(lo_f, lo_b, LOW_ORDER, LOW_R)
+    if lo_w > 1e-9:
+        sys.exit(f"low-order thin series error {lo_w:g}")
+    w(f"// Order {LOW_ORDER} of the same series for the table integrator: relative error {lo_w:.2g}\n")
+    w(f"// for max(a, b) <= kThinLowMax.\n")
+    w(f"constexpr double kThinLowMax = {LOW_R!r};\n")
+    w("inline void thinWeightsLow(double a, double b, double* wf, double* wb) {\n")
+    w("  typedef double V __attribute__((vector_size(16)));\n")
+    w("  const V va = {a, a}, vb = {b, b};\n")
+    w(series_code(lo_f, lo_b, LOW_ORDER) + "\n")
     w("}\n\n}  // namespace special\n}  // namespace zsweep\n")
 
 

@@ -39,8 +39,20 @@ void integrateExact(const TFTable& tf, double s0, double s1, double len, RayAccu
 // the segment ends; no breakpoint splitting. An approximation kept for comparison.
 void integratePaper(const TFTable& tf, double s0, double s1, double len, RayAccum& acc);
 
+// Table-based: the same breakpoint splitting as integrateExact, the colour
+// weights of each piece from a precomputed table (tableSegmentWeights). Error
+// bound: see tableSegmentWeights.
+void integrateTable(const TFTable& tf, double s0, double s1, double len, RayAccum& acc);
+
 // Colour weights of one linear piece: tau_f D = a, tau_b D = b (a, b >= 0).
 // C_seg = C_f * wf + C_b * wb, transmittance zeta = exp(-(a + b) / 2).
 void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta);
+
+// The same weights from a table, bicubic in (log-like m, log-odds of a / (a + b)),
+// m = (a + b) / 2, with a short series for thin pieces; zeta = exp(-m) exactly.
+// |wf - exact| and |wb - exact| <= kTableWeightError * (1 - zeta) (measured
+// bound, tested), so a piece's colour is off by at most 2 kTableWeightError.
+extern const double kTableWeightError;
+void tableSegmentWeights(double a, double b, double* wf, double* wb, double* zeta);
 
 }  // namespace zsweep

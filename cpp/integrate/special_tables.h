@@ -224,5 +224,21 @@ inline void thinWeights(double a, double b, double* wf, double* wb) {
   *wb = w[1];
 }
 
+// Order 4 of the same series for the table integrator: relative error 8.3e-10
+// for max(a, b) <= kThinLowMax.
+constexpr double kThinLowMax = 0.015625;
+inline void thinWeightsLow(double a, double b, double* wf, double* wb) {
+  typedef double V __attribute__((vector_size(16)));
+  const V va = {a, a}, vb = {b, b};
+  const V q0 = V{0.0, 0.0} + vb * (V{0.16666666666666666, 0.3333333333333333} + vb * (V{-0.025, -0.1} + vb * (V{0.002976190476190476, 0.017857142857142856} + vb * (V{-0.00028935185185185184, -0.0023148148148148147}))));
+  const V q1 = V{0.3333333333333333, 0.16666666666666666} + vb * (V{-0.075, -0.175} + vb * (V{0.011904761904761904, 0.050595238095238096} + vb * (V{-0.0014467592592592592, -0.008969907407407407})));
+  const V q2 = V{-0.06666666666666667, -0.058333333333333334} + vb * (V{0.017261904761904763, 0.04523809523809524} + vb * (V{-0.0028521825396825395, -0.01277281746031746}));
+  const V q3 = V{0.009523809523809525, 0.01130952380952381} + vb * (V{-0.002686838624338624, -0.007729828042328042});
+  const V q4 = V{-0.0010582010582010583, -0.0015459656084656085};
+  const V w = q0 + va * (q1 + va * (q2 + va * (q3 + va * (q4))));
+  *wf = w[0];
+  *wb = w[1];
+}
+
 }  // namespace special
 }  // namespace zsweep

@@ -371,22 +371,96 @@ TEST(IntegratePaper, MeasuredErrorAtLargeDepth) {
   }
 }
 
+TEST(IntegrateTable, WeightErrorBound) {
+  // Table weights against the exact ones (themselves checked to ~1e-13 above),
+  // relative to the piece's opacity, per decade of the mean depth m.
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u01(0, 1);
+  double worstAll = 0;
+  for (int dec = -12; dec <= 6; ++dec) {
+    double worst = 0, wa = 0, wbv = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const double m = std::pow(10.0, dec + u01(rng));
+      // sigma = a / (a + b): uniform, log-uniform towards 0 and towards 1, and the ends.
+      double sigma;
+      switch (i % 5) {
+        case 0: sigma = u01(rng); break;
+        case 1: sigma = std::pow(10.0, -12 * u01(rng)); break;
+        case 2: sigma = 1 - std::pow(10.0, -12 * u01(rng)); break;
+        case 3: sigma = i % 2 ? 0.0 : 1.0; break;
+        default: sigma = 0.5 * (1 + 1e-6 * (u01(rng) - 0.5)); break;
+      }
+      const double a = 2 * m * sigma, b = 2 * m * (1 - sigma);
+      double ef, eb, ez, tf, tb, tz;
+      linearSegmentWeights(a, b, &ef, &eb, &ez);
+      tableSegmentWeights(a, b, &tf, &tb, &tz);
+      const double alpha = ef + eb;
+      const double e = std::max(std::fabs(tf - ef), std::fabs(tb - eb)) / alpha;
+      EXPECT_LE(e, kTableWeightError) << "a=" << a << " b=" << b;
+      EXPECT_LE(std::fabs(tz - ez), 1e-9 * alpha) << "a=" << a << " b=" << b;
+      if (e > worst) worst = e, wa = a, wbv = b;
+    }
+    worstAll = std::max(worstAll, worst);
+    std::printf("[table] m in [1e%d, 1e%d): worst weight error / opacity %.3g (a=%.4g b=%.4g)\n", dec, dec + 1, worst,
+                wa, wbv);
+  }
+  std::printf("[table] worst weight error / opacity over all depths %.3g (stated bound %.3g)\n", worstAll,
+              kTableWeightError);
+}
+
+TEST(IntegrateTable, SegmentsAgainstReference) {
+  // The same grid as the exact test; colour within the stated bound of the table.
+  Worst worst;
+  for (double D : kDepths)
+    for (const auto& sh : kShapes)
+      for (double len : {1.0, 1e-12}) {
+        const double k = (D / len) * 2 / (sh[0] + sh[1]);
+        TransferFunction tf;
+        tf.points = {{0, 1, 0.2, 0, sh[0] * k}, {0.5, 0.3, 0.3, 0.9, 0.7 * sh[1] * k}, {1, 0, 0.7, 1, sh[1] * k}};
+        const TFTable t = mustBuild(tf);
+        for (int dir = 0; dir < 2; ++dir) {
+          RayAccum acc;
+          RefResult ref;
+          integrateTable(t, dir, 1 - dir, len, acc);
+          refSegment(refPoints(tf), dir, 1 - dir, len, ref);
+          const double ec = std::max({std::fabs(acc.r - (double)ref.r), std::fabs(acc.g - (double)ref.g),
+                                      std::fabs(acc.b - (double)ref.b)});
+          const double eT = std::fabs(acc.T - (double)ref.T);
+          // Two pieces, each off by at most 2 kTableWeightError times its opacity.
+          EXPECT_LE(ec, 2 * kTableWeightError * (1 - (double)ref.T) + 1e-12) << D << " " << len << " " << dir;
+          EXPECT_LE(eT, 1e-9) << D << " " << len << " " << dir;
+          char what[160];
+          std::snprintf(what, sizeof what, "depth %g shape %g:%g len %g dir %d", D, sh[0], sh[1], len, dir);
+          worst.see(std::max(ec, eT), what);
+        }
+      }
+  std::printf("[table] segment worst abs error %.3g (%s)\n", worst.err, worst.where);
+}
+
 TEST(IntegrateBenchmark, NanosecondsPerSegment) {
   // Printed, not asserted: timing on a shared machine is noisy.
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u01(0, 1);
   const int n = 1 << 20;
   std::vector<double> A(n), B(n);
+  double wf0, wb0, z0;
+  tableSegmentWeights(1, 2, &wf0, &wb0, &z0);  // build the table outside the timing
   auto timeWeights = [&](const char* name) {
-    double sink = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < n; ++i) {
-      double wf, wb, z;
-      linearSegmentWeights(A[i], B[i], &wf, &wb, &z);
-      sink += wf + wb + z;
+    for (int which = 0; which < 2; ++which) {
+      double sink = 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int i = 0; i < n; ++i) {
+        double wf, wb, z;
+        if (which == 0)
+          linearSegmentWeights(A[i], B[i], &wf, &wb, &z);
+        else
+          tableSegmentWeights(A[i], B[i], &wf, &wb, &z);
+        sink += wf + wb + z;
+      }
+      const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
+      std::printf("[bench] %s %-28s %6.1f ns  (sink %g)\n", which ? "tableSegmentWeights " : "linearSegmentWeights",
+                  name, ns, sink);
     }
-    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
-    std::printf("[bench] linearSegmentWeights %-28s %6.1f ns  (sink %g)\n", name, ns, sink);
   };
   for (int i = 0; i < n; ++i) A[i] = B[i] = std::pow(10.0, -4 + 3 * u01(rng));
   timeWeights("equal, thin 1e-4..0.1");
@@ -419,4 +493,5 @@ TEST(IntegrateBenchmark, NanosecondsPerSegment) {
   };
   timeIntegrator("integrateExact", integrateExact);
   timeIntegrator("integratePaper", integratePaper);
+  timeIntegrator("integrateTable", integrateTable);
 }

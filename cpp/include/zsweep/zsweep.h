@@ -86,7 +86,7 @@ struct Camera {
   double fovy = 30.0;   // perspective: vertical field of view in degrees
 };
 
-enum class Integrator : int32_t { Exact = 0, Paper = 1 };
+enum class Integrator : int32_t { Exact = 0, Paper = 1, PreintegratedTable = 2 };
 
 struct RenderOptions {
   int width = 512;

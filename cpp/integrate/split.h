@@ -1,0 +1,141 @@
+// Internal: transfer-function lookups and the breakpoint-splitting walk shared
+// by the exact and the table integrators.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "integrate/integrate.h"
+
+namespace zsweep {
+namespace detail {
+
+// Colour and tau of one transfer-function point or interpolated value.
+struct Value {
+  double r, g, b, t;
+};
+
+inline Value pointValue(const TFTable& tf, size_t i) {
+  return {tf.r_[i], tf.g_[i], tf.b_[i], tf.tau_[i]};
+}
+
+// Linear interpolation between points i-1 and i, which have s_[i-1] < s_[i].
+inline Value lerpValue(const TFTable& tf, size_t i, double s) {
+  const double w = (s - tf.s_[i - 1]) * tf.inv_ds_[i];
+  const size_t j = i - 1;
+  return {tf.r_[j] + w * (tf.r_[i] - tf.r_[j]), tf.g_[j] + w * (tf.g_[i] - tf.g_[j]),
+          tf.b_[j] + w * (tf.b_[i] - tf.b_[j]), tf.tau_[j] + w * (tf.tau_[i] - tf.tau_[j])};
+}
+
+// Branch-free binary searches (the branches of std::upper_bound mispredict
+// on random input): number of points with s_[i] <= s, resp. s_[i] < s.
+inline size_t upperBound(const std::vector<double>& v, double s) {
+  const double* base = v.data();
+  size_t n = v.size();
+  while (n > 1) {
+    const size_t half = n / 2;
+    base = base[half - 1] <= s ? base + half : base;
+    n -= half;
+  }
+  return static_cast<size_t>(base - v.data()) + (n == 1 && base[0] <= s);
+}
+inline size_t lowerBound(const std::vector<double>& v, double s) {
+  const double* base = v.data();
+  size_t n = v.size();
+  while (n > 1) {
+    const size_t half = n / 2;
+    base = base[half - 1] < s ? base + half : base;
+    n -= half;
+  }
+  return static_cast<size_t>(base - v.data()) + (n == 1 && base[0] < s);
+}
+
+// Value at s from the interval [i-1, i] that contains it (i = 0 or n: constant ends).
+inline Value valueIn(const TFTable& tf, size_t i, double s) {
+  if (i == 0) return pointValue(tf, 0);
+  if (i == tf.s_.size()) return pointValue(tf, i - 1);
+  return lerpValue(tf, i, s);
+}
+
+// Value on the right of s (the contract's value at s: the later point holds at a
+// step). *ub = first index with s_[i] > s.
+inline Value rightLimit(const TFTable& tf, double s, size_t* ub) {
+  *ub = upperBound(tf.s_, s);
+  return valueIn(tf, *ub, s);
+}
+
+// Value on the left of s (the first point holds at a step). *lb = first index with s_[i] >= s.
+inline Value leftLimit(const TFTable& tf, double s, size_t* lb) {
+  *lb = lowerBound(tf.s_, s);
+  return valueIn(tf, *lb, s);
+}
+
+// Composes one linear piece of path length len, front value f, back value k,
+// with W(a, b, &wf, &wb, &zeta) giving the colour weights.
+template <class W>
+inline void composePiece(const Value& f, const Value& k, double len, RayAccum& acc, W weights) {
+  const double a = f.t * len, b = k.t * len;
+  if (a == 0 && b == 0) return;  // invisible: zeta = 1, no colour
+  double wf, wb, zeta;
+  weights(a, b, &wf, &wb, &zeta);
+  acc.r += acc.T * (f.r * wf + k.r * wb);
+  acc.g += acc.T * (f.g * wf + k.g * wb);
+  acc.b += acc.T * (f.b * wf + k.b * wb);
+  acc.T *= zeta;
+}
+
+
+// The contract's segment split at every breakpoint strictly inside, each piece
+// composed front to back with its one-sided end values.
+template <class W>
+void integrateSplit(const TFTable& tf, double s0, double s1, double len, RayAccum& acc, W weights) {
+  if (!(len > 0) || acc.T == 0 || tf.s_.empty()) return;
+  if (s0 == s1) {
+    size_t ub;
+    const Value v = rightLimit(tf, s0, &ub);
+    composePiece(v, v, len, acc, weights);
+    return;
+  }
+  if (!(s0 == s0 && s1 == s1)) return;  // NaN scalar: nothing to integrate
+  const double inv = 1.0 / (s1 - s0);
+  const size_t n = tf.s_.size();
+  double x = 0;  // fraction of the segment done
+  Value front;
+  size_t k;
+  // One binary search for the front; the breakpoints inside are then walked
+  // one by one (each costs a piece anyway) up to the back.
+  if (s0 < s1) {
+    front = rightLimit(tf, s0, &k);  // k: first point with s > s0
+    while (k < n && tf.s_[k] < s1) {
+      size_t k2 = k;
+      while (k2 + 1 < n && tf.s_[k2 + 1] == tf.s_[k]) ++k2;  // a step: points k..k2 share s
+      const double xk = (tf.s_[k] - s0) * inv;
+      composePiece(front, pointValue(tf, k), len * (xk - x), acc, weights);
+      front = pointValue(tf, k2);
+      x = xk;
+      k = k2 + 1;
+      if (acc.T == 0) return;
+    }
+    // k: first point with s >= s1; the back takes the left limit at s1.
+  } else {
+    front = leftLimit(tf, s0, &k);  // k: first point with s >= s0; walk down from k - 1
+    while (k > 0 && tf.s_[k - 1] > s1) {
+      const size_t k2 = k - 1;
+      size_t k1 = k2;
+      while (k1 > 0 && tf.s_[k1 - 1] == tf.s_[k2]) --k1;  // a step: points k1..k2 share s
+      const double xk = (tf.s_[k2] - s0) * inv;
+      composePiece(front, pointValue(tf, k2), len * (xk - x), acc, weights);
+      front = pointValue(tf, k1);
+      x = xk;
+      k = k1;
+      if (acc.T == 0) return;
+    }
+    // k: first point with s > s1; the back takes the right limit at s1.
+  }
+  const Value back = valueIn(tf, k, s1);
+  composePiece(front, back, len * (1.0 - x), acc, weights);
+}
+
+}  // namespace detail
+}  // namespace zsweep
