@@ -39,6 +39,8 @@ interface DemoHandle {
   lastError: { code: string; message: string } | null;
   errors: { code: string; message: string }[];
   cspViolations: string[];
+  /** Every progress event, in order (cleared by the tests when they like). */
+  progress: { phase: string; fraction: number }[];
   ready: Promise<void>;
   loadUrl(url: string, opts?: { tf?: string; camera?: string; scalar?: string }): Promise<LoadReport>;
 }
@@ -101,6 +103,8 @@ const progressLabel = $('progress-label');
 const phaseNames = { read: 'Reading file', parse: 'Parsing', preprocess: 'Preprocessing', render: 'Rendering' } as const;
 viewer.on('progress', (e) => {
   const { phase, fraction } = e.detail;
+  handle.progress.push({ phase, fraction });
+  if (handle.progress.length > 1000) handle.progress.splice(0, 500);
   progress.value = fraction;
   progressLabel.textContent = phase === 'render' && fraction >= 1 ? 'Done' : `${phaseNames[phase]} ${Math.round(fraction * 100)}%`;
 });
@@ -301,6 +305,7 @@ const handle: DemoHandle = {
   lastError: null,
   errors: [],
   cspViolations,
+  progress: [],
   ready: Promise.resolve(),
   loadUrl,
 };

@@ -83,7 +83,11 @@ export class InteractionController {
 
   private onDown(e: PointerEvent): void {
     this.canvas.focus({ preventScroll: true });
-    this.canvas.setPointerCapture(e.pointerId);
+    try {
+      this.canvas.setPointerCapture(e.pointerId);
+    } catch {
+      // a synthetic or already released pointer cannot be captured; the drag still works
+    }
     const mode = e.button === 2 || e.button === 1 || e.shiftKey ? 'pan' : 'orbit';
     this.pointers.set(e.pointerId, { x: e.clientX, y: e.clientY, mode });
     if (this.pointers.size === 2) this.pinch = this.pinchState();

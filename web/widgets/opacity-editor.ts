@@ -149,7 +149,11 @@ export class OpacityEditor {
     }
     this.select(i);
     this.drag = { index: i, pointerId: e.pointerId };
-    this.canvas.setPointerCapture(e.pointerId);
+    try {
+      this.canvas.setPointerCapture(e.pointerId);
+    } catch {
+      // a synthetic or already released pointer cannot be captured
+    }
   }
 
   private onMove(e: PointerEvent): void {
