@@ -89,8 +89,10 @@ function defaultWasmUrls(): URL[] {
   } catch {
     // not available here (e.g. under a bundler's module runner): use the fixed places
   }
-  urls.push(new URL('../../dist/wasm/zsweep_core.wasm', import.meta.url));
-  urls.push(new URL('../wasm/zsweep_core.wasm', import.meta.url));
+  // Variables, not literals: browser bundlers would otherwise try to bundle these paths.
+  for (const rel of ['../../dist/wasm/zsweep_core.wasm', '../wasm/zsweep_core.wasm']) {
+    urls.push(new URL(rel, import.meta.url));
+  }
   return urls;
 }
 
