@@ -48,7 +48,7 @@ void integrateTable(const TFTable& tf, double s0, double s1, double len, RayAccu
 // C_seg = C_f * wf + C_b * wb, transmittance zeta = exp(-(a + b) / 2).
 void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta);
 
-// The same weights from a table, bicubic in (log-like m, log-odds of a / (a + b)),
+// The same weights from a table, bilinear in (log-like m, log-odds of a / (a + b)),
 // m = (a + b) / 2, with a short series for thin pieces; zeta = exp(-m) exactly.
 // |wf - exact| and |wb - exact| <= kTableWeightError * (1 - zeta) (measured
 // bound, tested), so a piece's colour is off by at most 2 kTableWeightError.

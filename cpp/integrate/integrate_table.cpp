@@ -8,14 +8,18 @@
 // same from thin to thick pieces; VTK's table, linear in tau D / (1 + tau D),
 // loses both ends) and a log2-odds of sigma (fine where either end's tau
 // nearly vanishes, where q changes fastest at large depth). 8 nodes per unit
-// of each: 187 x 323 floats (240 kB), Catmull-Rom bicubic. zeta = exp(-m) is
-// computed, not tabulated, so transmittance stays exact along long chains.
+// of each: 187 x 323 floats (240 kB, with a ghost node on each side), bilinear.
+// zeta = exp(-m) is computed, not tabulated, so transmittance stays exact
+// along long chains.
 // Below max(a, b) = 2^-6 a fourth-order series is used (relative 1e-9); from
 // m = 2^16 on, the closed forms.
 //
 // Error: |wf - exact|, |wb - exact| <= kTableWeightError * (1 - zeta); the
-// measured worst is 8e-6 (IntegrateTable.WeightErrorBound prints it), from the
-// cubic at m ~ 1..10, and ~1e-6 from float storage and the sigma clamp.
+// measured worst is 1.4e-4 at m ~ 1..10 (IntegrateTable.WeightErrorBound
+// prints it per decade), ~1e-6 from float storage and the sigma clamp.
+// Measured alternatives: Catmull-Rom bicubic on the same table gives 8e-6 but
+// is 1.4x slower than the exact closed forms (bilinear is ~0.7x); bilinear
+// with 16 nodes per unit gives 3.6e-5 from a 950 kB table.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -27,8 +31,8 @@
 
 namespace zsweep {
 
-// The stated bound: 2.5 times the worst measured over 1e-12..1e7 (380k samples).
-const double kTableWeightError = 2e-5;
+// The stated bound: 2 times the worst measured over 1e-12..1e7 (380k samples).
+const double kTableWeightError = 3e-4;
 
 namespace {
 
@@ -39,7 +43,7 @@ constexpr int kMExpMax = 16;       // ... to 2^16 (beyond: the closed forms)
 constexpr int kSExpMin = -20;      // sigma in [2^-20, 1 - 2^-20] (outside: clamped, error ~2^-20)
 constexpr int kNM = (kMExpMax - kMExpMin) * kSubM + 1;
 constexpr int kNS = (0 - 2 * kSExpMin) * kSubS + 1;
-constexpr int kRow = kNS + 2;      // one ghost node on each side for the cubic
+constexpr int kRow = kNS + 2;      // one ghost node on each side
 
 // A smooth (C2) monotone log2-like coordinate: exponent + p(mantissa - 1), p a
 // cubic with p(0) = 0, p(1) = 1 and derivatives matched across octaves (p'(0) =
@@ -101,15 +105,6 @@ const WeightTable& weightTable() {
   return t;
 }
 
-// Catmull-Rom weights at fraction t.
-inline void cubicWeights(double t, double w[4]) {
-  const double t2 = t * t, t3 = t2 * t;
-  w[0] = 0.5 * (-t3 + 2 * t2 - t);
-  w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
-  w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
-  w[3] = 0.5 * (t3 - t2);
-}
-
 }  // namespace
 
 void tableSegmentWeights(double a, double b, double* wf, double* wb, double* zeta) {
@@ -124,7 +119,9 @@ void tableSegmentWeights(double a, double b, double* wf, double* wb, double* zet
     return;
   }
   const double m = 0.5 * (a + b);
-  if (!(m < std::ldexp(1.0, kMExpMax))) {  // beyond the table (and NaN): the closed forms
+  if (a == b || !(m < std::ldexp(1.0, kMExpMax))) {
+    // Constant tau: the closed form is one exp, no cheaper from the table.
+    // Beyond the table (and NaN): the closed forms.
     linearSegmentWeights(a, b, wf, wb, zeta);
     return;
   }
@@ -138,13 +135,11 @@ void tableSegmentWeights(double a, double b, double* wf, double* wb, double* zet
   int i = static_cast<int>(x), j = static_cast<int>(y);
   if (i > kNM - 2) i = kNM - 2;
   if (j > kNS - 2) j = kNS - 2;
-  double wx[4], wy[4];
-  cubicWeights(x - i, wx);
-  cubicWeights(y - j, wy);
-  const float* p = &t.q[size_t(i) * kRow + j];  // node (i - 1, j - 1)
-  double q = 0;
-  for (int r = 0; r < 4; ++r, p += kRow)
-    q += wx[r] * (wy[0] * p[0] + wy[1] * p[1] + wy[2] * p[2] + wy[3] * p[3]);
+  const float* p = &t.q[size_t(i + 1) * kRow + j + 1];  // node (i, j)
+  const double ty = y - j, tx = x - i;
+  const double q0 = p[0] + ty * (double(p[1]) - p[0]);
+  const double q1 = p[kRow] + ty * (double(p[kRow + 1]) - p[kRow]);
+  const double q = q0 + tx * (q1 - q0);
   *wf = q * alpha;
   *wb = alpha - *wf;
   *zeta = z;

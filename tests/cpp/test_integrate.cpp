@@ -79,7 +79,9 @@ TEST(IntegrateWeights, MatchLongDoubleQuadratureRelative) {
       const double ez = std::fabs(zeta - (double)rz) / std::max((double)rz, 1e-300);
       EXPECT_LE(ef, 1e-9) << "a=" << a << " b=" << b << " wf=" << wf << " ref=" << (double)rf;
       EXPECT_LE(eb, 1e-9) << "a=" << a << " b=" << b << " wb=" << wb << " ref=" << (double)rb;
-      if (rz > 1e-290L) EXPECT_LE(ez, 1e-12) << "a=" << a << " b=" << b;
+      if (rz > 1e-290L) {
+        EXPECT_LE(ez, 1e-12) << "a=" << a << " b=" << b;
+      }
       const double e = std::max(ef, eb);
       if (e > worst) worst = e, worstA = a, worstB = b;
       EXPECT_GE(wf, 0.0);
@@ -158,7 +160,9 @@ TEST(IntegrateSpecial, ErfcxAndDawsonKnownValues) {
       e = se / (std::sqrt(3.141592653589793238462643383279502884L) * x);
       f = sd / (2 * (LD)x);
     }
-    if (x > 0) EXPECT_NEAR(special::dawson(x) / (double)f, 1.0, 1e-14) << x;
+    if (x > 0) {
+      EXPECT_NEAR(special::dawson(x) / (double)f, 1.0, 1e-14) << x;
+    }
     EXPECT_NEAR(special::erfcx(x) / (double)e, 1.0, 1e-14) << x;
   }
   EXPECT_EQ(special::dawson(0.0), 0.0);
@@ -339,7 +343,9 @@ TEST(IntegratePaper, SmallDepthMatchesExact) {
         double raw = std::fabs(p.T - e.T), resid = raw;
         for (int k = 0; k < 3; ++k) raw = std::max(raw, std::fabs(d[k])), resid = std::max(resid, std::fabs(d[k] - pr[k]));
         EXPECT_LE(resid, 1e-5) << c.name << " depth " << depth;
-        if (dtau == 0 || (p0.r == p1.r && p0.g == p1.g && p0.b == p1.b)) EXPECT_LE(raw, 1e-5) << c.name << " " << depth;
+        if (dtau == 0 || (p0.r == p1.r && p0.g == p1.g && p0.b == p1.b)) {
+          EXPECT_LE(raw, 1e-5) << c.name << " " << depth;
+        }
         std::printf("[paper] %-15s depth %g dir %d: max abs error vs exact %.3g, after the first-order model term %.3g\n",
                     c.name, depth, dir, raw, resid);
       }
