@@ -77,3 +77,16 @@ export function expectReadme(x: number, figure: string): void {
   const unit = 10 ** (exp - frac);
   expect(Math.abs(x - v), `${x} vs README ${figure}`).toBeLessThanOrEqual(unit / 2 + Math.abs(v) * 1e-12);
 }
+
+/**
+ * Element-wise identity of two numeric arrays (Object.is, so -0 and NaN count), reporting the
+ * first difference. Much faster than toEqual on arrays of 10^5 elements.
+ */
+export function expectSameArray(a: ArrayLike<number>, b: ArrayLike<number>, what = 'array'): void {
+  expect(a.length, `${what} length`).toBe(b.length);
+  for (let i = 0; i < a.length; i++) {
+    if (!Object.is(a[i], b[i])) {
+      expect(a[i], `${what}[${i}]`).toBe(b[i]);
+    }
+  }
+}

@@ -2,7 +2,7 @@
 import { describe, expect, it } from 'vitest';
 import { loadMesh, parseLegacyVtk } from '../../web/loaders/index';
 import type { MeshData } from '../../web/core/types';
-import { expectReadme, minMax, readPublic, readShared } from './helpers';
+import { expectReadme, expectSameArray, minMax, readPublic, readShared } from './helpers';
 
 interface Expect {
   file: string;
@@ -164,10 +164,10 @@ describe('legacy VTK: files that state things the table cannot', () => {
   it('lox_post_small: the FIELD original and the SCALARS re-encoding hold identical arrays', () => {
     const a = loadMesh(readShared('lox_post_small/original/post.vtk'));
     const b = loadMesh(readShared('lox_post_small/post_small_tet.vtk'));
-    expect(a.points).toEqual(b.points);
-    expect(a.connectivity).toEqual(b.connectivity);
-    expect(a.cellTypes).toEqual(b.cellTypes);
-    expect(a.scalars).toEqual(b.scalars);
+    expectSameArray(a.points, b.points, 'points');
+    expectSameArray(a.connectivity, b.connectivity, 'connectivity');
+    expectSameArray(a.cellTypes, b.cellTypes, 'cellTypes');
+    expectSameArray(a.scalars, b.scalars, 'scalars');
     // README: |x|, |y| <= 2.86 and z 0 .. 1.126 (printed to 3 and 4 digits).
     expectReadme(Math.max(-a.bounds[0], a.bounds[1], -a.bounds[2], a.bounds[3]), '2.86');
     expect(a.bounds[4]).toBe(0);
@@ -177,10 +177,10 @@ describe('legacy VTK: files that state things the table cannot', () => {
   it('notch_stress: the 5.1 original (double) and the 4.2 re-encoding (float) agree', () => {
     const a = loadMesh(readShared('notch_stress/original/notch_stress_fixed.vtk'), { scalar: 'Nodal Stress-normed' });
     const b = loadMesh(readShared('notch_stress/notch_stress.vtk'));
-    expect(Array.from(a.points, Math.fround)).toEqual(Array.from(b.points));
-    expect(a.connectivity).toEqual(b.connectivity);
-    expect(a.cellTypes).toEqual(b.cellTypes);
-    expect(a.scalars).toEqual(b.scalars);
+    expectSameArray(Array.from(a.points, Math.fround), b.points, 'points as float32');
+    expectSameArray(a.connectivity, b.connectivity, 'connectivity');
+    expectSameArray(a.cellTypes, b.cellTypes, 'cellTypes');
+    expectSameArray(a.scalars, b.scalars, 'scalars');
   });
 
   it('fea_bracket_tet: only a cell scalar, averaged to points and reported', () => {

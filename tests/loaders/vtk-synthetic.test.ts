@@ -3,7 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { loadMesh, parseLegacyVtk } from '../../web/loaders/index';
 import type { MeshData } from '../../web/core/types';
 import { LEGACY_SCALARS, LEGACY_VARIANTS, MODEL_CELLS, MODEL_POINTS, MODEL_TYPES, NP } from './fixtures';
-import { enc, expectZError, readFixture, readShared } from './helpers';
+import { enc, expectSameArray, expectZError, readFixture, readShared } from './helpers';
 import type { LegacyBlock, NamedArray, NumType, SerialMesh } from './serialize';
 import { writeLegacyVtk } from './serialize';
 
@@ -68,10 +68,10 @@ function toAscii(bytes: Uint8Array, version: '4.2' | '5.1'): { ascii: Uint8Array
 }
 
 function sameMesh(a: MeshData, b: MeshData): void {
-  expect(a.points).toEqual(b.points);
-  expect(a.cellTypes).toEqual(b.cellTypes);
-  expect(a.connectivity).toEqual(b.connectivity);
-  expect(a.scalars).toEqual(b.scalars);
+  expectSameArray(a.points, b.points, 'points');
+  expectSameArray(a.cellTypes, b.cellTypes, 'cellTypes');
+  expectSameArray(a.connectivity, b.connectivity, 'connectivity');
+  expectSameArray(a.scalars, b.scalars, 'scalars');
   expect(a.scalarRange).toEqual(b.scalarRange);
   expect(a.bounds).toEqual(b.bounds);
   expect(a.report.availableScalars).toEqual(b.report.availableScalars);

@@ -3,7 +3,7 @@ import { zlibSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { loadMesh } from '../../web/loaders/index';
 import { MODEL_CELLS, MODEL_CELL_SCALARS, MODEL_POINTS, MODEL_POINT_SCALARS, MODEL_TYPES, NP, VTU_VARIANTS, vtuModel } from './fixtures';
-import { enc, expectReadme, expectZError, readFixture, readShared } from './helpers';
+import { enc, expectSameArray, expectReadme, expectZError, readFixture, readShared } from './helpers';
 import type { VtuMesh } from './serialize';
 import { encodeValues, writeVtu } from './serialize';
 
@@ -55,10 +55,10 @@ describe('VTU: the FEA bracket (quadratic tetrahedra, compressed, cell scalar on
     const ref = loadMesh(readShared('fea_bracket/fea_bracket_tet.vtk'));
     expect(m.report.points).toBe(16468);
     expect(m.report.cellCounts).toEqual({ tetra: 56786, pyramid: 0, wedge: 0, hexahedron: 0 });
-    expect(m.points).toEqual(ref.points);
-    expect(m.connectivity).toEqual(ref.connectivity);
-    expect(m.cellTypes).toEqual(ref.cellTypes);
-    expect(m.scalars).toEqual(ref.scalars);
+    expectSameArray(m.points, ref.points, 'points');
+    expectSameArray(m.connectivity, ref.connectivity, 'connectivity');
+    expectSameArray(m.cellTypes, ref.cellTypes, 'cellTypes');
+    expectSameArray(m.scalars, ref.scalars, 'scalars');
     expect(m.report.scalarName).toBe('Equivalent (von-Mises) Stress (psi)');
     expect(m.report.conversions).toEqual([
       '56786 cells of VTK type 24 (quadratic tetra) reduced to their corner nodes as type 10 (tetra)',

@@ -356,10 +356,10 @@ function readPiece(piece: XmlElement, r: VtuReader, f: FileInfo): Piece {
   const connEl = byName('connectivity');
   const offEl = byName('offsets');
   const typesEl = byName('types');
-  let offsets = new Uint32Array(1);
-  let connectivity = new Uint32Array(0);
+  let offsets: Uint32Array = new Uint32Array(1);
+  let connectivity: Uint32Array = new Uint32Array(0);
   let badId: BadId | undefined;
-  let cellTypes = new Uint8Array(0);
+  let cellTypes: Uint8Array = new Uint8Array(0);
   if (nc > 0 || connEl) {
     if (!connEl || !offEl || !typesEl) {
       throw new ZSweepError('PARSE_ERROR', `${where(cellsEl ?? piece)}: <Cells> needs DataArrays named connectivity, offsets and types`);

@@ -56,9 +56,9 @@ function isWs(c: number): boolean {
 export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
   const n = b.length;
   let p = 0;
-  const fail = (msg: string, at = p): never => {
+  function fail(msg: string, at = p): never {
     throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(b, at)}: ${msg}`);
-  };
+  }
   const indexOf = (s: string, from: number): number => {
     const c0 = s.charCodeAt(0);
     let i = from;
