@@ -3,23 +3,24 @@
 // erfcx / Dawson closed forms.
 //
 // The table holds q = wf / (1 - zeta), the front colour's share of the piece's
-// opacity, as a function of m = (a + b) / 2 in [2^-7, 2^16) and sigma =
+// opacity, as a function of m = (a + b) / 2 in [2^-7, 40) and sigma =
 // a / (a + b). Coordinates: a smooth log2 of m (so relative resolution is the
 // same from thin to thick pieces; VTK's table, linear in tau D / (1 + tau D),
 // loses both ends) and a log2-odds of sigma (fine where either end's tau
 // nearly vanishes, where q changes fastest at large depth). 8 nodes per unit
-// of each: 187 x 323 floats (240 kB, with a ghost node on each side), bilinear.
+// of each: 107 x 323 floats (138 kB, with a ghost node on each side), bilinear.
 // zeta = exp(-m) is computed, not tabulated, so transmittance stays exact
 // along long chains.
-// Below max(a, b) = 2^-6 a fourth-order series is used (relative 1e-9); from
-// m = 2^16 on, the closed forms.
+// Below max(a, b) = 2^-6 a fourth-order series is used (relative 1e-9); for
+// constant tau and from m = 40 on, the exact closed forms.
 //
 // Error: |wf - exact|, |wb - exact| <= kTableWeightError * (1 - zeta); the
 // measured worst is 1.4e-4 at m ~ 1..10 (IntegrateTable.WeightErrorBound
 // prints it per decade), ~1e-6 from float storage and the sigma clamp.
-// Measured alternatives: Catmull-Rom bicubic on the same table gives 8e-6 but
-// is 1.4x slower than the exact closed forms (bilinear is ~0.7x); bilinear
-// with 16 nodes per unit gives 3.6e-5 from a 950 kB table.
+// Speed (min of repeated runs, this machine): ~21 ns vs 26 ns for the closed
+// forms at depths 0.1..10, the same elsewhere. Measured alternatives: bicubic
+// Catmull-Rom on this table, 8e-6 but 1.4x slower than the closed forms;
+// bilinear with 16 nodes per unit, 3.6e-5 from a 4x larger table.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -39,7 +40,7 @@ namespace {
 constexpr int kSubM = 8;           // nodes per octave of m
 constexpr int kSubS = 8;           // nodes per unit of the sigma coordinate
 constexpr int kMExpMin = -7;       // m from 2^-7 ...
-constexpr int kMExpMax = 16;       // ... to 2^16 (beyond: the closed forms)
+constexpr int kMExpMax = 6;        // ... to 2^6 (the table is used up to m = 40)
 constexpr int kSExpMin = -20;      // sigma in [2^-20, 1 - 2^-20] (outside: clamped, error ~2^-20)
 constexpr int kNM = (kMExpMax - kMExpMin) * kSubM + 1;
 constexpr int kNS = (0 - 2 * kSExpMin) * kSubS + 1;
@@ -101,7 +102,7 @@ struct WeightTable {
 };
 
 const WeightTable& weightTable() {
-  static const WeightTable t;  // ~50k exact evaluations, once
+  static const WeightTable t;  // ~35k exact evaluations, once
   return t;
 }
 
@@ -119,9 +120,9 @@ void tableSegmentWeights(double a, double b, double* wf, double* wb, double* zet
     return;
   }
   const double m = 0.5 * (a + b);
-  if (a == b || !(m < std::ldexp(1.0, kMExpMax))) {
-    // Constant tau: the closed form is one exp, no cheaper from the table.
-    // Beyond the table (and NaN): the closed forms.
+  if (a == b || !(m < 40)) {
+    // Constant tau: the closed form is one exp, no cheaper from the table. Past
+    // m = 40 the closed form needs one erfcx / Dawson only, no slower. NaN too.
     linearSegmentWeights(a, b, wf, wb, zeta);
     return;
   }
