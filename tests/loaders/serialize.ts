@@ -108,8 +108,12 @@ export function encodeValues(values: ArrayLike<number>, type: NumType, little: b
 
 /** ASCII form of a value of `type`: shortest text that reads back to the same value. */
 function asText(v: number, type: NumType): string {
-  if (type === 'float32') return String(Math.fround(v));
-  return String(v);
+  return num(type === 'float32' ? Math.fround(v) : v);
+}
+
+/** String(v), except that -0 keeps its sign. */
+export function num(v: number): string {
+  return Object.is(v, -0) ? '-0' : String(v);
 }
 
 function textValues(values: ArrayLike<number>, type: NumType, perLine = 9): string {
@@ -252,7 +256,7 @@ export function writeToff(points: ArrayLike<number>, scalars: ArrayLike<number>,
   const np = points.length / 3;
   let s = '# written by the zsweep loader tests\n';
   s += twoLineHeader ? `${np}\n${cells.length}\n` : `${np} ${cells.length}\n`;
-  for (let i = 0; i < np; i++) s += `${points[3 * i]} ${points[3 * i + 1]} ${points[3 * i + 2]} ${scalars[i]}\n`;
+  for (let i = 0; i < np; i++) s += `${num(points[3 * i])} ${num(points[3 * i + 1])} ${num(points[3 * i + 2])} ${num(scalars[i])}\n`;
   for (const c of cells) s += c.join(' ') + '\n';
   return new TextEncoder().encode(s);
 }
