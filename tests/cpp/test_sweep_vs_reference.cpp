@@ -10,6 +10,7 @@
 #include "reference/reference.h"
 #include "support/image_compare.h"
 #include "support/meshes.h"
+#include "support/sweep_render.h"
 
 namespace {
 
@@ -60,36 +61,7 @@ Camera makeCamera(const double eye[3], const double target[3], const double up[3
   return c;
 }
 
-struct Rendered {
-  std::vector<uint8_t> rgba8;
-  std::vector<float> rgba;
-};
-
-Rendered renderSweep(const zstest::Mesh& mesh, const TransferFunction& tf, const Camera& cam,
-                     const RenderOptions& opt) {
-  Rendered out;
-  zsweep::Renderer r;
-  zsweep::Status st = r.setMesh(mesh.input());
-  EXPECT_TRUE(st.ok()) << st.message;
-  st = r.setTransferFunction(tf);
-  EXPECT_TRUE(st.ok()) << st.message;
-  st = r.setCamera(cam);
-  EXPECT_TRUE(st.ok()) << st.message;
-  st = r.setOptions(opt);
-  EXPECT_TRUE(st.ok()) << st.message;
-  st = r.render();
-  EXPECT_TRUE(st.ok()) << st.message;
-  if (!st.ok() || r.width() != opt.width || r.height() != opt.height) return out;
-  size_t n = static_cast<size_t>(opt.width) * opt.height * 4;
-  out.rgba8.assign(r.rgba8(), r.rgba8() + n);
-  out.rgba.assign(r.rgbaFloat(), r.rgbaFloat() + n);
-  // rgba8() is the opaque composite over the background (its alpha byte is not
-  // the coverage); alpha = 1 - T is compared through rgbaFloat(), quantised as
-  // the contract quantises every channel.
-  for (size_t i = 3; i < n; i += 4)
-    out.rgba8[i] = static_cast<uint8_t>(std::floor(255.0 * std::min(1.0f, std::max(0.0f, out.rgba[i])) + 0.5));
-  return out;
-}
+using zstest::Rendered;
 
 // Renders with both and checks the tolerances; returns the reference image.
 zsref::Image compareWithReference(const std::string& name, const zstest::Mesh& mesh,
@@ -103,10 +75,10 @@ zsref::Image compareWithReference(const std::string& name, const zstest::Mesh& m
   std::string err;
   EXPECT_TRUE(ref.setMesh(mesh.input(), &err)) << err;
   zsref::Image want = ref.render(tf, cam, opt);
-  Rendered got = renderSweep(mesh, tf, cam, opt);
+  Rendered got = zstest::renderSweep(mesh, tf, cam, opt);
   if (sweep_out) *sweep_out = got;
-  if (got.rgba8.size() != want.rgba8.size()) {
-    ADD_FAILURE() << name << ": no image";
+  if (!got.ok()) {
+    ADD_FAILURE() << name << ": " << got.error;
     return want;
   }
   // The scene must show something for the comparison to mean anything.
