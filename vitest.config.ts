@@ -1,10 +1,10 @@
-import { defineConfig } from 'vitest/config';
+import { configDefaults, defineConfig } from 'vitest/config';
 
 // Unit tests run in Node; browser tests (tests/browser) belong to Playwright.
 export default defineConfig({
   test: {
     include: ['tests/loaders/**/*.test.ts', 'tests/**/*.test.ts'],
-    exclude: ['tests/browser/**', '**/node_modules/**'],
+    exclude: [...configDefaults.exclude, 'tests/browser/**'],
     environment: 'node',
     testTimeout: 30000,
   },
