@@ -1,9 +1,9 @@
 /** VTU: every encoding variant, the real FEA file (quadratic tets), hand-written and bad files. */
 import { zlibSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
-import { loadMesh } from '../../web/loaders/index';
+import { loadMesh, parseVtu } from '../../web/loaders/index';
 import { MODEL_CELLS, MODEL_CELL_SCALARS, MODEL_POINTS, MODEL_POINT_SCALARS, MODEL_TYPES, NP, VTU_VARIANTS, vtuModel } from './fixtures';
-import { enc, expectSameArray, expectReadme, expectZError, readFixture, readShared } from './helpers';
+import { enc, expectSameArray, expectReadme, expectZError, minMax, readFixture, readShared } from './helpers';
 import type { VtuMesh } from './serialize';
 import { encodeValues, writeVtu } from './serialize';
 
@@ -68,6 +68,18 @@ describe('VTU: the FEA bracket (quadratic tetrahedra, compressed, cell scalar on
     // 102,578 file points - 86,110 mid-edge nodes = 16,468, as the README says.
     expect(102578 - 86110).toBe(16468);
     ['-2', '2', '-2', '2', '0', '3.25'].forEach((b, i) => expectReadme(m.bounds[i], b));
+  });
+
+  it('holds the README counts and cell-scalar range before linearisation', () => {
+    const p = parseVtu(bytes);
+    expect(p.points.length / 3).toBe(102578);
+    expect(p.cellTypes.length).toBe(56786);
+    expect(p.cellTypes.every((t) => t === 24)).toBe(true);
+    expect(p.connectivity.length).toBe(56786 * 10);
+    expect(p.arrays.map((a) => `${a.name} (${a.association})`)).toEqual(['Equivalent (von-Mises) Stress (psi) (cell)']);
+    const [lo, hi] = minMax(p.arrays[0].read());
+    expectReadme(lo, '0.014035');
+    expectReadme(hi, '23.269');
   });
 
   it('fails cleanly when truncated at several points', () => {
