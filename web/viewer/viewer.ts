@@ -399,8 +399,11 @@ export class Viewer extends EventTarget {
     if (this.inFlight || !this.wanted || this.disposed) return;
     const { reduced } = this.wanted;
     this.wanted = null;
+    // This frame serves the requests made so far; later ones wait for the next frame.
+    const batch = this.waiters;
+    this.waiters = [];
     if (!this.state.report) {
-      this.settle(null, new ZSweepError('NO_MESH', 'no mesh loaded: load a file first'));
+      this.settle(batch, null, new ZSweepError('NO_MESH', 'no mesh loaded: load a file first'));
       return;
     }
     const scale = reduced ? this.options.interactionScale : 1;
@@ -429,25 +432,23 @@ export class Viewer extends EventTarget {
         this.lastResult = result;
         this.emit('progress', { phase: 'render', fraction: 1 });
         this.emit('render', result);
-        this.settle(result, null);
+        this.settle(batch, result, null);
       })
-      .catch((err) => this.settle(null, this.report(err)))
+      .catch((err) => this.settle(batch, null, this.report(err)))
       .finally(() => {
         this.inFlight = false;
         this.pump();
       });
   }
 
-  /** Serves the waiters a frame satisfies; waiters that need a full frame keep waiting. */
-  private settle(result: RenderResult | null, err: ZSweepError | null): void {
-    const left: FrameWaiter[] = [];
-    for (const w of this.waiters) {
+  /** Serves the waiters of a frame it satisfies; those that need a full frame wait on. */
+  private settle(batch: FrameWaiter[], result: RenderResult | null, err: ZSweepError | null): void {
+    for (const w of batch) {
       if (err) w.reject(err);
       else if (result && (!w.needFull || !result.reduced)) w.resolve(result);
-      else left.push(w);
+      else this.waiters.push(w);
     }
-    this.waiters = left;
-    if (left.length && !this.wanted) this.wanted = { reduced: false };
+    if (this.waiters.length && !this.wanted) this.wanted = { reduced: false };
   }
 
   private drawHere(pixels: Uint8ClampedArray, w: number, h: number, dw: number, dh: number, full: boolean): void {

@@ -2,11 +2,10 @@
  *  opacity scale, and save/load of the contract's TF JSON. Plain labelled form controls,
  *  so keyboards and screen readers work without extra ARIA. */
 import { ZSweepError } from '../core/errors';
-import type { TransferFunctionJSON } from '../core/types';
 import { parseTransferFunction } from '../core/validate';
 import { PRESETS } from './colormaps';
 import { formatNumber } from './opacity-editor';
-import type { TransferFunctionModel } from './tf-model';
+import type { EditorState, TransferFunctionModel, TransferFunctionWithEditor } from './tf-model';
 
 let nextId = 1;
 const uid = (base: string) => `${base}-${nextId++}`;
@@ -144,7 +143,7 @@ export class OpacityScale implements Widget {
     this.element.className = 'zs-scale';
     this.slider = document.createElement('input');
     this.slider.type = 'range';
-    this.slider.step = '0.01';
+    this.slider.step = 'any'; // any value: a step grid would move the scale on first touch
     this.slider.id = uid('zs-scale');
     this.output = document.createElement('output');
     this.output.htmlFor.add(this.slider.id);
@@ -182,15 +181,18 @@ export class OpacityScale implements Widget {
   }
 }
 
-/** Reads a TF JSON file (the contract's format), validated. */
-export async function readTransferFunctionFile(file: Blob): Promise<TransferFunctionJSON> {
+/** Reads a TF JSON file (the contract's format), validated; editor metadata is kept. */
+export async function readTransferFunctionFile(file: Blob): Promise<TransferFunctionWithEditor> {
   let json: unknown;
   try {
     json = JSON.parse(await file.text());
   } catch (err) {
     throw new ZSweepError('INVALID_TRANSFER_FUNCTION', `not JSON: ${(err as Error).message}`);
   }
-  return parseTransferFunction(json);
+  const tf: TransferFunctionWithEditor = parseTransferFunction(json);
+  const editor = (json as { editor?: unknown }).editor;
+  if (editor !== undefined) tf.editor = editor as EditorState;
+  return tf;
 }
 
 /** Offers data as a file download. */
