@@ -558,6 +558,11 @@ TEST(Reference, GeneratedMeshesAreConforming) {
     EXPECT_TRUE(zstest::boundaryIsConvex(m, &why)) << "seed " << seed << ": " << why;
     EXPECT_TRUE(zstest::isDelaunay(m, &why)) << "seed " << seed << ": " << why;
     EXPECT_GT(m.numCells(), 600u);
+    // Every point is a vertex: with a closed, convex boundary and matching
+    // volumes the tets then fill exactly the convex hull of the points.
+    std::vector<bool> used(m.numPoints(), false);
+    for (uint32_t v : m.conn) used[v] = true;
+    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << "seed " << seed;
   }
   struct Case {
     const char* name;

@@ -163,9 +163,9 @@ TEST(SweepVsReference, MixedCellTypes) {
   for (uint8_t t : {10, 12, 13, 14}) ASSERT_NE(std::count(m.types.begin(), m.types.end(), t), 0);
   m.setScalars([](double x, double y, double z) { return 0.15 + 0.17 * x + 0.1 * y * y + 0.2 * z; });
   const double eye[3] = {5.5, -4, 4}, tgt[3] = {2, 1, 0.5};
-  compareWithReference("mixed_ortho", m, tfMany(2.0), makeCamera(eye, tgt, kUpZ, false, 5), 96, 64);
+  compareWithReference("mixed_ortho", m, tfMany(2.0), makeCamera(eye, tgt, kUpZ, false, 3.4), 96, 64);
   const double eye2[3] = {-2.5, 4.5, 3}, tgt2[3] = {2, 0.8, 0.5};
-  compareWithReference("mixed_persp", m, tfWarm(2.0), makeCamera(eye2, tgt2, kUpZ, true, 50), 96, 64);
+  compareWithReference("mixed_persp", m, tfWarm(2.0), makeCamera(eye2, tgt2, kUpZ, true, 34), 96, 64);
 }
 
 TEST(SweepVsReference, MixedCellTypesCameraInside) {
