@@ -200,7 +200,7 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
       }
     }
   }
-  constexpr uint32_t kNone = 0xffffffffu;
+  constexpr uint32_t kNone = kNoCell;
   std::vector<uint32_t> neighbor(nslots, kNone);  // kNone: boundary or collapsed
   std::vector<uint8_t> is_boundary_vertex(np, 0);
   std::vector<uint8_t> slot_valid(nslots, 0);
@@ -244,14 +244,22 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
     for (uint32_t s = slot_offset[c]; s < slot_offset[c + 1]; ++s)
       if (neighbor[s] != kNone) state[neighbor[s]] = kEssential;
   }
+  m.cell_flags.assign(nc, 0);
+  m.kept_slot_offset.push_back(0);
   for (size_t c = 0; c < nc; ++c) {
     if (state[c] == kDropped) continue;
     uint16_t mask = 0;
-    for (uint32_t s = slot_offset[c]; s < slot_offset[c + 1]; ++s)
+    for (uint32_t s = slot_offset[c]; s < slot_offset[c + 1]; ++s) {
       if (slot_valid[s] && neighbor[s] == kNone) mask |= uint16_t(1u << (s - slot_offset[c]));
+      m.kept_neighbors.push_back(neighbor[s]);
+    }
+    if (mask) m.cell_flags[c] |= 1;
     m.kept.push_back(uint32_t(c));
     m.kept_boundary_mask.push_back(mask);
+    m.kept_slot_offset.push_back(uint32_t(m.kept_neighbors.size()));
   }
+  m.kept_neighbors.shrink_to_fit();
+  m.kept_slot_offset.shrink_to_fit();
   neighbor = std::vector<uint32_t>();
   slot_valid = std::vector<uint8_t>();
   slot_offset = std::vector<uint32_t>();
@@ -308,11 +316,17 @@ double cellSignedVolume(uint8_t type, const uint32_t* v, const double* points) {
   return rawVolume(*cf, v, points) * referenceSign(type);
 }
 
+double outwardSign(uint8_t type) {
+  static const double sign[4] = {referenceSign(10), referenceSign(12), referenceSign(13), referenceSign(14)};
+  return sign[type == 10 ? 0 : type == 12 ? 1 : type == 13 ? 2 : 3];
+}
+
 size_t Mesh::memoryBytes() const {
   return points.capacity() * sizeof(double) + scalars.capacity() * sizeof(float) + cell_types.capacity() +
          (cell_offsets.capacity() + connectivity.capacity() + kept.capacity() + use_offsets.capacity() +
           use_cells.capacity()) * sizeof(uint32_t) +
-         kept_boundary_mask.capacity() * sizeof(uint16_t) + (kept_smin.capacity() + kept_smax.capacity()) * sizeof(float);
+         kept_boundary_mask.capacity() * sizeof(uint16_t) +
+         (kept_slot_offset.capacity() + kept_neighbors.capacity()) * sizeof(uint32_t) + cell_flags.capacity() + (kept_smin.capacity() + kept_smax.capacity()) * sizeof(float);
 }
 
 Status buildMesh(const MeshInput& in, Mesh* out, LoadReport* report) {

@@ -11,6 +11,8 @@
 
 namespace zsweep {
 
+constexpr uint32_t kNoCell = 0xffffffffu;
+
 struct Mesh {
   size_t num_points = 0;
   std::vector<double> points;  // xyz
@@ -24,10 +26,14 @@ struct Mesh {
   // kept cell, a bit per triangle slot (cellTriangles order): 1 = boundary.
   std::vector<uint32_t> kept;
   std::vector<uint16_t> kept_boundary_mask;
+  // Per kept cell and triangle slot, the cell on the other side (kNoCell on
+  // the boundary): kept_neighbors[kept_slot_offset[k] + slot].
+  std::vector<uint32_t> kept_slot_offset, kept_neighbors;
+  // Per cell (all cells): bit 0 set if the cell has a boundary triangle.
+  std::vector<uint8_t> cell_flags;
   // Vertex use sets over kept cells: use_cells[use_offsets[v] .. use_offsets[v+1]) index `kept`.
   std::vector<uint32_t> use_offsets;
   std::vector<uint32_t> use_cells;
-  // Per-vertex scalar range of the kept cells incident... (not needed) and bounds.
   double bounds[6] = {0, 0, 0, 0, 0, 0};
   double scalar_min = 0, scalar_max = 0;
   // Per kept cell: scalar range over its vertices, for skipping invisible cells.
@@ -44,5 +50,9 @@ Status buildMesh(const MeshInput& in, Mesh* out, LoadReport* report);
 // Signed volume with the sign convention of VTK's reference cells (positive for
 // a correctly ordered cell).
 double cellSignedVolume(uint8_t type, const uint32_t* v, const double* points);
+
+// +1 or -1: the factor that makes (b - a) x (c - a) of a cellTriangles()
+// triangle point out of a positively oriented cell of this type.
+double outwardSign(uint8_t type);
 
 }  // namespace zsweep

@@ -12,20 +12,27 @@
 namespace zsweep {
 
 constexpr uint32_t kNil = 0xffffffffu;
+// Intersection flags: the triangle is on the mesh boundary (flips
+// inside/outside); the cell behind it along the ray is invisible; the cell in
+// front of it is invisible. A segment is left out only when both its ends say
+// so, which also holds when warped cells make crossings come out of order.
+constexpr uint32_t kFlipsInside = 1, kSkipAfter = 2, kSkipBefore = 4;
 
 struct ListNode {
   double z;    // view depth (orders the list)
   float s;     // scalar at the intersection
-  uint32_t boundary;  // 1 if the triangle is on the mesh boundary (flips inside/outside)
+  uint32_t flags;  // kFlipsInside | kSkipAfter | kSkipBefore
   uint32_t prev, next;
 };
 
 struct PixelState {
   uint32_t head = kNil, tail = kNil, count = 0;
-  uint8_t has_last = 0, inside = 0, pad0 = 0, pad1 = 0;
+  uint8_t has_last = 0, inside = 0, last_flags = 0, pad = 0;
   float last_s = 0;
   double last_z = 0;
-  float r = 0, g = 0, b = 0, T = 1;
+  // Kept in double between compositing passes so where the passes fall
+  // (which depends on K and on skipped work) never changes the result.
+  double r = 0, g = 0, b = 0, T = 1;
 };
 
 class PixelLists {
@@ -53,7 +60,7 @@ class PixelLists {
   }
 
   // Inserts from the tail; returns how many places before the tail it landed.
-  uint32_t insert(uint32_t p, double z, float s, uint32_t boundary) {
+  uint32_t insert(uint32_t p, double z, float s, uint32_t flags) {
     uint32_t n;
     if (free_ != kNil) {
       n = free_;
@@ -66,7 +73,7 @@ class PixelLists {
     ListNode& nd = nodes_[n];
     nd.z = z;
     nd.s = s;
-    nd.boundary = boundary;
+    nd.flags = flags;
     uint32_t after = px.tail, depth = 0;
     while (after != kNil && nodes_[after].z > z) {
       after = nodes_[after].prev;

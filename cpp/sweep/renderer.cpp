@@ -48,6 +48,7 @@ Status Renderer::setTransferFunction(const TransferFunction& tf) {
   if (!st.ok()) return st;
   impl_->tf = std::move(t);
   impl_->has_tf = true;
+  impl_->sweep.transferFunctionChanged();
   return Status::success();
 }
 
@@ -70,6 +71,7 @@ Status Renderer::setOptions(const RenderOptions& o) {
   for (double b : o.background)
     if (!(b >= 0 && b <= 1)) return bad("background components must be in [0, 1]");
   if (o.initial_k < 1 || o.initial_k > (1 << 20)) return bad("initial K must be between 1 and 2^20");
+  if (o.threads < 1 || o.threads > 64) return bad("threads must be between 1 and 64");
   impl_->options = o;
   return Status::success();
 }

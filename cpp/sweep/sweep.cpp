@@ -1,10 +1,23 @@
 #include "sweep/sweep.h"
 
+// Native builds and the Emscripten pthread build run tiles on several threads.
+#if !defined(ZSWEEP_HAVE_THREADS)
+#if !defined(__EMSCRIPTEN__) || defined(__EMSCRIPTEN_PTHREADS__)
+#define ZSWEEP_HAVE_THREADS 1
+#else
+#define ZSWEEP_HAVE_THREADS 0
+#endif
+#endif
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#if ZSWEEP_HAVE_THREADS
+#include <thread>
+#endif
 
 namespace zsweep {
 
@@ -304,11 +317,70 @@ int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin,
   return k;
 }
 
-void Sweep::collectFaces() {
+void Sweep::updateVisibility() {
+  // Depends on the mesh and the transfer function only, so a camera move
+  // reuses it.
+  if (visibility_valid_) return;
+  const Mesh& m = *mesh_;
+  visible_.resize(m.numCells());
+  for (size_t c = 0; c < m.numCells(); ++c) {
+    const uint32_t* v = m.cellVertices(c);
+    const int n = cellVertexCount(m.cell_types[c]);
+    float lo = m.scalars[v[0]], hi = lo;
+    for (int i = 1; i < n; ++i) {
+      lo = std::min(lo, m.scalars[v[i]]);
+      hi = std::max(hi, m.scalars[v[i]]);
+    }
+    visible_[c] = tf_->maxTau(lo, hi) > 0;
+  }
+  visibility_valid_ = true;
+}
+
+void Sweep::markSkippedCells(bool skip_invisible, RenderStats* stats) {
+  // A kept cell is left out when it cannot touch the image: wholly beyond one
+  // side of it, or invisible with only invisible, non-boundary neighbours (all
+  // its faces then lie between invisible cells). Boundary cells keep every
+  // face so the inside/outside parity and every integrated segment stay as
+  // they would be without skipping.
+  const Mesh& m = *mesh_;
+  const size_t nk = m.kept.size();
+  cell_skip_.assign(nk, 0);
+  for (size_t k = 0; k < nk; ++k) {
+    const size_t c = m.kept[k];
+    const uint32_t* v = m.cellVertices(c);
+    const int n = cellVertexCount(m.cell_types[c]);
+    bool all_simple = true;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (int i = 0; i < n; ++i) {
+      all_simple &= simple_[v[i]] != 0;
+      x0 = std::min(x0, sx_[v[i]]); x1 = std::max(x1, sx_[v[i]]);
+      y0 = std::min(y0, sy_[v[i]]); y1 = std::max(y1, sy_[v[i]]);
+    }
+    // A margin of a pixel covers the snapping of vertices to 1/256 pixel.
+    if (all_simple && (x1 < -1 || y1 < -1 || x0 > width_ + 1 || y0 > height_ + 1)) {
+      cell_skip_[k] = 1;
+      ++stats->cells_skipped_offscreen;
+      continue;
+    }
+    if (!skip_invisible || visible_[c] || (m.cell_flags[c] & 1)) continue;
+    bool needed = false;
+    for (uint32_t s = m.kept_slot_offset[k]; s < m.kept_slot_offset[k + 1] && !needed; ++s) {
+      const uint32_t nb = m.kept_neighbors[s];
+      needed = nb != kNoCell && (visible_[nb] || (m.cell_flags[nb] & 1));
+    }
+    if (!needed) {
+      cell_skip_[k] = 2;
+      ++stats->cells_skipped_invisible;
+    }
+  }
+}
+
+void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
   // The sweep proper (paper section 2): vertices in depth order; at each, the
   // faces for which it is the first vertex in the order. A face shared by two
   // kept cells is met twice at its event and recorded once.
   const Mesh& mesh = *mesh_;
+  const bool persp = view_->perspective;
   faces_.clear();
   uint32_t tri[kMaxCellTriangles][3];
   struct Seen { uint32_t a, b, c; };
@@ -334,9 +406,11 @@ void Sweep::collectFaces() {
     const uint32_t rv = rank_[v];
     for (uint32_t u = mesh.use_offsets[v]; u < mesh.use_offsets[v + 1]; ++u) {
       const uint32_t kc = mesh.use_cells[u];
+      if (cell_skip_[kc]) continue;
       const size_t c = mesh.kept[kc];
       const uint16_t mask = mesh.kept_boundary_mask[kc];
-      const int n = cellTriangles(*cellFaces(mesh.cell_types[c]), mesh.cellVertices(c), tri);
+      const uint8_t type = mesh.cell_types[c];
+      const int n = cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
       for (int j = 0; j < n; ++j) {
         const uint32_t* t = tri[j];
         if (t[0] != v && t[1] != v && t[2] != v) continue;
@@ -351,7 +425,42 @@ void Sweep::collectFaces() {
           if (seen[q].a == a && seen[q].b == b && seen[q].c == cc) { dup = true; break; }
         if (dup) continue;
         if (nseen < int(sizeof(seen) / sizeof(seen[0]))) seen[nseen++] = {a, b, cc};
-        faces_.push_back({{t[0], t[1], t[2]}, (epoch << 1) | ((mask >> j) & 1u)});
+        uint32_t flags = (mask >> j) & 1u;
+        if (skip_invisible && !flags) {
+          // Interior face: which of its two cells lies behind it along the
+          // rays? Its outward normal against the view direction tells.
+          const uint32_t nb = mesh.kept_neighbors[mesh.kept_slot_offset[kc] + j];
+          const bool vis_c = visible_[c] || (mesh.cell_flags[c] & 1);
+          const bool vis_nb = nb != kNoCell && (visible_[nb] || (mesh.cell_flags[nb] & 1));
+          if (!vis_c && !vis_nb) {
+            ++stats->faces_skipped_invisible;
+            continue;
+          }
+          // Facing from the winding of the snapped screen triangle, the very
+          // coordinates the rasterizer tests samples with, so near edge-on
+          // faces agree with the coverage; y points down on screen, which
+          // makes positive area mean the rays leave c. Faces that get clipped
+          // use their view-space normal (the view frame is left-handed, hence
+          // the minus).
+          double facing;
+          if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
+            const double x0 = std::nearbyint(sx_[t[0]] * kSubpixel), y0 = std::nearbyint(sy_[t[0]] * kSubpixel);
+            const double x1 = std::nearbyint(sx_[t[1]] * kSubpixel), y1 = std::nearbyint(sy_[t[1]] * kSubpixel);
+            const double x2 = std::nearbyint(sx_[t[2]] * kSubpixel), y2 = std::nearbyint(sy_[t[2]] * kSubpixel);
+            facing = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) * outwardSign(type);
+          } else {
+            const glm::dvec3& p0 = vq_[t[0]];
+            const glm::dvec3 nrm = glm::cross(vq_[t[1]] - p0, vq_[t[2]] - p0) * -outwardSign(type);
+            facing = persp ? glm::dot(nrm, p0) : nrm.z;
+          }
+          if (facing != 0) {
+            const bool behind_visible = facing > 0 ? vis_nb : vis_c;  // > 0: the rays leave c here
+            const bool front_visible = facing > 0 ? vis_c : vis_nb;
+            if (!behind_visible) flags |= kSkipAfter;
+            if (!front_visible) flags |= kSkipBefore;
+          }
+        }
+        faces_.push_back({{t[0], t[1], t[2]}, (epoch << 3) | flags});
       }
     }
   }
@@ -395,7 +504,7 @@ void Sweep::binFaces() {
   }
 }
 
-void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t boundary, double smin, double smax) {
+void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax) {
   const bool persp = view_->perspective;
   RenderStats& st = w.stats;
   PixelLists& L = w.lists;
@@ -406,7 +515,7 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t boundary
     double s = persp ? a2 / a1 : a2;
     s = std::min(smax, std::max(smin, s));
     const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
-    const uint32_t depth = L.insert(p, z, float(s), boundary);
+    const uint32_t depth = L.insert(p, z, float(s), flags);
     ++st.insertion_depth_histogram[depth < 3 ? depth : 3];
     ++st.intersections;
     const uint32_t cnt = L.pixel(p).count;
@@ -437,7 +546,7 @@ uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
         while (px.head != kNil) {
           const ListNode& nd = L.node(px.head);
           if (nd.z > zl) break;
-          if (px.has_last && px.inside) {
+          if (px.has_last && px.inside && !((px.last_flags & kSkipAfter) && (nd.flags & kSkipBefore))) {
             double t0 = px.last_z * tscale, t1 = nd.z * tscale;
             double s0 = px.last_s, s1 = nd.s;
             if (t1 > 0 && t1 > t0) {
@@ -449,13 +558,14 @@ uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
               else integrateExact(tf, s0, s1, t1 - t0, acc);
             }
           }
-          px.inside ^= uint8_t(nd.boundary);
+          px.inside ^= uint8_t(nd.flags & kFlipsInside);
+          px.last_flags = uint8_t(nd.flags);
           px.last_z = nd.z;
           px.last_s = nd.s;
           px.has_last = 1;
           L.popHead(p);
         }
-        px.r = float(acc.r); px.g = float(acc.g); px.b = float(acc.b); px.T = float(acc.T);
+        px.r = acc.r; px.g = acc.g; px.b = acc.b; px.T = acc.T;
       }
       if (px.count > 0) {
         max_left = std::max(max_left, px.count);
@@ -472,7 +582,7 @@ void Sweep::writeTile(const TileWorker& w, const RenderOptions& opt) {
     for (int ix = 0; ix < w.w; ++ix) {
       const PixelState& px = w.lists.pixel(size_t(iy) * w.w + ix);
       const size_t p = size_t(iy + w.oy) * size_t(width_) + size_t(ix + w.ox);
-      const double T = std::min(1.0, std::max(0.0, double(px.T)));
+      const double T = std::min(1.0, std::max(0.0, px.T));
       const double c[3] = {px.r + T * opt.background[0], px.g + T * opt.background[1], px.b + T * opt.background[2]};
       for (int k = 0; k < 3; ++k) {
         const double v = std::isfinite(c[k]) ? std::min(1.0, std::max(0.0, c[k])) : 0.0;
@@ -496,13 +606,13 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
     for (int iy = 0; iy < w.h; ++iy)
       for (int ix = 0; ix < w.w; ++ix) {
         const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
-        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], 1);
+        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside);
       }
   RasterVertex tris[10][3];
   uint32_t epoch = 0;
   for (uint32_t i = tile_offsets_[tile]; i < tile_offsets_[tile + 1]; ++i) {
     const FaceRec& f = faces_[tile_faces_[i]];
-    const uint32_t e = f.epoch_boundary >> 1;
+    const uint32_t e = f.epoch_flags >> 3;
     if (e != epoch || w.k_trigger) {
       // Every face of this tile before f is projected and every later one
       // lies at depth >= f's first vertex: entries up to there are final.
@@ -520,7 +630,7 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
     }
     double smin, smax;
     const int nt = projectFace(f.v, tris, &smin, &smax);
-    for (int k = 0; k < nt; ++k) rasterize(w, tris[k], f.epoch_boundary & 1u, smin, smax);
+    for (int k = 0; k < nt; ++k) rasterize(w, tris[k], f.epoch_flags & 7u, smin, smax);
   }
   composite(w, 0, true);
   w.stats.final_k = std::max(w.stats.final_k, w.k);
@@ -545,26 +655,58 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   seed_z_.clear();
   seed_s_.clear();
   if (view.perspective) seedEyeCell(mesh, view);
-  collectFaces();
+  if (opt.skip_invisible) updateVisibility();
+  auto tc = Clock::now();
+  markSkippedCells(opt.skip_invisible, stats);
+  collectFaces(opt.skip_invisible, stats);
+  stats->collect_ms = msSince(tc);
+  tc = Clock::now();
   binFaces();
+  stats->bin_ms = msSince(tc);
   stats->faces_projected = faces_.size();
 
   const size_t np = size_t(width_) * size_t(height_);
   rgba8_.resize(np * 4);
   rgbaf_.resize(np * 4);
-  TileWorker w;
+  // Tiles are independent once the faces are binned: workers take them from
+  // a shared counter, each with its own lists, and write disjoint pixels.
+  const int ntiles = tiles_x_ * tiles_y_;
+  int nthreads = std::max(1, std::min(opt.threads, ntiles));
+#if !ZSWEEP_HAVE_THREADS
+  nthreads = 1;
+#endif
+  std::vector<TileWorker> workers(static_cast<size_t>(nthreads));
+  std::vector<size_t> peak(static_cast<size_t>(nthreads), 0);
+  std::atomic<int> next{0};
+  auto work = [&](int id) {
+    TileWorker& w = workers[size_t(id)];
+    for (int t; (t = next.fetch_add(1)) < ntiles;) {
+      renderTile(w, t, opt);
+      peak[size_t(id)] = std::max(peak[size_t(id)], w.lists.bytes());
+    }
+  };
+  tc = Clock::now();
+#if ZSWEEP_HAVE_THREADS
+  std::vector<std::thread> pool;
+  for (int i = 1; i < nthreads; ++i) pool.emplace_back(work, i);
+  work(0);
+  for (std::thread& th : pool) th.join();
+#else
+  work(0);
+#endif
+  stats->tiles_ms = msSince(tc);
+  stats->threads_used = uint32_t(nthreads);
   size_t lists_peak = 0;
-  for (int t = 0; t < tiles_x_ * tiles_y_; ++t) {
-    renderTile(w, t, opt);
-    lists_peak = std::max(lists_peak, w.lists.bytes());
+  for (int i = 0; i < nthreads; ++i) {
+    const RenderStats& ws = workers[size_t(i)].stats;
+    stats->intersections += ws.intersections;
+    stats->max_list_length = std::max(stats->max_list_length, ws.max_list_length);
+    stats->threshold_doublings += ws.threshold_doublings;
+    stats->final_k = std::max(stats->final_k, ws.final_k);
+    stats->compositing_passes += ws.compositing_passes;
+    for (int k = 0; k < 4; ++k) stats->insertion_depth_histogram[k] += ws.insertion_depth_histogram[k];
+    lists_peak += peak[size_t(i)];
   }
-  const RenderStats& ws = w.stats;
-  stats->intersections = ws.intersections;
-  stats->max_list_length = ws.max_list_length;
-  stats->threshold_doublings = ws.threshold_doublings;
-  stats->final_k = ws.final_k;
-  stats->compositing_passes = ws.compositing_passes;
-  for (int k = 0; k < 4; ++k) stats->insertion_depth_histogram[k] = ws.insertion_depth_histogram[k];
   stats->peak_memory_bytes = lists_peak + vq_.capacity() * sizeof(glm::dvec3) +
                              (sx_.capacity() + sy_.capacity()) * sizeof(double) + simple_.capacity() +
                              (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +

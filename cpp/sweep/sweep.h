@@ -20,7 +20,11 @@ class Sweep {
  public:
   static constexpr int kTileSize = 32;
 
-  void meshChanged() { prev_order_.clear(); }
+  void meshChanged() {
+    prev_order_.clear();
+    visibility_valid_ = false;
+  }
+  void transferFunctionChanged() { visibility_valid_ = false; }
   void render(const Mesh& mesh, const TFTable& tf, const View& view, const RenderOptions& opt, RenderStats* stats);
   void releaseFrame();
   const uint8_t* rgba8() const { return rgba8_.empty() ? nullptr : rgba8_.data(); }
@@ -37,7 +41,7 @@ class Sweep {
   // before its event (paper section 2); a tile composites when it changes.
   struct FaceRec {
     uint32_t v[3];
-    uint32_t epoch_boundary;  // epoch << 1 | boundary bit
+    uint32_t epoch_flags;  // epoch << 3 | kSkipBefore | kSkipAfter | kFlipsInside
   };
   // The state of one worker rendering one tile at a time.
   struct TileWorker {
@@ -52,12 +56,14 @@ class Sweep {
   void sortVertices(bool reuse, RenderStats* stats);
   void setupPerspective(const Mesh& mesh, const View& view);
   void seedEyeCell(const Mesh& mesh, const View& view);
-  void collectFaces();
+  void updateVisibility();
+  void markSkippedCells(bool skip_invisible, RenderStats* stats);
+  void collectFaces(bool skip_invisible, RenderStats* stats);
   void binFaces();
   // Screen triangles of a face after near-plane and guard-band clipping.
   int projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const;
   void renderTile(TileWorker& w, int tile, const RenderOptions& opt);
-  void rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t boundary, double smin, double smax);
+  void rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax);
   uint32_t composite(TileWorker& w, double zlimit, bool final);
   void writeTile(const TileWorker& w, const RenderOptions& opt);
 
@@ -76,6 +82,9 @@ class Sweep {
   std::vector<uint32_t> tile_offsets_, tile_faces_;
   std::vector<double> seed_z_;  // eye inside a cell: per pixel, the crossing behind the eye
   std::vector<float> seed_s_;
+  std::vector<uint8_t> visible_;  // per cell: tau > 0 somewhere on its scalar range
+  bool visibility_valid_ = false;
+  std::vector<uint8_t> cell_skip_;  // per kept cell: 1 off screen, 2 invisible with invisible neighbours
   std::vector<uint8_t> rgba8_;
   std::vector<float> rgbaf_;
 };

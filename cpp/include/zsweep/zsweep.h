@@ -95,6 +95,10 @@ struct RenderOptions {
   double background[3] = {0, 0, 0};
   int initial_k = 16;       // list-length threshold K of the delayed compositing
   bool reuse_order = true;  // start the vertex sort from the previous frame's order
+  int threads = 1;          // image tiles rendered in parallel (1 = the calling thread only)
+  // Leave out cells the transfer function makes invisible (tau = 0 over their
+  // scalar range) and cells off screen; the image is bit-identical either way.
+  bool skip_invisible = true;
 };
 
 struct RenderStats {
@@ -113,6 +117,14 @@ struct RenderStats {
   // Insertions that landed 0, 1, 2, 3+ places before the tail of the list.
   uint64_t insertion_depth_histogram[4] = {0, 0, 0, 0};
   uint64_t peak_memory_bytes = 0;
+  // Work left out because the scene does not need it.
+  uint64_t cells_skipped_invisible = 0;  // tau = 0 over the cell's scalar range (and not on the boundary)
+  uint64_t cells_skipped_offscreen = 0;  // wholly outside the image
+  uint64_t faces_skipped_invisible = 0;  // interior faces between two invisible cells
+  uint32_t threads_used = 1;
+  double collect_ms = 0;  // the sweep over vertices that lists faces in order
+  double bin_ms = 0;      // sorting faces into image tiles
+  double tiles_ms = 0;    // projecting and compositing the tiles
 };
 
 class Renderer {
