@@ -35,6 +35,8 @@ interface DemoHandle {
   fullFrames: number;
   loads: number;
   lastRender: RenderResult | null;
+  /** The latest reduced-resolution preview frame. */
+  lastPreview: RenderResult | null;
   lastLoad: LoadReport | null;
   lastError: { code: string; message: string } | null;
   errors: { code: string; message: string }[];
@@ -153,6 +155,7 @@ function showStats(r: RenderResult): void {
 viewer.on('render', (e) => {
   handle.frames++;
   if (!e.detail.reduced) handle.fullFrames++;
+  else handle.lastPreview = e.detail;
   handle.lastRender = e.detail;
   showStats(e.detail);
 });
@@ -301,6 +304,7 @@ const handle: DemoHandle = {
   fullFrames: 0,
   loads: 0,
   lastRender: null,
+  lastPreview: null,
   lastLoad: null,
   lastError: null,
   errors: [],

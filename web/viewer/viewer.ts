@@ -304,6 +304,7 @@ export class Viewer extends EventTarget {
    *  frame (latest wins). `preview` accepts a reduced-resolution frame (as while dragging). */
   render(opts: { preview?: boolean } = {}): Promise<RenderResult> {
     const preview = opts.preview ?? false;
+    if (this.disposed) return Promise.reject(new ZSweepError('ABORTED', 'the viewer was disposed'));
     return new Promise<RenderResult>((resolve, reject) => {
       this.waiters.push({ needFull: !preview, resolve, reject });
       this.requestFrame(preview);

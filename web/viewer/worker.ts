@@ -83,14 +83,21 @@ async function handle(msg: ToWorker): Promise<void> {
           linearizeQuadratic: msg.linearizeQuadratic,
         });
       } catch (err) {
-        // Anything a loader throws that is not a ZSweepError is still a file it could not read.
-        throw err instanceof ZSweepError ? err : new ZSweepError('PARSE_ERROR', `${msg.fileName}: ${serialize(err, 'PARSE_ERROR').message}`);
+        // Name the file; anything a loader throws that is not a ZSweepError is still a file it could not read.
+        const e = serialize(err, 'PARSE_ERROR');
+        throw new ZSweepError(e.code, e.message.includes(msg.fileName) ? e.message : `${msg.fileName}: ${e.message}`);
       }
       const parseMs = performance.now() - t0;
       progress('parse', 1);
       progress('preprocess', 0);
       const t1 = performance.now();
-      const core = r.setMesh(mesh);
+      let core;
+      try {
+        core = r.setMesh(mesh);
+      } catch (err) {
+        const e = serialize(err, 'INTERNAL');
+        throw new ZSweepError(e.code, `${msg.fileName}: ${e.message}`);
+      }
       const preprocessMs = performance.now() - t1;
       progress('preprocess', 1);
       const report: LoadReport = {
