@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Builds the given parts (default: all): wasm, ts, web (when package.json has a
-# build:web script), native.
+# build:web script), native, wasm-tests (the gtest suite compiled to WASM).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 parts=("$@")
-if [ ${#parts[@]} -eq 0 ]; then parts=(wasm ts web native); fi
+if [ ${#parts[@]} -eq 0 ]; then parts=(wasm ts web native wasm-tests); fi
 has_script() { node -e 'process.exit(require("./package.json").scripts?.[process.argv[1]] ? 0 : 1)' "$1"; }
 for part in "${parts[@]}"; do
   case "$part" in
@@ -13,6 +13,7 @@ for part in "${parts[@]}"; do
     web)
       if has_script build:web; then echo "== build: viewer"; npm run --silent build:web; fi ;;
     native) echo "== build: native core and tests"; bash scripts/build-native.sh ;;
-    *) echo "build.sh: unknown part '$part' (wasm, ts, web, native)" >&2; exit 2 ;;
+    wasm-tests) echo "== build: gtest suite as WebAssembly"; bash scripts/build-wasm-tests.sh ;;
+    *) echo "build.sh: unknown part '$part' (wasm, ts, web, native, wasm-tests)" >&2; exit 2 ;;
   esac
 done

@@ -1,5 +1,5 @@
-// Totals the results the runners wrote (ctest JUnit XML, vitest and Playwright
-// JSON) into one closing line: "N passed, N failed" (", N skipped" if any).
+// Totals the results the runners wrote (ctest JUnit XML, gtest, vitest and
+// Playwright JSON) into one closing line: "N passed, N failed" (", N skipped" if any).
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 
@@ -20,6 +20,17 @@ if (existsSync(ctest)) {
   failed += f;
   skipped += s;
   parts.push(`ctest ${total - f - s}/${total}`);
+}
+const gtestWasm = join(dir, 'gtest-wasm.json');
+if (existsSync(gtestWasm)) {
+  const j = JSON.parse(readFileSync(gtestWasm, 'utf8'));
+  const total = j.tests ?? 0;
+  const f = (j.failures ?? 0) + (j.errors ?? 0);
+  const s = j.disabled ?? 0;
+  passed += total - f;
+  failed += f;
+  skipped += s;
+  parts.push(`gtest-wasm ${total - f}/${total}`);
 }
 for (const name of ['vitest-unit', 'vitest-wasm']) {
   const file = join(dir, `${name}.json`);

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite: setup, build, native ctest, type check, vitest (unit, then
+# The whole test suite: setup, build, native ctest, the gtest suite as WASM under
+# Node, type check, vitest (unit, then
 # the WASM-under-Node and CLI tests), Playwright. Every test step runs even when an
 # earlier one fails; the exit status is non-zero if any failed. The last line
 # totals the tests of all runners.
@@ -20,6 +21,10 @@ step() {
 }
 
 step "native ctest" ctest --test-dir build/native --output-on-failure -j2 --output-junit "$PWD/$results/ctest.xml"
+# The same gtest suite compiled to WebAssembly, under Node. Excluded: the one test
+# that asserts several threads were used (the browser module is single-threaded).
+step "gtest as WASM under Node" node build/wasm-tests/cpp/bindings/zsweep_tests_wasm.cjs \
+  --gtest_filter=-Skipping.ThreadsGiveTheSameImage --gtest_output="json:$PWD/$results/gtest-wasm.json"
 step "type check" npx tsc --noEmit -p .
 step "vitest unit" npx vitest run --exclude 'tests/wasm/**' --exclude 'tests/cli/**' \
   --reporter=default --reporter=json --outputFile.json="$results/vitest-unit.json"

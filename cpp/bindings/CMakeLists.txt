@@ -49,3 +49,28 @@ target_link_options(zsweep_wasm PRIVATE
   -sEXPORTED_RUNTIME_METHODS=HEAPU8
   "SHELL:--pre-js ${ZSWEEP_PRE_JS}")
 set_property(TARGET zsweep_wasm APPEND PROPERTY LINK_DEPENDS ${ZSWEEP_PRE_JS})
+
+# The native GoogleTest suite (tests/cpp) compiled to WASM and run under Node,
+# so the core is tested as it runs in the browser (32-bit size_t, wasm float
+# semantics). Off by default: npm test configures it in its own build tree.
+option(ZSWEEP_WASM_TESTS "Build tests/cpp as zsweep_tests_wasm.js (run with node)" OFF)
+if(ZSWEEP_WASM_TESTS)
+  set(ZSWEEP_GTEST_SOURCE_DIR /usr/src/googletest/googletest CACHE PATH "GoogleTest sources (libgtest-dev)")
+  set(gtest_disable_pthreads ON CACHE BOOL "" FORCE)
+  add_subdirectory(${ZSWEEP_GTEST_SOURCE_DIR} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  target_compile_options(gtest PRIVATE -fwasm-exceptions)
+  target_compile_options(gtest_main PRIVATE -fwasm-exceptions)
+  set(ZSWEEP_TESTS_DIR ${PROJECT_SOURCE_DIR}/tests/cpp)
+  file(GLOB ZSWEEP_WASM_TEST_SOURCES CONFIGURE_DEPENDS ${ZSWEEP_TESTS_DIR}/*.cpp
+    ${ZSWEEP_TESTS_DIR}/reference/*.cpp ${ZSWEEP_TESTS_DIR}/support/*.cpp)
+  add_executable(zsweep_tests_wasm ${ZSWEEP_WASM_TEST_SOURCES})
+  target_include_directories(zsweep_tests_wasm PRIVATE ${ZSWEEP_TESTS_DIR})
+  target_link_libraries(zsweep_tests_wasm PRIVATE zsweep_core gtest gtest_main)
+  # CommonJS glue: .cjs, since package.json says "type": "module".
+  set_target_properties(zsweep_tests_wasm PROPERTIES SUFFIX ".cjs")
+  target_link_options(zsweep_tests_wasm PRIVATE
+    -O3 -fwasm-exceptions -sENVIRONMENT=node -sNODERAWFS=1 -sEXIT_RUNTIME=1
+    -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sTOTAL_STACK=8MB
+    "SHELL:--pre-js ${CMAKE_CURRENT_SOURCE_DIR}/node_tests.pre.js")
+  set_property(TARGET zsweep_tests_wasm APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/node_tests.pre.js)
+endif()
