@@ -248,17 +248,25 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
   m.kept_slot_offset.push_back(0);
   for (size_t c = 0; c < nc; ++c) {
     if (state[c] == kDropped) continue;
-    uint16_t mask = 0;
+    uint16_t mask = 0, owned = 0;
     for (uint32_t s = slot_offset[c]; s < slot_offset[c + 1]; ++s) {
-      if (slot_valid[s] && neighbor[s] == kNone) mask |= uint16_t(1u << (s - slot_offset[c]));
-      m.kept_neighbors.push_back(neighbor[s]);
+      const uint16_t bit = uint16_t(1u << (s - slot_offset[c]));
+      const uint32_t nb = neighbor[s];
+      if (slot_valid[s] && nb == kNone) mask |= bit;
+      // Each face is projected once: by its only kept cell, or by the lower
+      // of two kept ones. A triangle a collapsed cell shares with itself
+      // bounds nothing and is left out.
+      if (slot_valid[s] && (nb == kNone || state[nb] == kDropped || nb > c)) owned |= bit;
+      m.kept_neighbors.push_back(nb);
     }
     if (mask) m.cell_flags[c] |= 1;
     m.kept.push_back(uint32_t(c));
     m.kept_boundary_mask.push_back(mask);
+    m.kept_owned_mask.push_back(owned);
     m.kept_slot_offset.push_back(uint32_t(m.kept_neighbors.size()));
   }
   m.kept_neighbors.shrink_to_fit();
+  m.kept_owned_mask.shrink_to_fit();
   m.kept_slot_offset.shrink_to_fit();
   neighbor = std::vector<uint32_t>();
   slot_valid = std::vector<uint8_t>();
@@ -325,7 +333,7 @@ size_t Mesh::memoryBytes() const {
   return points.capacity() * sizeof(double) + scalars.capacity() * sizeof(float) + cell_types.capacity() +
          (cell_offsets.capacity() + connectivity.capacity() + kept.capacity() + use_offsets.capacity() +
           use_cells.capacity()) * sizeof(uint32_t) +
-         kept_boundary_mask.capacity() * sizeof(uint16_t) +
+         (kept_boundary_mask.capacity() + kept_owned_mask.capacity()) * sizeof(uint16_t) +
          (kept_slot_offset.capacity() + kept_neighbors.capacity()) * sizeof(uint32_t) + cell_flags.capacity() + (kept_smin.capacity() + kept_smax.capacity()) * sizeof(float);
 }
 

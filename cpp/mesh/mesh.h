@@ -26,6 +26,9 @@ struct Mesh {
   // kept cell, a bit per triangle slot (cellTriangles order): 1 = boundary.
   std::vector<uint32_t> kept;
   std::vector<uint16_t> kept_boundary_mask;
+  // Per kept cell, a bit per triangle slot this cell projects (every unique
+  // face is owned by exactly one kept cell).
+  std::vector<uint16_t> kept_owned_mask;
   // Per kept cell and triangle slot, the cell on the other side (kNoCell on
   // the boundary): kept_neighbors[kept_slot_offset[k] + slot].
   std::vector<uint32_t> kept_slot_offset, kept_neighbors;

@@ -376,24 +376,27 @@ void Sweep::markSkippedCells(bool skip_invisible, RenderStats* stats) {
 }
 
 void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
-  // The sweep proper (paper section 2): vertices in depth order; at each, the
-  // faces for which it is the first vertex in the order. A face shared by two
-  // kept cells is met twice at its event and recorded once.
+  // The sweep proper (paper section 2). Events are the vertices in depth
+  // order; a face is projected at the event of its first vertex in that
+  // order. Listing faces cell by cell (each unique face from its owning
+  // cell) and then bucketing them by event gives the same order as visiting
+  // each vertex's use set, with one pass over the cells instead of one per
+  // cell vertex and no per-event hash of seen faces.
   const Mesh& mesh = *mesh_;
   const bool persp = view_->perspective;
-  faces_.clear();
-  uint32_t tri[kMaxCellTriangles][3];
-  struct Seen { uint32_t a, b, c; };
-  Seen seen[64 * kMaxCellTriangles];
+  const size_t nv = order_.size();
+
+  // z-targets: when the sweep reaches one, compositing up to it is safe and
+  // the next target is the farthest vertex adjacent to it. epoch[r] counts
+  // the targets reached up to event r.
+  std::vector<uint32_t> epoch(nv);
   double ztarget = -std::numeric_limits<double>::infinity();
-  uint32_t epoch = 0;
-  for (size_t i = 0; i < order_.size(); ++i) {
+  uint32_t e = 0;
+  for (size_t i = 0; i < nv; ++i) {
     const uint32_t v = order_[i];
     const double zv = vq_[v].z;
     if (zv >= ztarget) {
-      // z-target reached: compositing up to here is safe; the next target is
-      // the farthest vertex adjacent to v.
-      ++epoch;
+      ++e;
       ztarget = zv;
       for (uint32_t u = mesh.use_offsets[v]; u < mesh.use_offsets[v + 1]; ++u) {
         const size_t c = mesh.kept[mesh.use_cells[u]];
@@ -402,67 +405,72 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
         for (int k = 0; k < n; ++k) ztarget = std::max(ztarget, vq_[cv[k]].z);
       }
     }
-    int nseen = 0;
-    const uint32_t rv = rank_[v];
-    for (uint32_t u = mesh.use_offsets[v]; u < mesh.use_offsets[v + 1]; ++u) {
-      const uint32_t kc = mesh.use_cells[u];
-      if (cell_skip_[kc]) continue;
-      const size_t c = mesh.kept[kc];
-      const uint16_t mask = mesh.kept_boundary_mask[kc];
-      const uint8_t type = mesh.cell_types[c];
-      const int n = cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
-      for (int j = 0; j < n; ++j) {
-        const uint32_t* t = tri[j];
-        if (t[0] != v && t[1] != v && t[2] != v) continue;
-        if (triangleCollapsed(t)) continue;
-        if (rank_[t[0]] < rv || rank_[t[1]] < rv || rank_[t[2]] < rv) continue;
-        uint32_t a = t[0], b = t[1], cc = t[2];
-        if (a > b) std::swap(a, b);
-        if (b > cc) std::swap(b, cc);
-        if (a > b) std::swap(a, b);
-        bool dup = false;
-        for (int q = 0; q < nseen; ++q)
-          if (seen[q].a == a && seen[q].b == b && seen[q].c == cc) { dup = true; break; }
-        if (dup) continue;
-        if (nseen < int(sizeof(seen) / sizeof(seen[0]))) seen[nseen++] = {a, b, cc};
-        uint32_t flags = (mask >> j) & 1u;
-        if (skip_invisible && !flags) {
-          // Interior face: which of its two cells lies behind it along the
-          // rays? Its outward normal against the view direction tells.
-          const uint32_t nb = mesh.kept_neighbors[mesh.kept_slot_offset[kc] + j];
-          const bool vis_c = visible_[c] || (mesh.cell_flags[c] & 1);
-          const bool vis_nb = nb != kNoCell && (visible_[nb] || (mesh.cell_flags[nb] & 1));
-          if (!vis_c && !vis_nb) {
-            ++stats->faces_skipped_invisible;
-            continue;
-          }
-          // Facing from the winding of the snapped screen triangle, the very
-          // coordinates the rasterizer tests samples with, so near edge-on
-          // faces agree with the coverage; y points down on screen, which
-          // makes positive area mean the rays leave c. Faces that get clipped
-          // use their view-space normal (the view frame is left-handed, hence
-          // the minus).
-          double facing;
-          if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
-            const double x0 = std::nearbyint(sx_[t[0]] * kSubpixel), y0 = std::nearbyint(sy_[t[0]] * kSubpixel);
-            const double x1 = std::nearbyint(sx_[t[1]] * kSubpixel), y1 = std::nearbyint(sy_[t[1]] * kSubpixel);
-            const double x2 = std::nearbyint(sx_[t[2]] * kSubpixel), y2 = std::nearbyint(sy_[t[2]] * kSubpixel);
-            facing = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) * outwardSign(type);
-          } else {
-            const glm::dvec3& p0 = vq_[t[0]];
-            const glm::dvec3 nrm = glm::cross(vq_[t[1]] - p0, vq_[t[2]] - p0) * -outwardSign(type);
-            facing = persp ? glm::dot(nrm, p0) : nrm.z;
-          }
-          if (facing != 0) {
-            const bool behind_visible = facing > 0 ? vis_nb : vis_c;  // > 0: the rays leave c here
-            const bool front_visible = facing > 0 ? vis_c : vis_nb;
-            if (!behind_visible) flags |= kSkipAfter;
-            if (!front_visible) flags |= kSkipBefore;
-          }
+    epoch[i] = e;
+  }
+
+  std::vector<FaceRec> unsorted;
+  std::vector<uint32_t> event;
+  unsorted.reserve(mesh.kept.size() * 2 + 16);
+  event.reserve(mesh.kept.size() * 2 + 16);
+  uint32_t tri[kMaxCellTriangles][3];
+  for (size_t kc = 0; kc < mesh.kept.size(); ++kc) {
+    if (cell_skip_[kc]) continue;
+    const size_t c = mesh.kept[kc];
+    const uint16_t mask = mesh.kept_boundary_mask[kc], owned = mesh.kept_owned_mask[kc];
+    const uint8_t type = mesh.cell_types[c];
+    const int n = cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
+    for (int j = 0; j < n; ++j) {
+      if (!((owned >> j) & 1u)) continue;
+      const uint32_t* t = tri[j];
+      uint32_t flags = (mask >> j) & 1u;
+      if (skip_invisible && !flags) {
+        // Interior face: which of its two cells lies behind it along the
+        // rays, and which in front?
+        const uint32_t nb = mesh.kept_neighbors[mesh.kept_slot_offset[kc] + j];
+        const bool vis_c = visible_[c] || (mesh.cell_flags[c] & 1);
+        const bool vis_nb = nb != kNoCell && (visible_[nb] || (mesh.cell_flags[nb] & 1));
+        if (!vis_c && !vis_nb) {
+          ++stats->faces_skipped_invisible;
+          continue;
         }
-        faces_.push_back({{t[0], t[1], t[2]}, (epoch << 3) | flags});
+        // Facing from the winding of the snapped screen triangle, the very
+        // coordinates the rasterizer tests samples with, so near edge-on
+        // faces agree with the coverage; y points down on screen, which
+        // makes positive area mean the rays leave c. Faces that get clipped
+        // use their view-space normal (the view frame is left-handed, hence
+        // the minus).
+        double facing;
+        if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
+          const double x0 = std::nearbyint(sx_[t[0]] * kSubpixel), y0 = std::nearbyint(sy_[t[0]] * kSubpixel);
+          const double x1 = std::nearbyint(sx_[t[1]] * kSubpixel), y1 = std::nearbyint(sy_[t[1]] * kSubpixel);
+          const double x2 = std::nearbyint(sx_[t[2]] * kSubpixel), y2 = std::nearbyint(sy_[t[2]] * kSubpixel);
+          facing = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) * outwardSign(type);
+        } else {
+          const glm::dvec3& p0 = vq_[t[0]];
+          const glm::dvec3 nrm = glm::cross(vq_[t[1]] - p0, vq_[t[2]] - p0) * -outwardSign(type);
+          facing = persp ? glm::dot(nrm, p0) : nrm.z;
+        }
+        if (facing != 0) {
+          const bool behind_visible = facing > 0 ? vis_nb : vis_c;  // > 0: the rays leave c here
+          const bool front_visible = facing > 0 ? vis_c : vis_nb;
+          if (!behind_visible) flags |= kSkipAfter;
+          if (!front_visible) flags |= kSkipBefore;
+        }
       }
+      unsorted.push_back({{t[0], t[1], t[2]}, flags});
+      event.push_back(std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]}));
     }
+  }
+
+  // Bucket by event (counting sort, stable).
+  std::vector<uint32_t> start(nv + 1, 0);
+  for (uint32_t r : event) ++start[r + 1];
+  for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
+  faces_.resize(unsorted.size());
+  for (size_t f = 0; f < unsorted.size(); ++f) {
+    FaceRec rec = unsorted[f];
+    rec.epoch_flags |= epoch[event[f]] << 3;
+    faces_[start[event[f]]++] = rec;
   }
 }
 
