@@ -28,7 +28,7 @@ using zsweep::Status;
 using zsweep::StatusCode;
 
 // Bump when the layout of an exported array (stats, load report, camera) changes.
-constexpr uint32_t kAbiVersion = 1;
+constexpr uint32_t kAbiVersion = 2;
 
 // zs_get_stats writes these f64 values, in this order:
 //  0 preprocess_ms   1 render_ms        2 sort_ms        3 order_reused (0/1)
@@ -36,7 +36,9 @@ constexpr uint32_t kAbiVersion = 1;
 //  7 threshold_doublings                8 final_k        9 compositing_passes
 // 10 cells_kept     11 cells_total  12..15 insertion_depth_histogram[0..3]
 // 16 peak_memory_bytes
-constexpr uint32_t kStatsFields = 17;
+// 17 cells_skipped_invisible  18 cells_skipped_offscreen  19 faces_skipped_invisible
+// 20 threads_used  21 collect_ms  22 bin_ms  23 tiles_ms
+constexpr uint32_t kStatsFields = 24;
 
 // zs_get_load_report (and zs_set_mesh's report_out) write, in this order:
 //  0 points  1 cells  2 tetra  3 pyramids  4 wedges  5 hexahedra
@@ -230,7 +232,8 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_camera(Handle* h, const double* values) {
 
 EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t height,
                                             int32_t integrator, double bg_r, double bg_g,
-                                            double bg_b, int32_t initial_k, int32_t reuse_order) {
+                                            double bg_b, int32_t initial_k, int32_t reuse_order,
+                                            int32_t threads, int32_t skip_invisible) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
   if (integrator != 0 && integrator != 1)
     return fail(h, StatusCode::InvalidArgument, "integrator must be 0 (exact) or 1 (paper)");
@@ -244,6 +247,9 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t he
     o.background[2] = bg_b;
     o.initial_k = initial_k;
     o.reuse_order = reuse_order != 0;
+    // Without pthreads (this build) the core renders on the calling thread whatever this says.
+    o.threads = threads;
+    o.skip_invisible = skip_invisible != 0;
     return h->renderer.setOptions(o);
   });
 }
@@ -284,6 +290,13 @@ EMSCRIPTEN_KEEPALIVE void zs_get_stats(const Handle* h, double* out) {
       double(s.insertion_depth_histogram[2]),
       double(s.insertion_depth_histogram[3]),
       double(s.peak_memory_bytes),
+      double(s.cells_skipped_invisible),
+      double(s.cells_skipped_offscreen),
+      double(s.faces_skipped_invisible),
+      double(s.threads_used),
+      s.collect_ms,
+      s.bin_ms,
+      s.tiles_ms,
   };
   for (uint32_t i = 0; i < kStatsFields; ++i) out[i] = v[i];
 }

@@ -10,7 +10,7 @@
 //   u32 connectivity[connectivity_size]; f64 tf[5 num_tf_points]; f64 tf_scale;
 //   f64 camera[12] (eye, target, up, projection 0/1, height, fovy: the ABI's layout);
 //   i32 width, height, integrator (0 exact, 1 paper); f64 background[3];
-//   i32 initial_k, reuse_order
+//   i32 initial_k, reuse_order, threads, skip_invisible
 // OUT.rgba receives width*height*4 bytes (row 0 at the top), OUT.f32 the float
 // RGBA. Errors: one line on stderr and exit status 1.
 #include <cstdint>
@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
   double bg[3];
   in.read(bg, 3);
   const int32_t initial_k = in.one<int32_t>(), reuse_order = in.one<int32_t>();
+  const int32_t threads = in.one<int32_t>(), skip_invisible = in.one<int32_t>();
   if (!in.ok || in.pos != in.data.size()) return fail("scene file is truncated or has trailing bytes");
 
   zsweep::Renderer r;
@@ -134,6 +135,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 3; ++i) o.background[i] = bg[i];
   o.initial_k = initial_k;
   o.reuse_order = reuse_order != 0;
+  o.threads = threads;
+  o.skip_invisible = skip_invisible != 0;
   s = r.setOptions(o);
   if (!s.ok()) return fail("setOptions: " + s.message);
   s = r.render();

@@ -4,6 +4,7 @@ import { readFileSync } from 'node:fs';
 import { afterEach, beforeEach, describe, expect, test } from 'vitest';
 import { ZSweepError } from '../../web/core/errors';
 import { ZSweepRenderer } from '../../web/core/renderer';
+import { loadMesh } from '../../web/loaders';
 import type { CameraJSON, MeshData, TransferFunctionJSON } from '../../web/core/types';
 import { GRAY_TF, REPO, mixedCells, unitCube } from './scenes';
 
@@ -94,6 +95,25 @@ describe('module and analytic image', () => {
     expect(rep.cellCounts).toEqual({ tetra: 6, pyramid: 1, wedge: 1, hexahedron: 1 });
     expect(rep.triangles).toBeGreaterThan(0);
     expect(r.loadReport()).toEqual(rep);
+  });
+
+  test('skipInvisible leaves the image unchanged; the WASM build renders on one thread', () => {
+    const spx = loadMesh(readFileSync(`${REPO}public/data/spx.off`), { fileName: 'spx.off' });
+    r.setMesh(spx);
+    // tau = 0 below s = 0.6: the interior cells there are invisible.
+    r.setTransferFunction({ points: [[0.6, 1, 1, 1, 0], [0.6, 1, 0.5, 0, 1], [1, 0, 0.5, 1, 2]] });
+    r.setCamera({ eye: [20, 10, 14], target: [7.03, 3.47, -3.97], up: [0, 1, 0], projection: 'perspective', fovy: 40 });
+    r.setOptions({ width: 64, height: 48, skipInvisible: true, threads: 4 });
+    const skipping = r.render();
+    const a = r.readFloatPixels();
+    r.setOptions({ skipInvisible: false });
+    const all = r.render();
+    expect(r.readFloatPixels()).toEqual(a);
+    expect(skipping.cellsSkippedInvisible).toBeGreaterThan(0);
+    expect(all.cellsSkippedInvisible).toBe(0);
+    expect(skipping.threadsUsed).toBe(1);
+    expect(codeOf(() => r.setOptions({ skipInvisible: 'no' as unknown as boolean }))).toBe('INVALID_ARGUMENT');
+    expect(codeOf(() => r.setOptions({ threads: 0 }))).toBe('INVALID_ARGUMENT');
   });
 
   test('readPixels returns a fresh copy each time', () => {

@@ -118,7 +118,7 @@ export function dumpScene(mesh: MeshData, tf: TransferFunctionJSON, cam: CameraJ
   const nc = mesh.cellTypes.length;
   const ns = mesh.connectivity.length;
   const nt = tf.points.length;
-  const size = 8 + 16 + np * 24 + np * 4 + nc + ns * 4 + nt * 40 + 8 + 96 + 12 + 24 + 8;
+  const size = 8 + 16 + np * 24 + np * 4 + nc + ns * 4 + nt * 40 + 8 + 96 + 12 + 24 + 16;
   const buf = new ArrayBuffer(size);
   const dv = new DataView(buf);
   const u8 = new Uint8Array(buf);
@@ -159,6 +159,8 @@ export function dumpScene(mesh: MeshData, tf: TransferFunctionJSON, cam: CameraJ
   o.background.forEach(f64);
   i32(o.initialK);
   i32(o.reuseOrder ? 1 : 0);
+  i32(o.threads ?? 1);
+  i32(o.skipInvisible === false ? 0 : 1);
   if (p !== size) throw new Error(`scene dump size ${p} != ${size}`);
   return u8;
 }

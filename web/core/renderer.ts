@@ -29,8 +29,8 @@ export interface ModuleOptions {
 }
 
 /** Layout versions this wrapper reads (cpp/bindings/wasm_api.cpp). */
-const ABI_VERSION = 1;
-const STATS_FIELDS = 17;
+const ABI_VERSION = 2;
+const STATS_FIELDS = 24;
 const LOAD_REPORT_FIELDS = 14;
 const CAMERA_FIELDS = 12;
 /** f64 slots of the per-renderer scratch block (stats, report, camera). */
@@ -44,6 +44,8 @@ const DEFAULT_OPTIONS: RenderOptions = {
   background: [0, 0, 0],
   initialK: 16,
   reuseOrder: true,
+  threads: 1,
+  skipInvisible: true,
 };
 
 function isNode(): boolean {
@@ -197,6 +199,13 @@ function statsFrom(v: Float64Array): RenderStats {
     cellsTotal: v[11],
     insertionDepthHistogram: [v[12], v[13], v[14], v[15]],
     peakMemoryBytes: v[16],
+    cellsSkippedInvisible: v[17],
+    cellsSkippedOffscreen: v[18],
+    facesSkippedInvisible: v[19],
+    threadsUsed: v[20],
+    collectMs: v[21],
+    binMs: v[22],
+    tilesMs: v[23],
   };
 }
 
@@ -404,6 +413,8 @@ export class ZSweepRenderer {
         o.background[2],
         o.initialK,
         o.reuseOrder ? 1 : 0,
+        o.threads ?? 1,
+        o.skipInvisible === false ? 0 : 1,
       ),
     );
     this.#check(status);

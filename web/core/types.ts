@@ -47,6 +47,10 @@ export interface RenderOptions {
   background: [number, number, number];
   initialK: number;
   reuseOrder: boolean;
+  /** Image tiles rendered in parallel (the WASM build has no threads and uses 1). Default 1. */
+  threads?: number;
+  /** Leave out invisible (tau = 0) and off-screen cells; the image is identical. Default true. */
+  skipInvisible?: boolean;
 }
 
 /** What the C++ core reports after setMesh. */
@@ -81,4 +85,13 @@ export interface RenderStats {
   /** Insertions landing 0, 1, 2, 3+ places before the list tail. */
   insertionDepthHistogram: [number, number, number, number];
   peakMemoryBytes: number;
+  /** Work left out because the scene does not need it (filled by the WASM wrapper). */
+  cellsSkippedInvisible?: number;
+  cellsSkippedOffscreen?: number;
+  facesSkippedInvisible?: number;
+  threadsUsed?: number;
+  /** Phases of renderMs: the vertex sweep listing faces, binning into tiles, the tiles. */
+  collectMs?: number;
+  binMs?: number;
+  tilesMs?: number;
 }

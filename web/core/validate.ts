@@ -195,11 +195,11 @@ export function mergeOptions(current: RenderOptions, partial: unknown): RenderOp
   const code = 'INVALID_ARGUMENT';
   if (!isRecord(partial)) throw new ZSweepError(code, `options must be an object, got ${describe(partial)}`);
   const out: RenderOptions = { ...current, background: [...current.background] };
-  const known = new Set(['width', 'height', 'integrator', 'background', 'initialK', 'reuseOrder']);
+  const known = new Set(['width', 'height', 'integrator', 'background', 'initialK', 'reuseOrder', 'threads', 'skipInvisible']);
   for (const key of Object.keys(partial)) {
     if (!known.has(key)) throw new ZSweepError(code, `unknown render option "${key}"`);
   }
-  for (const key of ['width', 'height', 'initialK'] as const) {
+  for (const key of ['width', 'height', 'initialK', 'threads'] as const) {
     const v = partial[key];
     if (v === undefined) continue;
     if (typeof v !== 'number' || !Number.isInteger(v) || v < 1 || v > 0x7fffffff) {
@@ -225,6 +225,12 @@ export function mergeOptions(current: RenderOptions, partial: unknown): RenderOp
       throw new ZSweepError(code, `option "reuseOrder" must be a boolean, got ${describe(partial.reuseOrder)}`);
     }
     out.reuseOrder = partial.reuseOrder;
+  }
+  if (partial.skipInvisible !== undefined) {
+    if (typeof partial.skipInvisible !== 'boolean') {
+      throw new ZSweepError(code, `option "skipInvisible" must be a boolean, got ${describe(partial.skipInvisible)}`);
+    }
+    out.skipInvisible = partial.skipInvisible;
   }
   return out;
 }

@@ -41,6 +41,8 @@ export interface ZSweepWasmExports {
     bgB: number,
     initialK: number,
     reuseOrder: number,
+    threads: number,
+    skipInvisible: number,
   ): number;
   _zs_render(handle: number): number;
   _zs_rgba8(handle: number): number;
