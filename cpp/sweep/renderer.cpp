@@ -72,6 +72,7 @@ Status Renderer::setOptions(const RenderOptions& o) {
     if (!(b >= 0 && b <= 1)) return bad("background components must be in [0, 1]");
   if (o.initial_k < 1 || o.initial_k > (1 << 20)) return bad("initial K must be between 1 and 2^20");
   if (o.threads < 1 || o.threads > 64) return bad("threads must be between 1 and 64");
+  if (!(o.memory_budget_bytes >= 0)) return bad("memory budget must be a non-negative number of bytes");
   impl_->options = o;
   return Status::success();
 }
@@ -84,6 +85,16 @@ Status Renderer::render() {
   View view;
   Status st = makeView(I.camera, I.options.width, I.options.height, &view);
   if (!st.ok()) return st;
+  if (I.options.memory_budget_bytes > 0) {
+    const double need = Sweep::estimateFrameBytes(I.mesh, I.options) + double(I.mesh.memoryBytes());
+    if (need > I.options.memory_budget_bytes)
+      return Status::error(StatusCode::OutOfMemory,
+                           "a " + std::to_string(I.options.width) + "x" + std::to_string(I.options.height) +
+                               " render of this mesh needs about " + std::to_string(int64_t(need / 1048576)) +
+                               " MiB, more than the memory budget of " +
+                               std::to_string(int64_t(I.options.memory_budget_bytes / 1048576)) +
+                               " MiB; use a smaller image or a larger budget");
+  }
   RenderStats s;
   s.preprocess_ms = I.report.preprocess_ms;
   auto t0 = std::chrono::steady_clock::now();
@@ -105,6 +116,11 @@ Status Renderer::render() {
   s.peak_memory_bytes += I.mesh.memoryBytes();
   I.stats = s;
   return Status::success();
+}
+
+double Renderer::estimateRenderMemory() const {
+  if (!impl_->has_mesh) return 0;
+  return Sweep::estimateFrameBytes(impl_->mesh, impl_->options) + double(impl_->mesh.memoryBytes());
 }
 
 const uint8_t* Renderer::rgba8() const { return impl_->sweep.rgba8(); }

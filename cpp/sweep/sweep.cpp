@@ -81,6 +81,21 @@ bool lexLess(const glm::dvec3& a, const glm::dvec3& b) {
 
 }  // namespace
 
+double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
+  const double n = double(mesh.num_points), px = double(opt.width) * double(opt.height);
+  double faces = 0;
+  for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
+  const double per_vertex = sizeof(glm::dvec3) + 2 * sizeof(double) + 1 + 4 * sizeof(uint32_t);
+  // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
+  // entries per face.
+  const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
+  // Per worker: one tile's pixel states and up to ~64 pending nodes a pixel.
+  const double tile_px = double(kTileSize) * kTileSize;
+  const double per_worker = tile_px * (sizeof(PixelState) + sizeof(double) + 64 * sizeof(ListNode));
+  return n * per_vertex + faces * per_face + double(std::max(1, opt.threads)) * per_worker +
+         px * (4 + 4 * sizeof(float)) + double(mesh.numCells()) + double(mesh.kept.size());
+}
+
 void Sweep::releaseFrame() {
   vq_ = {};
   sx_ = {};

@@ -27,6 +27,8 @@ class Sweep {
   void transferFunctionChanged() { visibility_valid_ = false; }
   void render(const Mesh& mesh, const TFTable& tf, const View& view, const RenderOptions& opt, RenderStats* stats);
   void releaseFrame();
+  // Upper estimate of the bytes one frame allocates (mesh excluded).
+  static double estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt);
   const uint8_t* rgba8() const { return rgba8_.empty() ? nullptr : rgba8_.data(); }
   const float* rgbaFloat() const { return rgbaf_.empty() ? nullptr : rgbaf_.data(); }
   int width() const { return width_; }

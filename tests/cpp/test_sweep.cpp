@@ -138,3 +138,24 @@ TEST(Sweep, RenderWithoutMeshIsAnError) {
   Renderer r;
   EXPECT_EQ(r.render().code, StatusCode::NoMesh);
 }
+
+TEST(Sweep, MemoryBudgetRefusesWithTheEstimateAndKeepsTheImage) {
+  Scene sc = needles(8);
+  Renderer r;
+  setup(r, sc, 16, 64);
+  ASSERT_TRUE(r.render().ok());
+  std::vector<uint8_t> before(r.rgba8(), r.rgba8() + 64 * 64 * 4);
+  const double need = r.estimateRenderMemory();
+  EXPECT_GT(need, double(r.stats().peak_memory_bytes)) << "the estimate must be an upper bound";
+  RenderOptions o;
+  o.width = o.height = 64;
+  o.memory_budget_bytes = need / 2;
+  ASSERT_TRUE(r.setOptions(o).ok());
+  Status st = r.render();
+  EXPECT_EQ(st.code, StatusCode::OutOfMemory);
+  EXPECT_NE(st.message.find("memory budget"), std::string::npos) << st.message;
+  for (size_t i = 0; i < before.size(); ++i) ASSERT_EQ(before[i], r.rgba8()[i]);
+  o.memory_budget_bytes = need * 1.01;
+  ASSERT_TRUE(r.setOptions(o).ok());
+  EXPECT_TRUE(r.render().ok());
+}

@@ -99,6 +99,10 @@ struct RenderOptions {
   // Leave out cells the transfer function makes invisible (tau = 0 over their
   // scalar range) and cells off screen; the image is bit-identical either way.
   bool skip_invisible = true;
+  // Refuse (with OutOfMemory and the estimate) a render whose working memory
+  // would exceed this many bytes; 0 means no limit. Pixel lists are always
+  // kept per 32x32 tile, so the image size only adds the framebuffers.
+  double memory_budget_bytes = 0;
 };
 
 struct RenderStats {
@@ -141,6 +145,9 @@ class Renderer {
   Status setCamera(const Camera& camera);
   Status setOptions(const RenderOptions& options);
   Status render();
+  // Working memory a render with the current mesh and options would need
+  // (an upper estimate, in bytes), or 0 without a mesh.
+  double estimateRenderMemory() const;
 
   // RGBA8, row 0 at the top, width*height*4 bytes; valid until the next render.
   const uint8_t* rgba8() const;
