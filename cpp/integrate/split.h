@@ -137,5 +137,37 @@ void integrateSplit(const TFTable& tf, double s0, double s1, double len, RayAccu
   composePiece(front, back, len * (1.0 - x), acc, weights);
 }
 
+
+// Where a scalar falls in the transfer function: u = number of points with
+// s_[i] <= s, whether s is exactly at a point, and the value there.
+struct Cursor {
+  size_t u;
+  bool at_point;
+  Value v;
+};
+
+inline Cursor cursorAt(const TFTable& tf, double s) {
+  Cursor c;
+  c.u = upperBound(tf.s_, s);
+  c.at_point = c.u > 0 && tf.s_[c.u - 1] == s;
+  c.v = valueIn(tf, c.u, s);
+  return c;
+}
+
+// integrateSplit for a segment whose end cursors are known. When both ends lie
+// strictly inside one interval there is no breakpoint to split at and the
+// values are the ones integrateSplit would compute, so this gives the same
+// result bit for bit with one lookup less per segment along a ray.
+template <class W>
+inline void integrateBetween(const TFTable& tf, const Cursor& c0, const Cursor& c1, double s0, double s1, double len,
+                             RayAccum& acc, W weights) {
+  if (c0.u == c1.u && !c0.at_point && !c1.at_point) {
+    if (!(len > 0) || acc.T == 0) return;
+    composePiece(c0.v, c1.v, len, acc, weights);
+    return;
+  }
+  integrateSplit(tf, s0, s1, len, acc, weights);
+}
+
 }  // namespace detail
 }  // namespace zsweep

@@ -64,8 +64,11 @@ inline bool inside(double v, bool tie_in) { return v > 0 || (v == 0 && tie_in); 
 // to the vertices' range (an edge-on sliver may cover a sample its exact plane
 // would extrapolate wildly at).
 // Only pixels in the inclusive rectangle [rx0, rx1] x [ry0, ry1] are visited.
+// Returns false if the triangle covers no pixel of it; *box (if given) gets
+// the rectangle of rows and columns scanned, which holds every covered pixel.
 template <class Sink>
-inline void rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink) {
+inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink,
+                           int box[4] = nullptr) {
   using namespace raster_detail;
   double qx[3], qy[3];
   for (int i = 0; i < 3; ++i) {
@@ -79,14 +82,17 @@ inline void rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
   int ix1 = std::min(rx1, int(std::floor((maxx - half) / kSubpixel)));
   int iy0 = std::max(ry0, int(std::ceil((miny - half) / kSubpixel)));
   int iy1 = std::min(ry1, int(std::floor((maxy - half) / kSubpixel)));
-  if (ix0 > ix1 || iy0 > iy1) return;
+  if (ix0 > ix1 || iy0 > iy1) return false;
 
   const double sx0 = ix0 * kSubpixel + half, sy0 = iy0 * kSubpixel + half;
   bool degenerate = false;
   Edge e[3] = {makeEdge(qx[1], qy[1], qx[2], qy[2], qx[0], qy[0], sx0, sy0, &degenerate),
                makeEdge(qx[2], qy[2], qx[0], qy[0], qx[1], qy[1], sx0, sy0, &degenerate),
                makeEdge(qx[0], qy[0], qx[1], qy[1], qx[2], qy[2], sx0, sy0, &degenerate)};
-  if (degenerate) return;  // zero snapped area: no generic ray crosses it
+  if (degenerate) return false;  // zero snapped area: no generic ray crosses it
+  if (box) {
+    box[0] = ix0; box[1] = iy0; box[2] = ix1; box[3] = iy1;
+  }
 
   // Attribute planes from the unsnapped positions.
   const double x10 = v[1].x - v[0].x, y10 = v[1].y - v[0].y;
@@ -109,6 +115,24 @@ inline void rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
   // evaluation (the values are integers), so slivers cost their area, not
   // their bounding box.
   const int nx = ix1 - ix0;
+  auto emit = [&](int ix, int iy) {
+    const double cx = ix + 0.5 - v[0].x, cy = iy + 0.5 - v[0].y;
+    double a1 = v[0].a1 + g1x * cx + g1y * cy;
+    double a2 = v[0].a2 + g2x * cx + g2y * cy;
+    a1 = std::min(hi1, std::max(lo1, a1));
+    a2 = std::min(hi2, std::max(lo2, a2));
+    sink(ix, iy, a1, a2);
+  };
+  if (nx < 4) {
+    // Narrow: test every sample of the box (the span search would cost more).
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      const double dyr = iy - iy0;
+      double w0 = e[0].e0 + dyr * e[0].dy, w1 = e[1].e0 + dyr * e[1].dy, w2 = e[2].e0 + dyr * e[2].dy;
+      for (int ix = ix0; ix <= ix1; ++ix, w0 += e[0].dx, w1 += e[1].dx, w2 += e[2].dx)
+        if (inside(w0, e[0].tie_in) && inside(w1, e[1].tie_in) && inside(w2, e[2].tie_in)) emit(ix, iy);
+    }
+    return true;
+  }
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double dyr = iy - iy0;
     int lo = 0, hi = nx;
@@ -131,22 +155,14 @@ inline void rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
         hi = std::min(hi, i);
       }
     }
-    const double cy = iy + 0.5 - v[0].y;
-    for (int i = lo; i <= hi; ++i) {
-      const int ix = ix0 + i;
-      const double cx = ix + 0.5 - v[0].x;
-      double a1 = v[0].a1 + g1x * cx + g1y * cy;
-      double a2 = v[0].a2 + g2x * cx + g2y * cy;
-      a1 = std::min(hi1, std::max(lo1, a1));
-      a2 = std::min(hi2, std::max(lo2, a2));
-      sink(ix, iy, a1, a2);
-    }
+    for (int i = lo; i <= hi; ++i) emit(ix0 + i, iy);
   }
+  return true;
 }
 
 template <class Sink>
-inline void rasterTriangle(const RasterVertex v[3], int width, int height, Sink&& sink) {
-  rasterTriangle(v, 0, 0, width - 1, height - 1, static_cast<Sink&&>(sink));
+inline bool rasterTriangle(const RasterVertex v[3], int width, int height, Sink&& sink) {
+  return rasterTriangle(v, 0, 0, width - 1, height - 1, static_cast<Sink&&>(sink));
 }
 
 // Pixel rectangle a triangle may cover (inclusive; empty if x1 < x0).

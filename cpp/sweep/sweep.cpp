@@ -533,7 +533,8 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
   PixelLists& L = w.lists;
   const uint32_t K = w.k;
   const int ox = w.ox, oy = w.oy, tw = w.w;
-  rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) {
+  int box[4];
+  const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) {
     const double z = persp ? 1.0 / a1 : a1;
     double s = persp ? a2 / a1 : a2;
     s = std::min(smax, std::max(smin, s));
@@ -541,16 +542,37 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
     const uint32_t depth = L.insert(p, z, float(s), flags);
     ++st.insertion_depth_histogram[depth < 3 ? depth : 3];
     ++st.intersections;
-    const uint32_t cnt = L.pixel(p).count;
+    const uint32_t cnt = L.list(p).count;
     if (cnt > st.max_list_length) st.max_list_length = cnt;
     if (cnt > K) w.k_trigger = true;
-  });
+  }, box);
+  if (any) L.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
 }
 
 uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
+  switch (integrator_) {
+    case Integrator::Paper:
+      return compositeWith(w, zlimit, final, [](const TFTable& tf, const detail::Cursor&, const detail::Cursor&,
+                                                double s0, double s1, double len, RayAccum& acc) {
+        integratePaper(tf, s0, s1, len, acc);
+      });
+    case Integrator::PreintegratedTable:
+      return compositeWith(w, zlimit, final, [](const TFTable& tf, const detail::Cursor& c0, const detail::Cursor& c1,
+                                                double s0, double s1, double len, RayAccum& acc) {
+        detail::integrateBetween(tf, c0, c1, s0, s1, len, acc, tableSegmentWeights);
+      });
+    default:
+      return compositeWith(w, zlimit, final, [](const TFTable& tf, const detail::Cursor& c0, const detail::Cursor& c1,
+                                                double s0, double s1, double len, RayAccum& acc) {
+        detail::integrateBetween(tf, c0, c1, s0, s1, len, acc, linearSegmentWeights);
+      });
+  }
+}
+
+template <class Integrate>
+uint32_t Sweep::compositeWith(TileWorker& w, double zlimit, bool final, Integrate integrate) {
   ++w.stats.compositing_passes;
   PixelLists& L = w.lists;
-  const bool paper = integrator_ == Integrator::Paper;
   const TFTable& tf = *tf_;
   const double zl = final ? std::numeric_limits<double>::max() : zlimit;
   uint32_t max_left = 0;
@@ -561,39 +583,41 @@ uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
       const uint32_t p = uint32_t(iy) * uint32_t(w.w) + uint32_t(ix);
       const double hz = L.headZ(p);
       if (hz == std::numeric_limits<double>::infinity()) continue;
-      PixelState& px = L.pixel(p);
       if (hz <= zl) {
+        PixelState& px = L.pixel(p);
         const double tscale = view_->depthToPath(ix + w.ox, iy + w.oy);
         RayAccum acc;
         acc.r = px.r; acc.g = px.g; acc.b = px.b; acc.T = px.T;
-        while (px.head != kNil) {
-          const ListNode& nd = L.node(px.head);
+        while (L.list(p).head != kNil) {
+          const ListNode& nd = L.node(L.list(p).head);
           if (nd.z > zl) break;
+          const detail::Cursor cur = detail::cursorAt(tf, nd.s);
           if (px.has_last && px.inside && !((px.last_flags & kSkipAfter) && (nd.flags & kSkipBefore))) {
             double t0 = px.last_z * tscale, t1 = nd.z * tscale;
-            double s0 = px.last_s, s1 = nd.s;
             if (t1 > 0 && t1 > t0) {
-              if (t0 < 0) {  // only the part in front of the eye counts
-                s0 = s0 + (s1 - s0) * (-t0 / (t1 - t0));
-                t0 = 0;
+              if (t0 < 0) {
+                // Only the part in front of the eye counts.
+                const double s0 = px.last_s + (double(nd.s) - px.last_s) * (-t0 / (t1 - t0));
+                integrate(tf, detail::cursorAt(tf, s0), cur, s0, nd.s, t1, acc);
+              } else {
+                integrate(tf, px.last_tf, cur, px.last_s, nd.s, t1 - t0, acc);
               }
-              if (paper) integratePaper(tf, s0, s1, t1 - t0, acc);
-              else integrateExact(tf, s0, s1, t1 - t0, acc);
             }
           }
           px.inside ^= uint8_t(nd.flags & kFlipsInside);
           px.last_flags = uint8_t(nd.flags);
           px.last_z = nd.z;
           px.last_s = nd.s;
+          px.last_tf = cur;
           px.has_last = 1;
           L.popHead(p);
         }
         px.r = acc.r; px.g = acc.g; px.b = acc.b; px.T = acc.T;
       }
-      if (px.count > 0) {
-        max_left = std::max(max_left, px.count);
-        L.x0 = std::min(L.x0, ix); L.x1 = std::max(L.x1, ix);
-        L.y0 = std::min(L.y0, iy); L.y1 = std::max(L.y1, iy);
+      const uint32_t left = L.list(p).count;
+      if (left > 0) {
+        max_left = std::max(max_left, left);
+        L.expandBox(ix, iy, ix, iy);
       }
     }
   }

@@ -67,6 +67,8 @@ class Sweep {
   void renderTile(TileWorker& w, int tile, const RenderOptions& opt);
   void rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax);
   uint32_t composite(TileWorker& w, double zlimit, bool final);
+  template <class Integrate>
+  uint32_t compositeWith(TileWorker& w, double zlimit, bool final, Integrate integrate);
   void writeTile(const TileWorker& w, const RenderOptions& opt);
 
   // Per frame.
