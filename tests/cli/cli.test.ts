@@ -9,6 +9,7 @@ import { PNG } from 'pngjs';
 import { afterEach, beforeEach, describe, expect, test } from 'vitest';
 import { rotateCamera } from '../../web/cli/main';
 import type { CameraJSON } from '../../web/core/types';
+import { sharedData } from '../wasm/scenes';
 
 const REPO = new URL('../../', import.meta.url).pathname;
 const BIN = join(REPO, 'bin/zsweep.js');
@@ -76,6 +77,23 @@ describe('success', () => {
     const first = run(['render', SPX, '--tf', 'tf.json', '--camera', 'cam.json', '--size', '64', '48', '--out', 'first.png', '--integrator', 'paper', '--background', '0,0,0.2']);
     expect(first.status).toBe(0);
     expect(readPng(join(dir, 'first.png')).data).not.toEqual(readPng(join(dir, 'out.png')).data);
+  });
+
+  test('--scalar picks the array rendered from a VTK file with several', () => {
+    const notch = sharedData('notch_stress/notch_stress.vtk');
+    writeFileSync(join(dir, 'plate.json'), JSON.stringify({ eye: [0.2, -0.1, 0.6], target: [0.2, 0.05, 0.005], up: [0, 1, 0], projection: 'perspective', fovy: 40 }));
+    const render = (scalar: string, out: string, tf: string): string => {
+      const res = run(['render', notch, '--tf', tf, '--camera', 'plate.json', '--size', '48', '32', '--out', out, '--scalar', scalar, '--stats', `${out}.json`]);
+      expect(res.stderr).toBe('');
+      expect(res.status).toBe(0);
+      return JSON.parse(readFileSync(join(dir, `${out}.json`), 'utf8')).loadReport.scalarName;
+    };
+    // tau rises over each array's own range so both images show the plate.
+    writeFileSync(join(dir, 'norm.json'), JSON.stringify({ points: [[3206, 0.2, 0.4, 1, 50], [8.1e6, 1, 0.2, 0.1, 300]] }));
+    writeFileSync(join(dir, 'xx.json'), JSON.stringify({ points: [[-145362, 0.2, 0.4, 1, 50], [8.1e6, 1, 0.2, 0.1, 300]] }));
+    expect(render('StressNorm', 'norm.png', 'norm.json')).toBe('StressNorm');
+    expect(render('StressXX', 'xx.png', 'xx.json')).toBe('StressXX');
+    expect(readPng(join(dir, 'norm.png')).data).not.toEqual(readPng(join(dir, 'xx.png')).data);
   });
 
   test('--help prints the usage and exits 0', () => {
