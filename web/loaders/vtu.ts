@@ -239,7 +239,7 @@ class VtuReader {
       throw new ZSweepError('PARSE_ERROR', `VTU ${what()}: ${csum} compressed bytes cannot inflate to the ${need} bytes declared`);
     }
     const out = new Uint8Array(need);
-    const scratch = new Uint8Array(blockSize + 1);
+    const scratch = new Uint8Array(Math.min(blockSize, need) + 1); // one block: blockSize may exceed the data
     let w = 0;
     for (let i = 0; i < nblocks; i++) {
       const expect = i === nblocks - 1 ? need - w : blockSize;

@@ -1,0 +1,23 @@
+/**
+ * Inputs the loader fuzzers once broke the invariant with (fuzz/regressions/loaders; see
+ * fuzz/README.md for what each one did), replayed through the same invariant.
+ */
+import { readdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { REPO } from '../loaders/helpers';
+import { checkLoad } from './invariants';
+
+const dir = join(REPO, 'fuzz/regressions/loaders');
+const files = readdirSync(dir).filter((f) => !f.startsWith('.')).sort();
+
+describe('loader fuzz regressions', () => {
+  it('are there', () => expect(files.length).toBeGreaterThan(0));
+  for (const f of files) {
+    it(f, () => {
+      const bytes = readFileSync(join(dir, f));
+      checkLoad(bytes, { fileName: f }, /\.vtu$/.test(f));
+      for (const format of ['toff', 'vtk', 'vtu'] as const) checkLoad(bytes, { format }, true);
+    });
+  }
+});
