@@ -21,7 +21,7 @@ export default defineConfig({
     minify: false,
     rolldownOptions: {
       input: { index: 'web/index.ts', cli: 'web/cli/main.ts' },
-      external: [/^node:/, 'pngjs', 'fflate', '#zsweep-core'],
+      external: [/^node:/, 'pngjs', 'fflate', '#zsweep-core', '#zsweep-core-mt'],
       output: { format: 'es', entryFileNames: '[name].js', chunkFileNames: '[name]-[hash].js' },
     },
   },

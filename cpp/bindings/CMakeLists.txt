@@ -10,6 +10,22 @@ set(ZSWEEP_WASM_OUTPUT_DIR ${PROJECT_SOURCE_DIR}/dist/wasm CACHE PATH
 # std::bad_alloc inside the core's std::vectors, and wasm_api.cpp turns it into
 # StatusCode::OutOfMemory. With -fno-exceptions it would abort the module.
 target_compile_options(zsweep_core PUBLIC -fwasm-exceptions)
+# 128-bit SIMD (Chromium and Node 20 run it): the integrators' two-lane series
+# and the compiler's auto-vectorisation use it.
+target_compile_options(zsweep_core PUBLIC -msimd128)
+
+# The pthread build (-DZSWEEP_WASM_THREADS=ON, its own build tree, output
+# dist/wasm-mt/): the core's image tiles run on std::thread, i.e. Web Workers
+# over a SharedArrayBuffer. The workers are started with the module (a pool):
+# a thread created later would need the JS event loop to start its Worker, and
+# render() blocks in join(), so wasm_api.cpp caps threads at pool size + 1.
+# The TS wrapper loads it where memory can be shared (cross-origin isolated
+# pages, Node) and the single-thread module elsewhere.
+option(ZSWEEP_WASM_THREADS "Build the pthread module (Web Workers, shared memory)" OFF)
+set(ZSWEEP_WASM_POOL_SIZE 4 CACHE STRING "Workers started with the pthread module")
+if(ZSWEEP_WASM_THREADS)
+  target_compile_options(zsweep_core PUBLIC -pthread)
+endif()
 
 add_executable(zsweep_wasm wasm_api.cpp)
 target_link_libraries(zsweep_wasm PRIVATE zsweep_core)
@@ -23,7 +39,7 @@ set(ZSWEEP_WASM_EXPORTS
   _zs_create _zs_destroy _zs_last_error_code _zs_last_error_message
   _zs_set_mesh _zs_get_load_report _zs_set_transfer_function _zs_set_camera
   _zs_set_options _zs_render _zs_rgba8 _zs_rgba_float _zs_width _zs_height
-  _zs_get_stats _malloc _free)
+  _zs_get_stats _zs_max_threads _malloc _free)
 list(JOIN ZSWEEP_WASM_EXPORTS "," ZSWEEP_WASM_EXPORTS_CSV)
 
 set(ZSWEEP_PRE_JS ${CMAKE_CURRENT_SOURCE_DIR}/node_shim.pre.js)
@@ -49,6 +65,15 @@ target_link_options(zsweep_wasm PRIVATE
   -sEXPORTED_RUNTIME_METHODS=HEAPU8
   "SHELL:--pre-js ${ZSWEEP_PRE_JS}")
 set_property(TARGET zsweep_wasm APPEND PROPERTY LINK_DEPENDS ${ZSWEEP_PRE_JS})
+if(ZSWEEP_WASM_THREADS)
+  target_compile_definitions(zsweep_wasm PRIVATE ZSWEEP_WASM_POOL_SIZE=${ZSWEEP_WASM_POOL_SIZE})
+  # Typed catch clauses under -pthread need it with this toolchain (see the file).
+  target_sources(zsweep_wasm PRIVATE unwind_pthreads.cpp)
+  # Memory growth with shared memory makes JS heap views slower to use; the
+  # boundary is coarse (whole arrays per call), so that costs nothing here.
+  target_link_options(zsweep_wasm PRIVATE -pthread -sPTHREAD_POOL_SIZE=${ZSWEEP_WASM_POOL_SIZE}
+    -sPTHREAD_POOL_SIZE_STRICT=2 -Wno-pthreads-mem-growth)
+endif()
 
 # The native GoogleTest suite (tests/cpp) compiled to WASM and run under Node,
 # so the core is tested as it runs in the browser (32-bit size_t, wasm float

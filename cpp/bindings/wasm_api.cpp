@@ -14,6 +14,7 @@
 
 #include <emscripten/emscripten.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <new>
@@ -138,6 +139,17 @@ EMSCRIPTEN_KEEPALIVE uint32_t zs_stats_fields() { return kStatsFields; }
 EMSCRIPTEN_KEEPALIVE uint32_t zs_load_report_fields() { return kLoadReportFields; }
 EMSCRIPTEN_KEEPALIVE uint32_t zs_camera_fields() { return kCameraFields; }
 
+// Most threads a render uses: 1 in the single-thread module; in the pthread
+// module the calling thread plus the Workers started with it (a Worker started
+// later would need the event loop that render() blocks).
+EMSCRIPTEN_KEEPALIVE int32_t zs_max_threads() {
+#if defined(__EMSCRIPTEN_PTHREADS__) && defined(ZSWEEP_WASM_POOL_SIZE)
+  return ZSWEEP_WASM_POOL_SIZE + 1;
+#else
+  return 1;
+#endif
+}
+
 // A new renderer, or null when memory is exhausted.
 EMSCRIPTEN_KEEPALIVE Handle* zs_create() {
   try {
@@ -247,8 +259,8 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t he
     o.background[2] = bg_b;
     o.initial_k = initial_k;
     o.reuse_order = reuse_order != 0;
-    // Without pthreads (this build) the core renders on the calling thread whatever this says.
-    o.threads = threads;
+    // Without pthreads the core renders on the calling thread whatever this says.
+    o.threads = threads < 1 ? threads : std::min(threads, zs_max_threads());
     o.skip_invisible = skip_invisible != 0;
     return h->renderer.setOptions(o);
   });

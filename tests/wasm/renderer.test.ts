@@ -97,7 +97,7 @@ describe('module and analytic image', () => {
     expect(r.loadReport()).toEqual(rep);
   });
 
-  test('skipInvisible leaves the image unchanged; the WASM build renders on one thread', () => {
+  test('skipInvisible leaves the image unchanged; threads are capped at the build\'s maxThreads', () => {
     const spx = loadMesh(readFileSync(`${REPO}public/data/spx.off`), { fileName: 'spx.off' });
     r.setMesh(spx);
     // tau = 0 below s = 0.6: the interior cells there are invisible.
@@ -111,7 +111,8 @@ describe('module and analytic image', () => {
     expect(r.readFloatPixels()).toEqual(a);
     expect(skipping.cellsSkippedInvisible).toBeGreaterThan(0);
     expect(all.cellsSkippedInvisible).toBe(0);
-    expect(skipping.threadsUsed).toBe(1);
+    // 1 in the single-thread module, 4 in the pthread one (Node picks it when dist/wasm-mt is built).
+    expect(skipping.threadsUsed).toBe(Math.min(4, r.maxThreads));
     expect(codeOf(() => r.setOptions({ skipInvisible: 'no' as unknown as boolean }))).toBe('INVALID_ARGUMENT');
     expect(codeOf(() => r.setOptions({ threads: 0 }))).toBe('INVALID_ARGUMENT');
   });

@@ -21,11 +21,24 @@ import { checkMesh, mergeOptions, parseCamera, parseTransferFunction } from './v
 
 export { parseCamera, parseTransferFunction } from './validate';
 
+/** Which WebAssembly build: the single-thread module (dist/wasm) or the pthread
+ *  module (dist/wasm-mt: image tiles on Web Workers over shared memory). */
+export type ModuleBuild = 'single' | 'pthreads';
+
 /** Where the .wasm comes from. By default it is found next to the glue (browser)
  *  or relative to this module (Node: the repo's dist/wasm, or the installed package's). */
 export interface ModuleOptions {
   wasmUrl?: string | URL;
   wasmBinary?: ArrayBuffer | Uint8Array;
+  /**
+   * 'auto' (default): the pthread module where memory can be shared (a
+   * cross-origin isolated page or worker; Node when dist/wasm-mt is present),
+   * falling back to the single-thread module if it cannot be loaded; the
+   * single-thread module when wasmUrl or wasmBinary is given (they name one
+   * build). 'single' / 'pthreads' choose; wasmUrl and wasmBinary must then be of
+   * that build (the pthread module's Workers load zsweep_core.worker.js next to wasmUrl).
+   */
+  build?: 'auto' | ModuleBuild;
 }
 
 /** Layout versions this wrapper reads (cpp/bindings/wasm_api.cpp). */
@@ -81,24 +94,36 @@ async function nodeFileExists(url: URL): Promise<boolean> {
 /** Candidate places of the .wasm under Node: next to the glue as package.json
  *  "imports" resolves it (plain Node), else relative to this module in the source
  *  tree (web/core/) or the build (dist/lib/). */
-function defaultWasmUrls(): URL[] {
+function defaultWasmUrls(build: ModuleBuild = 'single'): URL[] {
   const urls: URL[] = [];
+  const dir = build === 'single' ? 'wasm' : 'wasm-mt';
   try {
     const resolveFn = (import.meta as { resolve?: (s: string) => string }).resolve;
     if (typeof resolveFn === 'function') {
-      urls.push(new URL(resolveFn('#zsweep-core').replace(/\.js$/, '.wasm')));
+      const spec = build === 'single' ? '#zsweep-core' : '#zsweep-core-mt';
+      urls.push(new URL(resolveFn(spec).replace(/\.js$/, '.wasm')));
     }
   } catch {
     // not available here (e.g. under a bundler's module runner): use the fixed places
   }
   // Variables, not literals: browser bundlers would otherwise try to bundle these paths.
-  for (const rel of ['../../dist/wasm/zsweep_core.wasm', '../wasm/zsweep_core.wasm']) {
+  for (const rel of [`../../dist/${dir}/zsweep_core.wasm`, `../${dir}/zsweep_core.wasm`]) {
     urls.push(new URL(rel, import.meta.url));
   }
   return urls;
 }
 
-async function nodeWasmBinary(options: ModuleOptions): Promise<Uint8Array> {
+/** Under Node: the pthread module's .wasm and its Worker script (.cjs: the
+ *  package is "type": "module", and Emscripten's worker is CommonJS), if built. */
+async function nodePthreadFiles(): Promise<{ wasm: URL; worker: URL } | null> {
+  for (const wasm of defaultWasmUrls('pthreads')) {
+    const worker = new URL(wasm.href.replace(/\.wasm$/, '.worker.cjs'));
+    if ((await nodeFileExists(wasm)) && (await nodeFileExists(worker))) return { wasm, worker };
+  }
+  return null;
+}
+
+async function nodeWasmBinary(options: ModuleOptions, build: ModuleBuild = 'single'): Promise<Uint8Array> {
   if (options.wasmUrl !== undefined) {
     const s = String(options.wasmUrl);
     if (/^https?:/i.test(s)) {
@@ -111,20 +136,52 @@ async function nodeWasmBinary(options: ModuleOptions): Promise<Uint8Array> {
     const { pathToFileURL } = (await import(/* @vite-ignore */ urlName)) as typeof import('node:url');
     return nodeReadFile(pathToFileURL(s));
   }
-  for (const url of defaultWasmUrls()) {
+  for (const url of defaultWasmUrls(build)) {
     if (await nodeFileExists(url)) return nodeReadFile(url);
   }
   throw new ZSweepError(
     'INTERNAL',
-    `zsweep_core.wasm not found (looked at ${defaultWasmUrls()
+    `zsweep_core.wasm not found (looked at ${defaultWasmUrls(build)
       .map((u) => u.pathname)
-      .join(', ')}); run "npm run build:wasm"`,
+      .join(', ')}); run "npm run build:${build === 'single' ? 'wasm' : 'wasm-mt'}"`,
   );
 }
 
-let modulePromise: Promise<ZSweepWasmExports> | null = null;
+/** The module's memory as bytes, current after growth. In the pthread module a
+ *  Worker may grow the shared memory, which leaves the glue's HEAPU8 short. */
+function heapOf(m: ZSweepWasmExports): Uint8Array {
+  const mem = m.wasmMemory;
+  if (mem && m.HEAPU8.byteLength !== mem.buffer.byteLength) return new Uint8Array(mem.buffer);
+  return m.HEAPU8;
+}
 
-async function instantiate(options: ModuleOptions): Promise<ZSweepWasmExports> {
+/** One module per build and realm. */
+const modulePromises = new Map<ModuleBuild, Promise<ZSweepWasmExports>>();
+const moduleBuilds = new WeakMap<ZSweepWasmExports, ModuleBuild>();
+
+/** Whether this realm can share WebAssembly memory with Workers. */
+function canSharePages(): boolean {
+  return typeof SharedArrayBuffer === 'function' && (globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true;
+}
+
+/** The build 'auto' stands for here; null means "try pthreads, fall back to single". */
+async function chooseBuild(options: ModuleOptions): Promise<ModuleBuild | null> {
+  const b = options.build ?? 'auto';
+  if (b !== 'auto' && b !== 'single' && b !== 'pthreads') {
+    throw new ZSweepError('INVALID_ARGUMENT', `build must be 'auto', 'single' or 'pthreads', got ${String(b)}`);
+  }
+  if (b !== 'auto') return b;
+  if (options.wasmUrl !== undefined || options.wasmBinary !== undefined) return 'single';
+  if (isNode()) return typeof SharedArrayBuffer === 'function' && (await nodePthreadFiles()) ? null : 'single';
+  return canSharePages() ? null : 'single';
+}
+
+async function importGlue(build: ModuleBuild): Promise<typeof createZSweepModule> {
+  if (build === 'single') return createZSweepModule;
+  return (await import('#zsweep-core-mt')).default;
+}
+
+async function instantiate(options: ModuleOptions, build: ModuleBuild): Promise<ZSweepWasmExports> {
   const overrides: ZSweepModuleOverrides = {
     // The core prints nothing in normal operation; keep anything it does print visible.
     print: (t) => console.log(t),
@@ -138,14 +195,24 @@ async function instantiate(options: ModuleOptions): Promise<ZSweepWasmExports> {
     overrides.wasmBinary = b;
   } else if (isNode()) {
     // The glue cannot read files from an ES module under Node (no __dirname/require).
-    overrides.wasmBinary = await nodeWasmBinary(options);
+    overrides.wasmBinary = await nodeWasmBinary(options, build);
   } else if (options.wasmUrl !== undefined) {
     const url = String(options.wasmUrl);
-    overrides.locateFile = (path) => (path.endsWith('.wasm') ? url : path);
+    const worker = new URL('zsweep_core.worker.js', new URL(url, globalThis.location?.href)).href;
+    overrides.locateFile = (path) => (path.endsWith('.wasm') ? url : path.endsWith('.worker.js') ? worker : path);
+  }
+  if (build === 'pthreads' && isNode()) {
+    const files = await nodePthreadFiles();
+    if (!files) throw new ZSweepError('INTERNAL', 'the pthread module (dist/wasm-mt) is not built; run "npm run build:wasm-mt"');
+    const urlName = 'node:url';
+    const { fileURLToPath } = (await import(/* @vite-ignore */ urlName)) as typeof import('node:url');
+    const workerPath = fileURLToPath(files.worker);
+    const wasmLocate = overrides.locateFile;
+    overrides.locateFile = (path, dir) => (path.endsWith('.worker.js') ? workerPath : wasmLocate ? wasmLocate(path, dir) : path);
   }
   let m: ZSweepWasmExports;
   try {
-    m = await createZSweepModule(overrides);
+    m = await (await importGlue(build))(overrides);
   } catch (e) {
     throw new ZSweepError('INTERNAL', `cannot instantiate the zsweep WebAssembly module: ${(e as Error)?.message ?? e}`);
   }
@@ -157,18 +224,42 @@ async function instantiate(options: ModuleOptions): Promise<ZSweepWasmExports> {
   ) {
     throw new ZSweepError('INTERNAL', 'zsweep_core.wasm does not match this wrapper (rebuild with "npm run build")');
   }
+  if (build === 'pthreads' && isNode()) {
+    // Idle pool Workers must not keep a Node process alive (render() joins its threads).
+    for (const w of m.PThread?.unusedWorkers ?? []) w.unref?.();
+  }
+  moduleBuilds.set(m, build);
   return m;
 }
 
-/** Loads the module once per realm; later options are ignored once it is loaded. */
-function loadModule(options: ModuleOptions): Promise<ZSweepWasmExports> {
-  if (!modulePromise) {
-    modulePromise = instantiate(options);
-    modulePromise.catch(() => {
-      modulePromise = null; // a failed load may be retried
+/** Loads one module per build and realm; later options are ignored once it is loaded. */
+function loadBuild(options: ModuleOptions, build: ModuleBuild): Promise<ZSweepWasmExports> {
+  let p = modulePromises.get(build);
+  if (!p) {
+    p = instantiate(options, build);
+    modulePromises.set(build, p);
+    p.catch(() => {
+      if (modulePromises.get(build) === p) modulePromises.delete(build); // a failed load may be retried
     });
   }
-  return modulePromise;
+  return p;
+}
+
+async function loadModule(options: ModuleOptions): Promise<ZSweepWasmExports> {
+  const build = await chooseBuild(options);
+  if (build) return loadBuild(options, build);
+  try {
+    return await loadBuild(options, 'pthreads');
+  } catch (e) {
+    console.warn(`zsweep: the pthread module could not be loaded, using the single-thread one: ${(e as Error)?.message ?? e}`);
+    return loadBuild(options, 'single');
+  }
+}
+
+/** Forgets the cached module m (it trapped), so the next create() loads a fresh one. */
+function dropModule(m: ZSweepWasmExports): void {
+  const build = moduleBuilds.get(m) ?? 'single';
+  modulePromises.delete(build);
 }
 
 /** A module that trapped or aborted is unusable; the next create() loads a fresh one. */
@@ -253,7 +344,7 @@ export class ZSweepRenderer {
     }
     let m = await loadModule(options);
     if (deadModules.has(m)) {
-      modulePromise = null;
+      dropModule(m);
       m = await loadModule(options);
     }
     const handle = m._zs_create() >>> 0;
@@ -266,6 +357,17 @@ export class ZSweepRenderer {
     const r = new ZSweepRenderer(m, handle, scratch);
     r.#applyOptions(r.#options);
     return r;
+  }
+
+  /** The WebAssembly build this renderer runs in. */
+  get build(): ModuleBuild {
+    return moduleBuilds.get(this.#m) ?? 'single';
+  }
+
+  /** Most threads a render can use here (options.threads beyond it are capped): 1 in the
+   *  single-thread module, the calling thread plus the pool of Workers in the pthread one. */
+  get maxThreads(): number {
+    return typeof this.#m._zs_max_threads === 'function' ? this.#m._zs_max_threads() : 1;
   }
 
   /** Width of the last rendered image in pixels (0 before the first render). */
@@ -296,7 +398,7 @@ export class ZSweepRenderer {
         if (!p) throw new ZSweepError('OUT_OF_MEMORY', `out of WebAssembly memory copying a mesh of ${mesh.scalars.length} points`);
         ptrs.push(p);
       }
-      const heap = m.HEAPU8; // after the mallocs, which may have grown memory
+      const heap = heapOf(m); // after the mallocs, which may have grown memory
       arrays.forEach((a, i) => heap.set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength), ptrs[i]));
       const status = this.#call(() =>
         m._zs_set_mesh(
@@ -336,7 +438,7 @@ export class ZSweepRenderer {
     try {
       const flat = new Float64Array(n * 5);
       clean.points.forEach((q, i) => flat.set(q, i * 5));
-      m.HEAPU8.set(new Uint8Array(flat.buffer), p);
+      heapOf(m).set(new Uint8Array(flat.buffer), p);
       this.#check(this.#call(() => m._zs_set_transfer_function(this.#handle, p, n, clean.scale ?? 1)));
     } finally {
       if (!deadModules.has(m)) m._free(p);
@@ -354,7 +456,7 @@ export class ZSweepRenderer {
     v[9] = c.projection === 'orthographic' ? 0 : 1;
     v[10] = c.projection === 'orthographic' ? c.height : 2;
     v[11] = c.projection === 'perspective' ? c.fovy : 30;
-    this.#m.HEAPU8.set(new Uint8Array(v.buffer), this.#scratch);
+    heapOf(this.#m).set(new Uint8Array(v.buffer), this.#scratch);
     this.#check(this.#call(() => this.#m._zs_set_camera(this.#handle, this.#scratch)));
   }
 
@@ -381,14 +483,14 @@ export class ZSweepRenderer {
   readPixels(): Uint8ClampedArray {
     const ptr = this.#framebuffer(() => this.#m._zs_rgba8(this.#handle));
     const n = this.#width * this.#height * 4;
-    return new Uint8ClampedArray(this.#m.HEAPU8.slice(ptr, ptr + n).buffer);
+    return new Uint8ClampedArray(heapOf(this.#m).slice(ptr, ptr + n).buffer);
   }
 
   /** Float RGBA of the last render before quantisation (alpha = 1 - transmittance); a copy. */
   readFloatPixels(): Float32Array {
     const ptr = this.#framebuffer(() => this.#m._zs_rgba_float(this.#handle));
     const n = this.#width * this.#height * 4;
-    return new Float32Array(this.#m.HEAPU8.slice(ptr, ptr + n * 4).buffer);
+    return new Float32Array(heapOf(this.#m).slice(ptr, ptr + n * 4).buffer);
   }
 
   /** Frees the C++ renderer; further calls throw. Calling it twice is harmless. */
@@ -430,7 +532,7 @@ export class ZSweepRenderer {
   }
 
   #readScratch(n: number): Float64Array {
-    return new Float64Array(this.#m.HEAPU8.slice(this.#scratch, this.#scratch + n * 8).buffer);
+    return new Float64Array(heapOf(this.#m).slice(this.#scratch, this.#scratch + n * 8).buffer);
   }
 
   #live(): void {
@@ -447,7 +549,7 @@ export class ZSweepRenderer {
     } catch (e) {
       if (e instanceof ZSweepError) throw e;
       deadModules.add(this.#m);
-      if (modulePromise) modulePromise = null;
+      dropModule(this.#m);
       const msg = e instanceof Error ? e.message : String(e);
       const oom = /memory|allocat/i.test(msg);
       throw new ZSweepError(oom ? 'OUT_OF_MEMORY' : 'INTERNAL', `WebAssembly module aborted: ${msg}`);
@@ -461,7 +563,7 @@ export class ZSweepRenderer {
     const ptr = m._zs_last_error_message(this.#handle) >>> 0;
     let msg = '';
     if (ptr) {
-      const heap = m.HEAPU8;
+      const heap = heapOf(m);
       let end = ptr;
       while (end < heap.length && heap[end] !== 0) end++;
       msg = new TextDecoder().decode(heap.slice(ptr, end));

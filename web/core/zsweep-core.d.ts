@@ -13,6 +13,12 @@ export interface ZSweepWasmExports {
   _zs_stats_fields(): number;
   _zs_load_report_fields(): number;
   _zs_camera_fields(): number;
+  /** 1 in the single-thread module; pool size + 1 in the pthread module (dist/wasm-mt). */
+  _zs_max_threads(): number;
+  /** The module's memory (exported by the pthread module, whose HEAPU8 a Worker's growth leaves stale). */
+  wasmMemory?: WebAssembly.Memory;
+  /** The pthread module's Worker pool (Emscripten's PThread object); absent in the single-thread module. */
+  PThread?: { unusedWorkers: { unref?(): void }[]; runningWorkers: { unref?(): void }[] };
   _zs_create(): number;
   _zs_destroy(handle: number): void;
   _zs_last_error_code(handle: number): number;
