@@ -84,10 +84,10 @@ export class TransferFunctionModel extends EventTarget {
     const preset = findPreset(init.preset ?? 'Cool to Warm') ?? PRESETS[0];
     this._preset = preset.name;
     this._colors = preset.points.map((p) => ({ ...p }));
-    this._opacity = (init.opacity ?? [
+    this._opacity = normalizeOpacity(init.opacity ?? [
       { x: 0, y: 0 },
       { x: 1, y: 1 },
-    ]).map((p) => ({ ...p }));
+    ]);
     if (init.range) this._range = checkRange(init.range);
     if (init.scale !== undefined) this._scale = checkScale(init.scale);
   }
@@ -156,8 +156,7 @@ export class TransferFunctionModel extends EventTarget {
 
   /** Replaces the opacity curve; points are clamped to [0, 1] and kept in x order. */
   setOpacity(points: readonly OpacityPoint[], interactive = false): void {
-    if (points.length === 0) throw new ZSweepError('INVALID_ARGUMENT', 'the opacity curve needs at least one point');
-    this._opacity = points.map((p) => ({ x: clamp01(p.x), y: clamp01(p.y) })).sort((a, b) => a.x - b.x);
+    this._opacity = normalizeOpacity(points);
     this.changed('opacity', interactive);
   }
 
@@ -200,7 +199,7 @@ export class TransferFunctionModel extends EventTarget {
       this._preset = preset.name;
       this._colors = preset.points.map((q) => ({ ...q }));
     }
-    if (parts.opacity) this._opacity = parts.opacity.map((p) => ({ x: clamp01(p.x), y: clamp01(p.y) })).sort((a, b) => a.x - b.x);
+    if (parts.opacity) this._opacity = normalizeOpacity(parts.opacity);
     if (range) this._range = range;
     if (scale !== undefined) this._scale = scale;
     this.changed('all', false);
@@ -288,6 +287,12 @@ export class TransferFunctionModel extends EventTarget {
   private changed(what: ModelChange['what'], interactive: boolean): void {
     this.dispatchEvent(new CustomEvent<ModelChange>('change', { detail: { what, interactive } }));
   }
+}
+
+/** Clamped to [0, 1] and sorted by x (stable, so equal x keep their order: a step). */
+function normalizeOpacity(points: readonly OpacityPoint[]): OpacityPoint[] {
+  if (points.length === 0) throw new ZSweepError('INVALID_ARGUMENT', 'the opacity curve needs at least one point');
+  return points.map((p) => ({ x: clamp01(p.x), y: clamp01(p.y) })).sort((a, b) => a.x - b.x);
 }
 
 function checkRange([lo, hi]: readonly number[]): [number, number] {
