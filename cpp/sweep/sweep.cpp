@@ -536,7 +536,7 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
   int box[4];
   const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) {
     const double z = persp ? 1.0 / a1 : a1;
-    double s = persp ? a2 / a1 : a2;
+    double s = persp ? a2 * z : a2;
     s = std::min(smax, std::max(smin, s));
     const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
     const uint32_t depth = L.insert(p, z, float(s), flags);
