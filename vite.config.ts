@@ -61,6 +61,10 @@ export default defineConfig(({ command }) => {
       target: 'es2022',
       // The .wasm must stay a file (CSP: no data: URLs for scripts or wasm).
       assetsInlineLimit: 0,
+      rolldownOptions: {
+        // The demo, and a page with the viewer alone (shows what a render-only page ships).
+        input: { main: `${root}web/demo/index.html`, viewerOnly: `${root}web/demo/viewer-only.html` },
+      },
     },
     server: {
       headers: headers(true),

@@ -32,9 +32,10 @@ test('the page and its worker are served with the strict policy and COOP/COEP', 
   await page.waitForFunction(() => window.__zsweep !== undefined);
   await page.evaluate(() => window.__zsweep.ready);
   expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
-  // A dedicated worker takes its policy from its own response.
-  expect(workerResponses.length).toBe(1);
-  expect(parse(workerResponses[0]['content-security-policy'])['script-src']).toEqual(["'self'", "'wasm-unsafe-eval'"]);
+  // A dedicated worker takes its policy from its own response: the viewer's worker, and any
+  // pthread workers the core starts from it, all get the strict one.
+  expect(workerResponses.length).toBeGreaterThanOrEqual(1);
+  for (const h of workerResponses) expect(parse(h['content-security-policy'])).toEqual(csp);
 });
 
 test('rendering raises no CSP violation or console error, and the policy is enforced', async ({ page }) => {
