@@ -9,6 +9,7 @@ endif()
 
 option(ZSWEEP_TESTS "Build the native unit tests" ON)
 option(ZSWEEP_SANITIZE "Build with ASan and UBSan" OFF)
+option(ZSWEEP_FUZZ "Build the libFuzzer targets in fuzz/cpp (clang only)" OFF)
 
 # GLM alone, never all of /usr/include (the WASM build must not see host headers).
 find_path(GLM_INCLUDE_DIR glm/glm.hpp PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH)
@@ -43,4 +44,7 @@ if(EMSCRIPTEN)
 elseif(ZSWEEP_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)
+endif()
+if(ZSWEEP_FUZZ AND NOT EMSCRIPTEN)
+  add_subdirectory(fuzz/cpp)
 endif()
