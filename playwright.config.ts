@@ -31,8 +31,9 @@ export default defineConfig({
     trace: 'retain-on-failure',
   },
   webServer: {
-    // Build the demo once, then serve dist/demo with the same CSP/COOP/COEP headers as dev.
-    command: `npx vite build && npx vite preview --port ${PORT} --strictPort --host 127.0.0.1`,
+    // Build the demo and the browser library once, then serve dist/demo with the same
+    // CSP/COOP/COEP headers as dev (library.spec.ts serves dist/browser itself).
+    command: `npx vite build && npx vite build --mode lib && npx vite preview --port ${PORT} --strictPort --host 127.0.0.1`,
     url: `http://127.0.0.1:${PORT}/`,
     reuseExistingServer: !process.env.CI,
     timeout: 180_000,

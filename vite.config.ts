@@ -47,8 +47,33 @@ function cspMeta(dev: boolean): Plugin {
   };
 }
 
-export default defineConfig(({ command }) => {
+export default defineConfig(({ command, mode }) => {
   const dev = command === 'serve' && !process.argv.includes('preview');
+  if (mode === 'lib') {
+    // `vite build --mode lib`: the browser library (dist/browser), one module per entry so a
+    // page that only renders loads viewer.js and never widgets.js. An app build rather than
+    // Vite's library mode, which would inline the worker and the .wasm as base64: here they
+    // stay files next to the modules, found through import.meta.url (CSP-friendly).
+    return {
+      root,
+      // Asset URLs relative to the importing module, wherever the library is served from.
+      base: './',
+      publicDir: false,
+      worker: { format: 'es' },
+      build: {
+        outDir: `${root}dist/browser`,
+        emptyOutDir: true,
+        target: 'es2022',
+        assetsInlineLimit: 0,
+        modulePreload: false,
+        rolldownOptions: {
+          input: { viewer: `${root}web/viewer/index.ts`, widgets: `${root}web/widgets/index.ts` },
+          preserveEntrySignatures: 'strict',
+          output: { format: 'es', entryFileNames: '[name].js', chunkFileNames: 'chunks/[name]-[hash].js' },
+        },
+      },
+    };
+  }
   return {
     root: `${root}web/demo`,
     publicDir: `${root}public`,

@@ -100,6 +100,8 @@ export class Viewer extends EventTarget {
   private readonly pending = new Map<number, Pending>();
   private nextId = 1;
   private disposed = false;
+  /** Why the worker died, for every later call. */
+  private failure: ZSweepError | null = null;
   /** Null when the worker draws onto the canvas itself. */
   private readonly ctx: CanvasRenderingContext2D | null;
   private lastFullImage: ImageData | null = null;
@@ -136,7 +138,14 @@ export class Viewer extends EventTarget {
 
     this.worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module', name: 'zsweep-viewer' });
     this.worker.onmessage = (e: MessageEvent<FromWorker>) => this.onWorkerMessage(e.data);
-    this.worker.onerror = (e: ErrorEvent) => this.fail(new ZSweepError('INTERNAL', `viewer worker failed: ${e.message}`));
+    this.worker.onerror = (e: ErrorEvent) =>
+      this.fail(
+        new ZSweepError(
+          'INTERNAL',
+          // A worker script that cannot load (404, MIME type, CSP) gives an error without a message.
+          e.message ? `viewer worker failed: ${e.message}` : 'viewer worker failed to start (could its script not be loaded?)',
+        ),
+      );
     this.worker.onmessageerror = () => this.fail(new ZSweepError('INTERNAL', 'viewer worker sent an unreadable message'));
 
     const coreOptions: CoreOptions = {
@@ -304,7 +313,7 @@ export class Viewer extends EventTarget {
    *  frame (latest wins). `preview` accepts a reduced-resolution frame (as while dragging). */
   render(opts: { preview?: boolean } = {}): Promise<RenderResult> {
     const preview = opts.preview ?? false;
-    if (this.disposed) return Promise.reject(new ZSweepError('ABORTED', 'the viewer was disposed'));
+    if (this.disposed) return Promise.reject(this.failure ?? new ZSweepError('ABORTED', 'the viewer was disposed'));
     return new Promise<RenderResult>((resolve, reject) => {
       this.waiters.push({ needFull: !preview, resolve, reject });
       this.requestFrame(preview);
@@ -471,7 +480,7 @@ export class Viewer extends EventTarget {
   }
 
   private call(msg: ToWorker, transfer: Transferable[] = [], onProgress?: Pending['onProgress']): Promise<unknown> {
-    if (this.disposed) return Promise.reject(new ZSweepError('ABORTED', 'the viewer was disposed'));
+    if (this.disposed) return Promise.reject(this.failure ?? new ZSweepError('ABORTED', 'the viewer was disposed'));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject, onProgress });
@@ -497,11 +506,13 @@ export class Viewer extends EventTarget {
     this.pending.clear();
     this.emit('error', err);
     this.disposed = true;
+    this.failure = err;
     for (const w of this.waiters) w.reject(err);
     this.waiters = [];
   }
 
   private alive(): void {
+    if (this.failure) throw this.failure;
     if (this.disposed) throw new ZSweepError('ABORTED', 'the viewer was disposed');
   }
 
