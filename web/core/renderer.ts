@@ -370,6 +370,12 @@ export class ZSweepRenderer {
     return typeof this.#m._zs_max_threads === 'function' ? this.#m._zs_max_threads() : 1;
   }
 
+  /** Bytes of WebAssembly memory the module holds now (shared by its renderers). Memory
+   *  never shrinks, so after a render this is the module's peak. */
+  get memoryBytes(): number {
+    return heapOf(this.#m).byteLength;
+  }
+
   /** Width of the last rendered image in pixels (0 before the first render). */
   get width(): number {
     return this.#width;

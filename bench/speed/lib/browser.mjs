@@ -1,0 +1,51 @@
+// zsweep's WASM module in headless Chromium: a Vite dev server for
+// bench/speed/browser (with or without the COOP/COEP headers that make the
+// page cross-origin isolated, as the demo's servers send them) and Playwright.
+import path from 'node:path';
+import { chromium } from '@playwright/test';
+import { createServer } from 'vite';
+import { ROOT } from './scene.mjs';
+
+const ISOLATION_HEADERS = {
+  'Cross-Origin-Opener-Policy': 'same-origin',
+  'Cross-Origin-Embedder-Policy': 'require-corp',
+  'Cross-Origin-Resource-Policy': 'same-origin',
+};
+
+export async function startBrowser({ isolated = true } = {}) {
+  const server = await createServer({
+    configFile: false,
+    root: path.join(ROOT, 'bench/speed/browser'),
+    logLevel: 'error',
+    server: { host: '127.0.0.1', port: 0, headers: isolated ? ISOLATION_HEADERS : {}, fs: { allow: [ROOT] } },
+    optimizeDeps: { noDiscovery: true, include: [] },
+  });
+  await server.listen();
+  const { port } = server.httpServer.address();
+  const browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  const page = await browser.newPage();
+  const problems = [];
+  page.on('pageerror', (e) => problems.push(e.message));
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(m.text());
+  });
+  await page.goto(`http://127.0.0.1:${port}/index.html`);
+  await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
+  return {
+    version: browser.version(),
+    problems,
+    /** meshFile: absolute path of a ZSMESH01 file under the repository. */
+    async run(job) {
+      const meshUrl = `/@fs${job.meshFile}`;
+      return page.evaluate((j) => window.zsBench.run(j), { ...job, meshFile: undefined, meshUrl });
+    },
+    probe: () => page.evaluate(() => window.zsBench.probe()),
+    async close() {
+      await browser.close();
+      await server.close();
+    },
+  };
+}

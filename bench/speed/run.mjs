@@ -1,0 +1,290 @@
+// npm run bench:speed: zsweep (native 1/2/4 threads, WASM under Node, WASM in
+// headless Chromium with the single-thread module and the pthread module on 2
+// and 4 threads) and, where .cache/vtk-anchor is set up, VTK's ZSweep, ray-cast
+// (2 threads) and projected-tetrahedra mappers, on the same meshes, views,
+// transfer functions and image size (bench/speed/scenes/scenes.json). Prints one
+// table and writes bench/results/speed-<date>.{md,json}.
+//
+//   node bench/speed/run.mjs [--scenes a,b] [--frames N] [--no-vtk] [--no-browser]
+//                            [--no-reference] [--out-dir DIR]
+import { execFile } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { promisify } from 'node:util';
+import { startBrowser } from './lib/browser.mjs';
+import { BENCH_CACHE, ROOT, loadScene, readScenes, writeMeshBin, writeParams } from './lib/scene.mjs';
+import { cameraDeviation } from './lib/vtk-scene.mjs';
+import { readPngRgb, runVtk, vtkAvailable } from './lib/vtk.mjs';
+
+const exec = promisify(execFile);
+const argv = process.argv.slice(2);
+const flag = (name) => argv.includes(name);
+const opt = (name, def) => {
+  const i = argv.indexOf(name);
+  return i >= 0 ? argv[i + 1] : def;
+};
+const FRAMES = Number(opt('--frames', 5));
+// VTK's ZSweep takes ~21 s a frame on 1M tets: fewer frames on the large meshes.
+const VTK_ZSWEEP_FRAMES = { bluntfin: FRAMES, tet200k: FRAMES, lox: 3, tet1m: 3 };
+const NATIVE = process.env.ZSWEEP_BENCH_NATIVE ?? path.join(ROOT, 'build/bench-speed/zsweep_bench_native');
+const REFERENCE = process.env.ZSWEEP_REFERENCE_NATIVE ?? path.join(ROOT, 'build/bench-speed-lib/zsweep_reference_native');
+const outDir = opt('--out-dir', path.join(ROOT, 'bench/results'));
+
+const median = (a) => {
+  if (!a.length) return NaN;
+  const s = [...a].sort((x, y) => x - y);
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+};
+const log = (...a) => console.error(`[bench ${new Date().toISOString().slice(11, 19)}]`, ...a);
+
+async function machine() {
+  const v = async (cmd, args) => {
+    try {
+      return (await exec(cmd, args)).stdout.trim().split('\n')[0];
+    } catch {
+      return 'n/a';
+    }
+  };
+  return {
+    cpu: os.cpus()[0]?.model ?? 'n/a',
+    cores: os.cpus().length,
+    memoryGiB: +(os.totalmem() / 2 ** 30).toFixed(1),
+    os: `${os.type()} ${os.release()}`,
+    node: process.version,
+    emscripten: await v('emcc', ['--version']),
+    gcc: await v('g++', ['--version']),
+    loadAvgStart: os.loadavg().map((x) => +x.toFixed(2)),
+  };
+}
+
+/** Our rows' timings from per-frame stats: first = frame 1 incl. setMesh; median of frames 2..N. */
+function summarize(frames, setMeshMs) {
+  const rest = frames.slice(1);
+  const med = (k) => median(rest.map((f) => f[k]));
+  return {
+    firstS: frames[0].wallMs / 1000,
+    medianS: med('wallMs') / 1000,
+    setMeshMs,
+    split: { sortMs: med('sortMs'), collectMs: med('collectMs'), binMs: med('binMs'), tilesMs: med('tilesMs'), renderMs: med('renderMs') },
+    resortMs: med('sortMs'),
+    orderReusedFrames: rest.filter((f) => f.orderReused).length,
+    threadsUsed: frames[0].threadsUsed,
+    facesProjected: frames.at(-1).facesProjected,
+    cellsSkippedInvisible: frames.at(-1).cellsSkippedInvisible,
+    cellsSkippedOffscreen: frames.at(-1).cellsSkippedOffscreen,
+    corePeakMemoryMB: frames.at(-1).peakMemoryBytes / 2 ** 20,
+  };
+}
+
+/** 8-bit RGB error of an image against the reference: max and mean over pixels and channels. */
+function imageError(rgb, ref) {
+  if (!ref || !rgb || rgb.length !== ref.length) return null;
+  let max = 0;
+  let sum = 0;
+  for (let i = 0; i < rgb.length; i++) {
+    const d = Math.abs(rgb[i] - ref[i]);
+    sum += d;
+    if (d > max) max = d;
+  }
+  return { max, mean: sum / rgb.length };
+}
+const rgbOfRgba = (rgba) => {
+  const out = new Uint8Array((rgba.length / 4) * 3);
+  for (let i = 0, j = 0; i < rgba.length; i += 4, j += 3) out.set(rgba.subarray(i, i + 3), j);
+  return out;
+};
+
+/** The brute-force reference image (bench/lib's tiled reference), cached by job. null if unavailable. */
+async function reference(scene, camera, size) {
+  if (flag('--no-reference') || !existsSync(REFERENCE)) return { rgb: null, note: 'no reference renderer built' };
+  let io;
+  try {
+    io = await import(path.join(ROOT, 'bench/lib/scene-io.mjs'));
+  } catch (e) {
+    return { rgb: null, note: `bench/lib/scene-io.mjs: ${e.message}` };
+  }
+  const meshFile = path.join(BENCH_CACHE, `${scene.spec.name}.zsbmesh`);
+  if (!existsSync(meshFile)) io.writeMeshFile(meshFile, scene.mesh);
+  const job = { mesh: meshFile, width: size[0], height: size[1], integrator: 'exact', threads: 2, skipInvisible: false, tf: scene.tf.contract, cameras: [camera] };
+  const text = io.nativeJobText(job);
+  const key = io.sha256(text, readFileSync(meshFile)).slice(0, 16);
+  const image = path.join(BENCH_CACHE, `ref-${scene.spec.name}-${key}.f32`);
+  if (!existsSync(image)) {
+    const jobFile = path.join(BENCH_CACHE, `ref-${scene.spec.name}-${key}.job`);
+    writeFileSync(jobFile, io.nativeJobText({ ...job, image: image + '.tmp' }));
+    log(`reference ${scene.spec.name} (cached as ${path.basename(image)})`);
+    try {
+      const { stdout } = await exec(REFERENCE, [jobFile, '--threads', '2'], { timeout: 1800_000 });
+      log(`  reference ${stdout.trim()}`);
+      await import('node:fs').then((fs) => fs.renameSync(image + '.tmp', image));
+    } catch (e) {
+      return { rgb: null, note: `reference failed: ${String(e.message).split('\n')[0]}` };
+    }
+  }
+  const f = new Float32Array(readFileSync(image).buffer.slice(0));
+  const rgb = new Uint8Array((f.length / 4) * 3);
+  // The contract's quantisation (black background: the colour is the float RGB).
+  for (let i = 0, j = 0; i < f.length; i += 4, j += 3)
+    for (let k = 0; k < 3; k++) rgb[j + k] = Math.floor(255 * Math.min(1, Math.max(0, f[i + k])) + 0.5);
+  return { rgb, note: null };
+}
+
+async function runNative(scene, meshBin, size, threads) {
+  const params = writeParams(scene, { size, threads, fullSort: true, tag: `t${threads}` });
+  const out = path.join(BENCH_CACHE, `${scene.spec.name}-native-t${threads}.json`);
+  const img = path.join(BENCH_CACHE, `${scene.spec.name}-native-t${threads}.rgba`);
+  await exec(NATIVE, [meshBin, params, out, img], { timeout: 1800_000 });
+  const r = JSON.parse(readFileSync(out, 'utf8'));
+  return { ...summarize(r.frames, r.setMeshMs), peakMB: r.renderPhasePeakKb / 1024, fullSortMs: r.fullSort?.sortMs, rgb: rgbOfRgba(new Uint8Array(readFileSync(img))) };
+}
+
+function wasmRow(r) {
+  return {
+    ...summarize(r.frames, r.setMeshMs),
+    peakMB: r.memoryBytes / 2 ** 20,
+    build: r.build,
+    fullSortMs: r.fullSort?.sortMs,
+    rgb: rgbOfRgba(new Uint8Array(Buffer.from(r.pixels, 'base64'))),
+  };
+}
+
+async function runNode(scene, meshBin, size, threads, build) {
+  const jobFile = path.join(BENCH_CACHE, `${scene.spec.name}-node.job.json`);
+  const out = path.join(BENCH_CACHE, `${scene.spec.name}-node.out.json`);
+  writeFileSync(jobFile, JSON.stringify({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, threads, build, fullSort: true }));
+  await exec(process.execPath, [path.join(ROOT, 'bench/speed/lib/node-runner.mjs'), jobFile, out], { timeout: 1800_000, maxBuffer: 1 << 24 });
+  const r = JSON.parse(readFileSync(out, 'utf8'));
+  return { ...wasmRow(r), maxRssMB: r.maxRssKb / 1024 };
+}
+
+const fmt = (x, d = 2) => (x === undefined || x === null || Number.isNaN(x) ? 'n/a' : x.toFixed(d));
+
+async function main() {
+  const cfg = readScenes();
+  const names = opt('--scenes', cfg.scenes.map((s) => s.name).join(',')).split(',');
+  const size = cfg.size;
+  const info = await machine();
+  const useVtk = !flag('--no-vtk') && vtkAvailable();
+  if (!existsSync(NATIVE)) throw new Error(`${NATIVE} missing (bench/speed/run.sh builds it)`);
+  mkdirSync(BENCH_CACHE, { recursive: true });
+  let browser = null;
+  if (!flag('--no-browser')) {
+    browser = await startBrowser({ isolated: true });
+    info.chromium = browser.version;
+    const p = await browser.probe();
+    info.browserCheck = p;
+    if (!p.crossOriginIsolated || p.build !== 'pthreads') throw new Error(`the bench page is not using the pthread module: ${JSON.stringify(p)}`);
+  }
+  const rows = [];
+  const notes = [];
+  const t0 = Date.now();
+  for (const spec of cfg.scenes.filter((s) => names.includes(s.name))) {
+    log(`scene ${spec.name}`);
+    const scene = await loadScene(spec, { frames: FRAMES, size, rotateDeg: cfg.rotateDeg });
+    const meshBin = writeMeshBin(scene);
+    const ref = await reference(scene, scene.cameras.at(-1), size);
+    if (ref.note) notes.push(`${spec.name}: ${ref.note}`);
+    const base = { scene: spec.name, label: spec.label, cells: scene.mesh.cellTypes.length, points: scene.mesh.scalars.length };
+    const add = (renderer, threads, r, extra = {}) => {
+      const row = { ...base, renderer, threads, ...r, error: imageError(r.rgb, ref.rgb), ...extra };
+      delete row.rgb;
+      rows.push(row);
+      log(`  ${renderer} x${threads}: first ${fmt(row.firstS)} s, median ${fmt(row.medianS)} s, ${fmt(row.peakMB, 0)} MB, err ${row.error ? `${row.error.max}/${fmt(row.error.mean, 3)}` : 'n/a'}`);
+    };
+    for (const t of [1, 2, 4]) add('zsweep native', t, await runNative(scene, meshBin, size, t));
+    add('zsweep WASM Node', 1, await runNode(scene, meshBin, size, 1, 'single'));
+    if (browser) {
+      for (const [build, t] of [['single', 1], ['pthreads', 2], ['pthreads', 4]]) {
+        const r = await browser.run({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, threads: t, build, fullSort: true });
+        if (r.build !== build || r.frames[0].threadsUsed !== t) throw new Error(`Chromium ran ${r.build} x${r.frames[0].threadsUsed}, asked ${build} x${t}`);
+        add(`zsweep WASM Chromium (${build === 'single' ? 'single-thread' : 'pthread'} module)`, t, wasmRow(r));
+      }
+    }
+    if (useVtk) {
+      for (const [mapper, threads] of [['zsweep', null], ['raycast', 2], ['projected', null]]) {
+        const frames = mapper === 'zsweep' ? VTK_ZSWEEP_FRAMES[spec.name] ?? FRAMES : FRAMES;
+        let res;
+        try {
+          res = await runVtk(scene, { mapper, frames, size, rotateDeg: cfg.rotateDeg, threads });
+        } catch (e) {
+          notes.push(`${spec.name} VTK ${mapper}: failed (${String(e.message).split('\n')[0]})`);
+          continue;
+        }
+        const v = res.result;
+        // Our camera path must be VTK's: compare with the camera it recorded after its last frame.
+        const ours = (await loadScene(spec, { frames: v.frames_rendered, size, rotateDeg: cfg.rotateDeg })).vtkCameras.at(-1);
+        const dev = cameraDeviation(ours, v.camera);
+        if (dev > 1e-9) notes.push(`${spec.name} VTK ${mapper}: camera differs from ours by ${dev.toExponential(2)}`);
+        const sameView = v.frames_rendered === FRAMES;
+        const rgb = sameView ? await readPngRgb(res.png) : null;
+        add(`VTK ${mapper} (${v.mapper_class})`, threads ?? 1, {
+          firstS: v.first_frame_s,
+          medianS: v.median_frame_s,
+          peakMB: v.peak_rss_render_mb,
+          frames: v.frames_rendered,
+          rgb,
+          cameraDeviation: dev,
+        }, sameView ? {} : { errorNote: `last view is frame ${v.frames_rendered}, the reference's is frame ${FRAMES}` });
+      }
+    }
+  }
+  if (browser) {
+    notes.push(...browser.problems.filter((p) => !/404/.test(p)).map((p) => `Chromium console: ${p}`));
+    await browser.close();
+  }
+  info.loadAvgEnd = os.loadavg().map((x) => +x.toFixed(2));
+  info.minutes = +((Date.now() - t0) / 60000).toFixed(1);
+  for (const r of rows) {
+    const vz = rows.find((q) => q.scene === r.scene && q.renderer.startsWith('VTK zsweep'));
+    r.ratioToVtkZSweep = vz ? r.medianS / vz.medianS : null;
+  }
+  const md = report(info, rows, notes);
+  console.log(md);
+  mkdirSync(outDir, { recursive: true });
+  const date = new Date().toISOString().slice(0, 10);
+  writeFileSync(path.join(outDir, `speed-${date}.md`), md);
+  writeFileSync(path.join(outDir, `speed-${date}.json`), JSON.stringify({ machine: info, frames: FRAMES, size, rows, notes }, null, 1) + '\n');
+  log(`wrote ${path.relative(ROOT, path.join(outDir, `speed-${date}.md`))} and .json`);
+}
+
+function report(info, rows, notes) {
+  const L = [];
+  L.push(`# Speed benchmark, ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC`, '');
+  L.push(`Machine: ${info.cpu}, ${info.cores} cores, ${info.memoryGiB} GiB, ${info.os}; Node ${info.node}; ${info.emscripten}; ${info.gcc}${info.chromium ? `; Chromium ${info.chromium}` : ''}.`);
+  L.push(`Load average (1/5/15 min) at the start ${info.loadAvgStart.join(' / ')}, at the end ${info.loadAvgEnd.join(' / ')}; the run took ${info.minutes} min.`);
+  L.push('', `Every row: 512x512, exact integrator (VTK: its default pre-integration), the same mesh, transfer function and camera path (frame 1, then ${'2'} degrees of azimuth per frame), ${rows.length ? '' : ''}first frame including the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up), median over frames 2..N.`, '');
+  L.push('| scene | renderer | threads | first frame s | median frame s | peak MB | error vs reference (max / mean, 8-bit) | median / VTK ZSweep |');
+  L.push('|---|---|---|---|---|---|---|---|');
+  for (const r of rows) {
+    const err = r.error ? `${r.error.max} / ${fmt(r.error.mean, 3)}` : r.errorNote ? `n/a (${r.errorNote})` : 'n/a';
+    const ratio = r.ratioToVtkZSweep === null ? 'n/a' : `${fmt(r.ratioToVtkZSweep, 3)} (${fmt(1 / r.ratioToVtkZSweep, 1)}x faster)`;
+    L.push(`| ${r.label} (${r.cells.toLocaleString('en')} cells) | ${r.renderer} | ${r.threads} | ${fmt(r.firstS)} | ${fmt(r.medianS, 3)} | ${fmt(r.peakMB, 0)} | ${err} | ${ratio} |`);
+  }
+  L.push('', '## Re-sort after a 2-degree turn against a full sort (RenderStats.sort_ms)', '');
+  L.push('| scene | renderer | full sort ms (same view, no previous order) | re-sort ms (median of frames 2..N) | frames reusing the order |');
+  L.push('|---|---|---|---|---|');
+  for (const r of rows.filter((q) => q.fullSortMs !== undefined && q.threads === 1)) {
+    L.push(`| ${r.label} | ${r.renderer} | ${fmt(r.fullSortMs)} | ${fmt(r.resortMs)} | ${r.orderReusedFrames} of ${FRAMES - 1} |`);
+  }
+  L.push('', '## Where a frame goes (native, 1 thread, medians of frames 2..N, ms)', '');
+  L.push('| scene | render | sort | collect (sweep listing faces) | bin (faces to tiles) | tiles (project + composite) | other | faces projected | cells skipped invisible / off screen |');
+  L.push('|---|---|---|---|---|---|---|---|---|');
+  for (const r of rows.filter((q) => q.renderer === 'zsweep native' && q.threads === 1)) {
+    const s = r.split;
+    const other = s.renderMs - s.sortMs - s.collectMs - s.binMs - s.tilesMs;
+    L.push(`| ${r.label} | ${fmt(s.renderMs, 0)} | ${fmt(s.sortMs, 1)} | ${fmt(s.collectMs, 0)} | ${fmt(s.binMs, 0)} | ${fmt(s.tilesMs, 0)} | ${fmt(other, 0)} | ${r.facesProjected.toLocaleString('en')} | ${r.cellsSkippedInvisible.toLocaleString('en')} / ${r.cellsSkippedOffscreen.toLocaleString('en')} |`);
+  }
+  L.push('', '## How to read it', '');
+  L.push('- Peak MB: zsweep native = the process\'s VmHWM after resetting it once the mesh file is read (render-phase peak, mesh arrays included, as vtk-anchor\'s peak_rss_render_mb); WASM = the module\'s WebAssembly memory after the run (it never shrinks, so it is the heap\'s peak; the JS copy of the mesh is not counted); VTK = peak_rss_render_mb of render.py (includes Python + VTK, about 180-215 MB of it).');
+  L.push('- Error: the last frame against the brute-force reference (bench/lib, tests/cpp/reference: exact per-ray integration) of the same view, 8-bit RGB. VTK rows only where their last view is the reference\'s.');
+  L.push('- The scenes are vtk-anchor\'s terms (bench/speed/scenes): the TF points at s normalised over the data range with opacity a and ScalarOpacityUnitDistance D become the contract\'s [min + s (max - min), r, g, b, a / D]: VTK\'s mappers use tau = opacity / unit distance per world unit. The camera is VTK\'s ResetCamera + Azimuth/Elevation/Zoom, reproduced in bench/speed/lib/vtk-scene.mjs and checked against the camera VTK records.');
+  if (notes.length) L.push('', '## Notes', '', ...notes.map((n) => `- ${n}`));
+  return L.join('\n') + '\n';
+}
+
+main().catch((e) => {
+  console.error(e);
+  process.exit(1);
+});
