@@ -5,7 +5,7 @@
 // the built index.html as a meta tag for static hosting. COOP/COEP make the page
 // cross-origin isolated, ready for SharedArrayBuffer threads later.
 import { fileURLToPath } from 'node:url';
-import { defineConfig, type Plugin } from 'vite';
+import { defineConfig, type Plugin, type UserConfig } from 'vite';
 
 const root = fileURLToPath(new URL('.', import.meta.url));
 
@@ -47,7 +47,7 @@ function cspMeta(dev: boolean): Plugin {
   };
 }
 
-export default defineConfig(({ command, mode }) => {
+export default defineConfig(({ command, mode }): UserConfig => {
   const dev = command === 'serve' && !process.argv.includes('preview');
   if (mode === 'lib') {
     // `vite build --mode lib`: the browser library (dist/browser), one module per entry so a

@@ -1,7 +1,7 @@
 // The demo page as a whole: accessible names and focus order, dataset and scalar pickers,
 // statistics on screen, and vertex-order reuse between frames.
 import { expect, test } from '@playwright/test';
-import { canvasImage, compare, fullFrameAfter, fullFrames, openDemo, watchPage } from './helpers';
+import { canvasImage, compare, fullFrameAfter, fullFrames, openDemo, viewerImage, watchPage } from './helpers';
 
 test.beforeEach(async ({ page }) => {
   await openDemo(page, 'size=160');
@@ -78,4 +78,19 @@ test('the vertex order is reused between frames by default, and not when turned 
     return { reused, fresh };
   });
   expect(stats).toEqual({ reused: true, fresh: false });
+});
+
+test('setSize changes the image size; the canvas shows the new frame pixel for pixel', async ({ page }) => {
+  const r = await page.evaluate(async () => {
+    const v = window.__zsweep.viewer;
+    v.canvas.style.width = '120px';
+    v.canvas.style.height = '90px';
+    v.setSize(120, 90);
+    const f = await v.render();
+    return [f.width, f.height, v.width, v.height];
+  });
+  expect(r).toEqual([120, 90, 120, 90]);
+  const shown = await canvasImage(page);
+  expect([shown.width, shown.height]).toEqual([120, 90]);
+  expect(compare(shown, await viewerImage(page), 0).maxChannelDiff).toBe(0);
 });

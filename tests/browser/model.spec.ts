@@ -7,6 +7,7 @@ import { TransferFunctionModel, colorAt, opacityAt } from '../../web/widgets/tf-
 import { PRESETS } from '../../web/widgets/colormaps';
 import { frameBounds, orbit, pan, zoom, cameraFrame, type Bounds } from '../../web/viewer/camera';
 import type { CameraJSON, TransferFunctionJSON } from '../../web/core/types';
+import { parseCamera } from '../../web/core/validate';
 
 /** The contract's TF evaluation, written independently of the model: piecewise linear in s,
  *  constant beyond the ends, at a step the later point holds. Returns [r, g, b, tau * scale]. */
@@ -150,6 +151,14 @@ test('frameBounds puts every corner of the box in front of the eye and inside th
     ),
     { numRuns: 300 },
   );
+});
+
+test('a box of no size still gets a valid camera, looking at it', () => {
+  for (const projection of ['perspective', 'orthographic'] as const) {
+    const c = frameBounds([1, 1, 2, 2, 3, 3], { projection });
+    expect(() => parseCamera(c)).not.toThrow();
+    expect(c.target).toEqual([1, 2, 3]);
+  }
 });
 
 test('orbit keeps target and distance, pan moves eye and target together, zoom scales', () => {

@@ -47,11 +47,17 @@ export interface FrameOptions {
   margin?: number;
 }
 
+const center0 = (b: Bounds, i: number) => (b[i] + b[i + 1]) / 2;
+
 /** A camera that looks at the centre of the bounds and fits the eight box corners into the
  *  image (tighter than the bounding sphere for long or flat meshes). */
 export function frameBounds(bounds: Bounds, opts: FrameOptions = {}): CameraJSON {
   const center: Vec3 = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2];
-  const radius = Math.max(0.5 * Math.hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]), 1e-12);
+  // A box of no size (all points in one place) is framed as if it were a unit cube.
+  const radius = 0.5 * Math.hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]) || 0.5;
+  if (!(bounds[1] > bounds[0] || bounds[3] > bounds[2] || bounds[5] > bounds[4])) {
+    bounds = [center0(bounds, 0) - 0.5, center0(bounds, 0) + 0.5, center0(bounds, 2) - 0.5, center0(bounds, 2) + 0.5, center0(bounds, 4) - 0.5, center0(bounds, 4) + 0.5];
+  }
   const aspect = opts.aspect ?? 1;
   const margin = opts.margin ?? 1.05;
   let dir = normalize(opts.direction ?? DEFAULT_VIEW.direction);
