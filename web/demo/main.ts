@@ -123,7 +123,11 @@ function clearError(): void {
   errorBox.hidden = true;
   errorBox.textContent = '';
 }
-viewer.on('error', (e) => showError(e.detail));
+viewer.on('error', (e) => {
+  showError(e.detail);
+  progress.value = 0;
+  progressLabel.textContent = 'Failed (see the message below)';
+});
 
 const statsList = $('stats');
 function showStats(r: RenderResult): void {
