@@ -1,0 +1,259 @@
+// npm run bench: error against run time of every integrator and setting, on
+// fixed scenes, at 128, 256 and 512 pixels square, natively, as WASM under
+// Node and as WASM in headless Chromium. Writes docs/reports/error-vs-runtime.md
+// (+ .svg, + .json with every number) and prints a summary.
+//
+//   node bench/accuracy/run.mjs [--quick] [--scenes a,b] [--sizes 128,256]
+//        [--runners native,node,chromium] [--out DIR] [--no-build]
+//
+// --quick: the small scenes at 128 and 256, fewer settings, 3 frames (a couple
+// of minutes once the reference images are cached), written to
+// bench/cache/report-quick unless --out says otherwise. Reference images are cached
+// in bench/cache/reference (git-ignored), keyed by mesh bytes, transfer
+// function, camera, size and the reference's sources.
+import { spawnSync } from 'node:child_process';
+import { cpus, loadavg, totalmem } from 'node:os';
+import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync, readdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { imageError, coverage } from '../lib/metrics.mjs';
+import { referenceImages, readFloatImage } from '../lib/reference.mjs';
+import { createRunner, ensureNativeTools, REPO, supports } from '../lib/runners.mjs';
+import { cameraPath, toMeshData } from '../lib/scene.mjs';
+import { sha256, writeMeshFile } from '../lib/scene-io.mjs';
+import { SCENES } from './scenes.mjs';
+import { writeReport, printSummary } from './report.mjs';
+
+const CACHE = join(REPO, 'bench/cache');
+const ROTATE_DEG = 0.5; // per frame: small, so the previous vertex order is reused
+
+function parseArgs(argv) {
+  const a = { quick: false, build: true, out: null };
+  for (let i = 0; i < argv.length; i++) {
+    const k = argv[i];
+    const val = () => {
+      if (i + 1 >= argv.length) throw new Error(`${k} needs a value`);
+      return argv[++i];
+    };
+    if (k === '--quick') a.quick = true;
+    else if (k === '--no-build') a.build = false;
+    else if (k === '--scenes') a.scenes = val().split(',');
+    else if (k === '--sizes') a.sizes = val().split(',').map(Number);
+    else if (k === '--runners') a.runners = val().split(',');
+    else if (k === '--out') a.out = val();
+    else throw new Error(`unknown argument ${k}`);
+  }
+  // A quick run must not replace the committed full report.
+  a.out ??= a.quick ? join(REPO, 'bench/cache/report-quick') : join(REPO, 'docs/reports');
+  return a;
+}
+
+/** Settings per runner; those a build does not offer are listed as skipped. */
+function settings(kind, quick) {
+  const s = (integrator, threads = 1, skipInvisible = true) => ({ integrator, threads, skipInvisible });
+  if (kind === 'native') {
+    return quick
+      ? [s('exact'), s('exact', 2), s('paper'), s('table')]
+      : [s('exact'), s('exact', 2), s('exact', 1, false), s('paper'), s('table'), s('table', 2)];
+  }
+  if (kind === 'node') return quick ? [s('exact'), s('paper')] : [s('exact'), s('exact', 1, false), s('paper'), s('table'), s('exact', 2)];
+  return quick ? [s('exact')] : [s('exact'), s('paper'), s('table')];
+}
+
+function framesFor(size, quick) {
+  if (quick) return 3;
+  return size >= 512 ? 3 : 5;
+}
+
+/** Newest modification time under a folder (files matching re). */
+function newest(dir, re) {
+  let t = 0;
+  for (const e of readdirSync(dir, { withFileTypes: true })) {
+    const p = join(dir, e.name);
+    if (e.isDirectory()) t = Math.max(t, newest(p, re));
+    else if (re.test(e.name)) t = Math.max(t, statSync(p).mtimeMs);
+  }
+  return t;
+}
+
+/** Rebuilds dist/wasm and dist/lib when missing or older than their sources. */
+function ensureDist(log) {
+  const outs = ['dist/wasm/zsweep_core.wasm', 'dist/lib/index.js'].map((f) => join(REPO, f));
+  const built = Math.min(...outs.map((f) => (existsSync(f) ? statSync(f).mtimeMs : 0)));
+  const src = Math.max(newest(join(REPO, 'cpp'), /\.(cpp|h|txt|js)$/), newest(join(REPO, 'web'), /\.ts$/));
+  if (built >= src) return;
+  log('building dist/wasm and dist/lib (missing or older than cpp/ and web/)');
+  const b = spawnSync('bash', [join(REPO, 'scripts/build.sh'), 'wasm', 'ts'], { stdio: 'inherit' });
+  if (b.status !== 0) throw new Error('scripts/build.sh wasm ts failed');
+}
+
+async function loadSceneMesh(scene, loadMesh) {
+  if ('generate' in scene.source) return scene.source.generate();
+  return loadMesh(readFileSync(scene.source.file), { fileName: scene.source.file });
+}
+
+function machine() {
+  const c = cpus();
+  let os = '';
+  try {
+    os = /PRETTY_NAME="([^"]+)"/.exec(readFileSync('/etc/os-release', 'utf8'))?.[1] ?? '';
+  } catch {
+    os = process.platform;
+  }
+  const chromium = spawnSync('/usr/bin/chromium', ['--version'], { encoding: 'utf8' }).stdout?.trim() ?? '';
+  return {
+    nproc: c.length,
+    cpu: c[0]?.model ?? 'unknown',
+    memoryGB: Math.round(totalmem() / 2 ** 30),
+    os,
+    node: process.version,
+    chromium,
+    gcc: spawnSync('g++', ['-dumpfullversion'], { encoding: 'utf8' }).stdout?.trim() ?? '',
+    emscripten: `emcc ${/\d+\.\d+\.\d+/.exec(spawnSync('emcc', ['--version'], { encoding: 'utf8' }).stdout ?? '')?.[0] ?? '?'}`,
+  };
+}
+
+async function main() {
+  const args = parseArgs(process.argv.slice(2));
+  const t0 = Date.now();
+  const log = (s) => console.log(`[${((Date.now() - t0) / 1000).toFixed(0).padStart(4)} s] ${s}`);
+  const sizes = args.sizes ?? (args.quick ? [128, 256] : [128, 256, 512]);
+  const scenes = SCENES.filter((s) => (args.scenes ? args.scenes.includes(s.id) : !args.quick || s.quick));
+  if (args.scenes) {
+    for (const id of args.scenes) if (!SCENES.some((s) => s.id === id)) throw new Error(`unknown scene ${id} (${SCENES.map((s) => s.id).join(', ')})`);
+  }
+  const runnerKinds = args.runners ?? ['native', 'node', 'chromium'];
+
+  if (args.build) ensureDist(log);
+  log('building the native bench tools (build/bench-native)');
+  const tools = ensureNativeTools();
+  const { loadMesh } = await import(join(REPO, 'dist/lib/index.js'));
+
+  // Meshes as dumps, named by their content. The cache ignores itself in git.
+  mkdirSync(join(CACHE, 'meshes'), { recursive: true });
+  if (!existsSync(join(CACHE, '.gitignore'))) writeFileSync(join(CACHE, '.gitignore'), '*\n');
+  const prepared = [];
+  for (const scene of scenes) {
+    const arrays = await loadSceneMesh(scene, loadMesh);
+    const md = toMeshData(arrays);
+    const tmp = join(CACHE, 'meshes', `${scene.id}.tmp`);
+    writeMeshFile(tmp, arrays);
+    const bytes = readFileSync(tmp);
+    const hash = sha256(bytes);
+    const meshPath = join(CACHE, 'meshes', `${scene.id}-${hash.slice(0, 12)}.bin`);
+    if (!existsSync(meshPath)) writeFileSync(meshPath, bytes);
+    const camera = scene.camera(md.bounds);
+    prepared.push({ scene, meshPath, hash, camera, points: md.scalars.length, cells: md.cellTypes.length });
+  }
+
+  // Reference images first (two processes at once), so that nothing runs beside the timed renders.
+  const requests = [];
+  for (const p of prepared) {
+    for (const size of sizes) {
+      requests.push({ meshPath: p.meshPath, meshHash: p.hash, width: size, height: size, tf: p.scene.tf, camera: p.camera, label: p.scene.id });
+    }
+  }
+  log(`reference images: ${requests.length} (cached ones are reused)`);
+  const refs = await referenceImages(requests, { binary: tools.reference, cacheDir: join(CACHE, 'reference'), parallel: 2, log });
+  const refOf = new Map(requests.map((q, i) => [`${q.label}@${q.width}`, { ...refs[i], image: null }]));
+
+  const results = [];
+  const skipped = [];
+  const imageDir = join(CACHE, 'images');
+  mkdirSync(imageDir, { recursive: true });
+  const load = [loadavg()[0]];
+  for (const kind of runnerKinds) {
+    log(`runner ${kind}: starting`);
+    const runner = await createRunner(kind);
+    try {
+      for (const p of prepared) {
+        for (const size of sizes) {
+          const ref = refOf.get(`${p.scene.id}@${size}`);
+          const refImage = readFloatImage(ref.path);
+          const sameRunner = {};
+          for (const set of settings(kind, args.quick)) {
+            const job = {
+              meshPath: p.meshPath,
+              width: size,
+              height: size,
+              ...set,
+              tf: p.scene.tf,
+              cameras: cameraPath(p.camera, framesFor(size, args.quick), ROTATE_DEG),
+              imagePath: join(imageDir, `${kind}-${p.scene.id}-${size}-${set.integrator}-t${set.threads}-${set.skipInvisible ? 's' : 'n'}.f32`),
+            };
+            const ok = supports(runner, job);
+            const tag = `${kind} ${p.scene.id} ${size} ${set.integrator} t${set.threads}${set.skipInvisible ? '' : ' noskip'}`;
+            if (ok !== true) {
+              skipped.push({ runner: kind, scene: p.scene.id, size, ...set, why: ok });
+              continue;
+            }
+            let res;
+            try {
+              res = await runner.run(job);
+            } catch (e) {
+              log(`${tag}: FAILED ${e.message}`);
+              skipped.push({ runner: kind, scene: p.scene.id, size, ...set, why: `failed: ${e.message}` });
+              continue;
+            }
+            load.push(loadavg()[0]);
+            const img = readFloatImage(job.imagePath);
+            const err = imageError(img, refImage, size, size);
+            // Against this runner's exact image: the integrator alone, same geometry.
+            let vsExact = null;
+            if (set.integrator === 'exact' && set.threads === 1 && set.skipInvisible) sameRunner.exact = img;
+            else if (sameRunner.exact) vsExact = imageError(img, sameRunner.exact, size, size);
+            const row = {
+              runner: kind,
+              scene: p.scene.id,
+              size,
+              ...set,
+              frames: job.cameras.length,
+              setMeshMs: res.setMeshMs,
+              preprocessMs: res.preprocessMs,
+              firstFrameMs: res.firstFrameMs,
+              medianFrameMs: res.medianFrameMs,
+              frameMs: res.frameMs,
+              orderReused: res.orderReused,
+              threadsUsed: res.threadsUsed,
+              peakMemoryBytes: res.peakMemoryBytes,
+              maxRssBytes: res.maxRssBytes,
+              wasmMemoryBytes: res.wasmMemoryBytes,
+              coverage: coverage(refImage),
+              error: err,
+              vsExact,
+            };
+            results.push(row);
+            log(`${tag}: first ${res.firstFrameMs.toFixed(1)} ms, median ${res.medianFrameMs.toFixed(1)} ms, ` +
+              `max ${err.maxAll.toFixed(3)}/255, rms ${err.rmsMax.toFixed(4)}/255, >1 level ${(100 * err.offByMoreThanOne).toFixed(3)}%` +
+              (err.nonFinite || err.negative ? `, ${err.nonFinite} non-finite, ${err.negative} negative` : ''));
+          }
+        }
+      }
+    } finally {
+      await runner.close();
+    }
+  }
+
+  const info = {
+    date: new Date().toISOString(),
+    quick: args.quick,
+    sizes,
+    rotateDegPerFrame: ROTATE_DEG,
+    machine: machine(),
+    loadAverage: { min: Math.min(...load), max: Math.max(...load), mean: load.reduce((a, b) => a + b, 0) / load.length },
+    git: spawnSync('git', ['-C', REPO, 'rev-parse', '--short', 'HEAD'], { encoding: 'utf8' }).stdout.trim(),
+    gitDirty: spawnSync('git', ['-C', REPO, 'status', '--porcelain', 'cpp', 'web'], { encoding: 'utf8' }).stdout.trim() !== '',
+    scenes: prepared.map((p) => ({ id: p.scene.id, title: p.scene.title, cells: p.scene.cells, points: p.points,
+      cellCount: p.cells, camera: p.camera, tf: p.scene.tf, meshHash: p.hash.slice(0, 12) })),
+    references: requests.map((q, i) => ({ scene: q.label, size: q.width, ms: refs[i].ms, cached: refs[i].cached })),
+    wallSeconds: (Date.now() - t0) / 1000,
+  };
+  mkdirSync(args.out, { recursive: true });
+  const files = writeReport({ info, results, skipped }, args.out);
+  printSummary({ info, results, skipped });
+  log(`wrote ${files.join(', ')}`);
+}
+
+main().catch((e) => {
+  console.error(`bench: ${e.stack ?? e}`);
+  process.exit(1);
+});
