@@ -1,7 +1,7 @@
 // Camera interaction on the canvas (mouse, wheel, keys, touch), reduced-resolution previews
 // while dragging, and the "latest request wins" frame scheduling.
 import { expect, test, type Page } from '@playwright/test';
-import { canvasImage, compare, fullFrameAfter, fullFrames, openDemo } from './helpers';
+import { canvasImage, compare, fullFrameAfter, fullFrames, openDemo, viewerImage } from './helpers';
 
 type Cam = { eye: number[]; target: number[]; up: number[]; projection: string; fovy?: number; height?: number };
 const camera = (page: Page) => page.evaluate(() => window.__zsweep.viewer.camera as Cam);
@@ -187,4 +187,22 @@ test('latest request wins: a burst of camera changes renders far fewer frames, e
   const shown = await canvasImage(page);
   await page.evaluate(() => window.__zsweep.viewer.render());
   expect(compare(await canvasImage(page), shown, 0).maxChannelDiff).toBe(0);
+});
+
+test('without OffscreenCanvas the page draws the previews and the final frame itself', async ({ page }) => {
+  await openDemo(page, 'size=200&dataset=spx&offscreen=0');
+  expect(await page.evaluate(() => window.__zsweep.viewer.usesOffscreenCanvas)).toBe(false);
+  const reduced0 = await reducedFrames(page);
+  const n = await fullFrames(page);
+  const [x, y] = await canvasCenter(page);
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  for (let k = 1; k <= 6; k++) {
+    await page.mouse.move(x - 12 * k, y);
+    if (k === 3) await page.waitForFunction((r) => window.__zsweep.frames - window.__zsweep.fullFrames > r, reduced0);
+  }
+  await page.mouse.up();
+  await fullFrameAfter(page, n);
+  expect(await page.evaluate(() => window.__zsweep.lastPreview!.width)).toBe(100);
+  expect(compare(await canvasImage(page), await viewerImage(page), 0).maxChannelDiff).toBe(0);
 });

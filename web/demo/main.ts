@@ -1,7 +1,7 @@
 /** The zsweep demo: the viewer, the transfer-function widgets, datasets from public/data.
  *  URL parameters (used by the browser tests too): dataset=<id from scenes/index.json>,
  *  or data=<url> with optional tf=<url> and camera=<url>; size=<N> or <W>x<H>; offscreen=0. */
-import { createViewer, type LoadReport, type RenderResult } from '../viewer';
+import { DEFAULT_DEPTH, createViewer, type LoadReport, type RenderResult } from '../viewer';
 import { ZSweepError } from '../core/errors';
 import type { CameraJSON, TransferFunctionJSON } from '../core/types';
 import {
@@ -205,7 +205,7 @@ async function fetchJSON(url: string): Promise<unknown> {
 }
 
 /** Loads a mesh; with a scene TF/camera those are used, else defaults for the data (the
- *  current preset, a ramp, extinction ~4 across the diagonal). On failure what was shown stays. */
+ *  current preset, a ramp, optical depth DEFAULT_DEPTH across the diagonal). On failure what was shown stays. */
 async function loadSource(
   source: Source,
   opts: { tf?: TransferFunctionJSON; camera?: CameraJSON; scalar?: string; keepView?: boolean } = {},
@@ -235,7 +235,7 @@ async function loadSource(
     model.setDataRange(report.scalarRange, true);
   } else {
     model.setDataRange(report.scalarRange, false);
-    model.update({ range: report.scalarRange, scale: 4 / diag, opacity: [{ x: 0, y: 0 }, { x: 1, y: 1 }] });
+    model.update({ range: report.scalarRange, scale: DEFAULT_DEPTH / diag, opacity: [{ x: 0, y: 0 }, { x: 1, y: 1 }] });
   }
   await synced;
   return report;

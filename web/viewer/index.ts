@@ -4,5 +4,5 @@ export type { ViewerOptions, LoadOptions, RenderResult, ProgressDetail, ViewerEv
 export type { Histogram } from './protocol';
 export { frameBounds, orbit, pan, zoom, cameraFrame, DEFAULT_VIEW } from './camera';
 export type { Bounds, FrameOptions } from './camera';
-export { defaultTransferFunction } from './defaults';
+export { defaultTransferFunction, DEFAULT_DEPTH } from './defaults';
 export { ZSweepError } from '../core/errors';

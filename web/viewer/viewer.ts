@@ -105,6 +105,7 @@ export class Viewer extends EventTarget {
   /** Null when the worker draws onto the canvas itself. */
   private readonly ctx: CanvasRenderingContext2D | null;
   private lastFullImage: ImageData | null = null;
+  private scratch: HTMLCanvasElement | null = null;
   private controller: InteractionController | null = null;
   private displayWidth: number;
   private displayHeight: number;
@@ -165,7 +166,10 @@ export class Viewer extends EventTarget {
     const wasmUrl = options.wasmUrl === undefined ? undefined : String(options.wasmUrl);
     this.ready = this.call({ type: 'init', id: 0, canvas: offscreen, wasmUrl, options: coreOptions }, offscreen ? [offscreen] : []);
     // A failed start is reported once through 'error'; every later call rejects with it.
-    this.ready.catch((err: ZSweepError) => this.emit('error', err));
+    this.ready.catch((err: ZSweepError) => {
+      this.failure ??= err;
+      this.emit('error', err);
+    });
 
     if (options.interactive ?? true) {
       this.controller = new InteractionController(canvas, {
@@ -473,8 +477,11 @@ export class Viewer extends EventTarget {
       this.lastFullImage = image;
       return;
     }
-    const scratch = typeof OffscreenCanvas !== 'undefined' ? new OffscreenCanvas(w, h) : Object.assign(document.createElement('canvas'), { width: w, height: h });
-    (scratch.getContext('2d') as CanvasRenderingContext2D).putImageData(image, 0, 0);
+    // A reduced frame: through a scratch canvas, upscaled with smoothing.
+    this.scratch ??= document.createElement('canvas');
+    if (this.scratch.width !== w || this.scratch.height !== h) Object.assign(this.scratch, { width: w, height: h });
+    const scratch = this.scratch;
+    scratch.getContext('2d')!.putImageData(image, 0, 0);
     ctx.imageSmoothingEnabled = true;
     ctx.drawImage(scratch, 0, 0, dw, dh);
   }
@@ -519,7 +526,7 @@ export class Viewer extends EventTarget {
   /** Normalises any failure to a ZSweepError and announces it through 'error'. */
   private report(err: unknown): ZSweepError {
     const e = err instanceof ZSweepError ? err : new ZSweepError('INTERNAL', err instanceof Error ? err.message : String(err));
-    this.emit('error', e);
+    if (e !== this.failure) this.emit('error', e); // a dead worker was announced already
     return e;
   }
 
