@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-bash scripts/build.sh wasm ts web
+bash scripts/build.sh wasm wasm-mt ts web
 if [ -f vite.config.ts ] || [ -f vite.config.js ]; then
   echo "start: serving the viewer (Ctrl-C stops it)"
   exec npx vite
