@@ -96,6 +96,19 @@ describe('success', () => {
     expect(readPng(join(dir, 'norm.png')).data).not.toEqual(readPng(join(dir, 'xx.png')).data);
   });
 
+  test('--threads renders the same PNG on several threads', () => {
+    const one = run([...base(), '--stats', 's1.json']);
+    expect(one.status).toBe(0);
+    const args = base().map((a) => (a === 'out.png' ? 'out4.png' : a));
+    const four = run([...args, '--threads', '4', '--stats', 's4.json']);
+    expect(four.stderr).toBe('');
+    expect(four.status).toBe(0);
+    expect(readPng(join(dir, 'out4.png')).data).toEqual(readPng(join(dir, 'out.png')).data);
+    const s4 = JSON.parse(readFileSync(join(dir, 's4.json'), 'utf8'));
+    expect(s4.threads).toBe(4);
+    expect(s4.frames[0].threadsUsed).toBeGreaterThanOrEqual(1);
+  });
+
   test('--help prints the usage and exits 0', () => {
     const res = run(['--help']);
     expect(res.status).toBe(0);
@@ -125,6 +138,7 @@ describe('bad arguments and inputs: exit 2, one stderr line, no output file', ()
     ['integrator', () => [...base(), '--integrator', 'fast'], /--integrator/],
     ['background', () => [...base(), '--background', '1,2'], /--background/],
     ['frames zero', () => [...base(), '--frames', '0'], /--frames/],
+    ['threads too many', () => [...base(), '--threads', '65'], /--threads/],
     ['rotate not a number', () => [...base(), '--frames', '2', '--rotate', 'x'], /--rotate/],
     ['option given twice', () => [...base(), '--tf', 'tf.json'], /--tf given twice/],
     ['tf not JSON', () => (write('tf.json', '{ points: '), base()), /--tf.*not valid JSON/],

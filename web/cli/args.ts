@@ -25,6 +25,8 @@ Options of render:
   --integrator NAME      exact (default) or paper (the seed paper's approximation)
   --background R,G,B     background colour, each in [0, 1] (default 0,0,0)
   --scalar NAME          point (or cell) array to render (default: the first point scalar)
+  --threads N            image tiles rendered in parallel (default 1; under Node the
+                         pthread module allows up to 5)
   --frames N             render N frames (default 1); the PNG is the last frame
   --rotate DEG           turn the camera by DEG degrees about the target, around its up
                          vector, before each frame after the first (default 0)
@@ -46,6 +48,7 @@ export interface RenderArgs {
   scalar?: string;
   frames: number;
   rotate: number;
+  threads: number;
   stats?: string;
 }
 
@@ -132,6 +135,9 @@ export function parseArgs(argv: string[]): CliArgs {
       case '--rotate':
         opt.rotate = finite('--rotate', value());
         break;
+      case '--threads':
+        opt.threads = positiveInt('--threads', value(), 64);
+        break;
       default:
         throw new UsageError(`unknown option ${a}; try "zsweep --help"`);
     }
@@ -162,6 +168,7 @@ export function parseArgs(argv: string[]): CliArgs {
     scalar: opt.scalar,
     frames: opt.frames ?? 1,
     rotate: opt.rotate ?? 0,
+    threads: opt.threads ?? 1,
     stats: opt.stats,
   };
 }

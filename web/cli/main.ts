@@ -164,6 +164,7 @@ async function render(args: RenderArgs, out: (line: string) => void): Promise<vo
         height: args.height,
         integrator: args.integrator,
         background: args.background,
+        threads: args.threads,
       });
     } catch (e) {
       throw inputError('options', e);
@@ -190,7 +191,8 @@ async function render(args: RenderArgs, out: (line: string) => void): Promise<vo
         `frame ${f + 1}/${args.frames}: ${args.width}x${args.height} ${args.integrator}, ` +
           `render ${stats.renderMs.toFixed(1)} ms (sort ${stats.sortMs.toFixed(1)} ms, ` +
           `order ${stats.orderReused ? 'reused' : 'new'}), ${stats.intersections} intersections, ` +
-          `${stats.cellsKept}/${stats.cellsTotal} cells`,
+          `${stats.cellsKept}/${stats.cellsTotal} cells` +
+          (stats.threadsUsed !== undefined && stats.threadsUsed > 1 ? `, ${stats.threadsUsed} threads` : ''),
       );
     }
 
@@ -203,6 +205,7 @@ async function render(args: RenderArgs, out: (line: string) => void): Promise<vo
         integrator: args.integrator,
         background: args.background,
         rotateDeg: args.rotate,
+        threads: args.threads,
         loadReport: mesh.report,
         coreLoadReport: coreReport,
         frames,
