@@ -11,7 +11,10 @@ for part in "${parts[@]}"; do
   case "$part" in
     wasm) echo "== build: WebAssembly module"; bash scripts/build-wasm.sh ;;
     wasm-mt) echo "== build: WebAssembly pthread module"; bash scripts/build-wasm-mt.sh ;;
-    ts) echo "== build: TypeScript library and CLI (dist/lib)"; npx vite build --config scripts/vite.lib.config.ts ;;
+    ts)
+      echo "== build: TypeScript library and CLI (dist/lib, declarations in dist/types)"
+      npx vite build --config scripts/vite.lib.config.ts
+      rm -rf dist/types && npx tsc -p scripts/tsconfig.types.json ;;
     web)
       if has_script build:web; then echo "== build: viewer"; npm run --silent build:web; fi ;;
     native) echo "== build: native core and tests"; bash scripts/build-native.sh ;;

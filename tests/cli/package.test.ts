@@ -47,6 +47,29 @@ test('the installed library loads the module and renders', () => {
   expect(out.lit).toBeGreaterThan(20);
 });
 
+test('a TypeScript consumer type-checks against the installed declarations', () => {
+  writeFileSync(
+    join(app, 'consumer.ts'),
+    `import { ZSweepRenderer, ZSweepError, loadMesh, type RenderStats, type CameraJSON } from 'zsweep';
+     const cam: CameraJSON = { eye: [0, 0, 1], target: [0, 0, 0], up: [0, 1, 0], projection: 'orthographic', height: 2 };
+     export async function f(bytes: Uint8Array): Promise<number> {
+       const r = await ZSweepRenderer.create();
+       r.setMesh(loadMesh(bytes, { fileName: 'a.vtk' }));
+       r.setCamera(cam);
+       const s: RenderStats = r.render();
+       if (!(new ZSweepError('INTERNAL', 'x') instanceof Error)) return -1;
+       return s.renderMs + r.readPixels().length;
+     }
+     // @ts-expect-error: the API takes typed numbers, not strings
+     export const bad = (r: ZSweepRenderer) => r.setOptions({ width: 'wide' });
+    `,
+  );
+  const tsc = join(REPO, 'node_modules/typescript/bin/tsc');
+  const res = spawnSync(process.execPath, [tsc, '--noEmit', '--strict', '--module', 'esnext', '--moduleResolution', 'bundler', '--target', 'es2022', '--skipLibCheck', 'false', '--types', '', 'consumer.ts'], { cwd: app, encoding: 'utf8', timeout: 60_000 });
+  expect(res.stdout + res.stderr).toBe('');
+  expect(res.status).toBe(0);
+});
+
 test('the installed zsweep bin renders a PNG', () => {
   writeFileSync(join(app, 'tf.json'), readFileSync(join(REPO, 'scripts/default-scene/spx.tf.json')));
   writeFileSync(join(app, 'cam.json'), readFileSync(join(REPO, 'scripts/default-scene/spx.camera.json')));
