@@ -1,4 +1,4 @@
-// The C ABI of the WebAssembly module: the only file with Emscripten code.
+// The C ABI of the WebAssembly module (cpp/bindings/ holds all Emscripten code).
 //
 // Plain extern "C" exports (no embind), so the module runs under a
 // Content-Security-Policy without 'unsafe-eval'. The boundary is coarse: the
