@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(emscripten node-acorn libglm-dev chromium cmake ninja-build g++ libgtest-dev)
+# clang with its sanitizer and libFuzzer runtimes: the fuzzers and the ASan/UBSan test build (scripts/fuzz.sh).
+packages+=(clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   if [ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" != "install ok installed" ]; then
