@@ -21,6 +21,10 @@ step() {
 }
 
 step "native ctest" ctest --test-dir build/native --output-on-failure -j2 --output-junit "$PWD/$results/ctest.xml"
+# The same suite built with clang, ASan + UBSan (build/native-asan), and each C++ fuzzer for
+# 20 s from its seeds (fuzz/README.md).
+step "native ctest under ASan + UBSan" env ZSWEEP_ASAN_JUNIT="$PWD/$results/ctest-asan.xml" bash scripts/fuzz.sh asan
+step "C++ fuzzers (bounded)" bash scripts/fuzz.sh ci
 # The same gtest suite compiled to WebAssembly, under Node. Excluded: the one test
 # that asserts several threads were used (the browser module is single-threaded).
 step "gtest as WASM under Node" node build/wasm-tests/cpp/bindings/zsweep_tests_wasm.cjs \
