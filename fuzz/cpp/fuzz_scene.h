@@ -765,6 +765,9 @@ inline Run runInput(Target target, const uint8_t* data, size_t size, bool verbos
       }
       cam.height = base_cam.height / bb.d * mb.d;
     }
+    // Camera byte: 1 = a camera decoded against the new mesh instead (eye on one of its
+    // vertices, inside or on an edge of one of its cells, ...), whatever else = the framing.
+    if (in.u8() == 1) cam = decodeCamera(in, m, mb);
     const Status sc = r.setCamera(cam);
     if (verbose) run.note("framing camera: " + describeCamera(cam));
     if (!checkStatus(run, "setCamera (framing)", sc)) return run;

@@ -150,7 +150,16 @@ for (const [name, path] of meshes) {
   if (wedge >= 0) starts.push(wedge);
   starts.forEach((s, i) => {
     const sub = submesh(m, i === 0 ? 120 : 60, s);
-    write('mesh', `${name}-${i}`, encodeMesh(prefix(new Bytes(), { preset: i, az: 30 * i + 7, proj: i }), sub).u8(i).bytes());
+    // Framing camera (0), then the variant byte.
+    write('mesh', `${name}-${i}`, encodeMesh(prefix(new Bytes(), { preset: i, az: 30 * i + 7, proj: i }), sub).u8(0).u8(i).bytes());
+    // A perspective eye inside one of the piece's cells (camera byte 1, then fuzz_scene.h's
+    // camera layout: projection, target mode 0, eye mode 3 (centroid) with its cell).
+    if (i === 0) {
+      const b = encodeMesh(prefix(new Bytes(), { preset: 0, proj: 1 }), sub).u8(1);
+      // projection 1, target mode 0, eye mode 3: centroid flag 0, cell 7, edge byte; up mode 0; height; fovy; variant.
+      b.u8(1).u8(0).u8(3).u8(0).u16(7).u8(0).u8(0).num(1).num(70).u8(0);
+      write('mesh', `${name}-eye-inside`, b.bytes());
+    }
   });
 }
 
@@ -171,7 +180,14 @@ const hostile = {
 Object.entries(hostile).forEach(([name, change], i) => {
   const m = structuredClone(base);
   change(m);
-  write('mesh', `hostile-${name}`, encodeMesh(prefix(new Bytes(), { preset: 1, proj: i % 2 }), m).u8(i % 4).bytes());
+  write('mesh', `hostile-${name}`, encodeMesh(prefix(new Bytes(), { preset: 1, proj: i % 2 }), m).u8(0).u8(i % 4).bytes());
+  // The same mesh seen from inside its first cell (eye mode 3) or from its vertex 0 (mode 2).
+  const b = encodeMesh(prefix(new Bytes(), { preset: 1, proj: 1 }), m).u8(1);
+  b.u8(1).u8(0);
+  if (i % 2) b.u8(2).u16(0); // eye on vertex 0
+  else b.u8(3).u8(0).u16(0).u8(0); // eye at the centroid of cell 0
+  b.u8(0).num(1).num(60).u8(0);
+  write('mesh', `hostile-${name}-eye-inside`, b.bytes());
 });
 {
   // Unknown cell type (raw byte 11) and a truncated connectivity (size adjust -3).
