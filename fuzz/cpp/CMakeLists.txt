@@ -4,7 +4,8 @@
 # open bug during long runs; scripts/fuzz.sh sets UBSAN_OPTIONS=halt_on_error=1,
 # so any other report aborts and libFuzzer keeps the input.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "ZSWEEP_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  message(WARNING "ZSWEEP_FUZZ: the fuzz targets need clang (-DCMAKE_CXX_COMPILER=clang++-14); none added")
+  return()
 endif()
 set(ZSWEEP_FUZZ_SAN -fsanitize=address,undefined -fno-omit-frame-pointer)
 target_compile_options(zsweep_core PRIVATE -fsanitize=fuzzer-no-link)
