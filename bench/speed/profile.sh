@@ -35,7 +35,7 @@ for s in "${scenes[@]}"; do
     echo
     echo '```'
     perf report -i "$data" --no-children --sort symbol --stdio -g none 2>/dev/null | grep -E '^ +[0-9.]+%' | head -20 |
-      sed -E 's/ +$//; s/zsweep::Sweep::rasterize\(zsweep::Sweep::TileWorker&, zsweep::RasterVertex const\*, unsigned int, double, double\)::\{lambda\(int, int, double, double\)#1\}/rasterize lambda/'
+      sed -E 's/zsweep::Sweep::rasterize\(zsweep::Sweep::TileWorker&, zsweep::RasterVertex const\*, unsigned int, double, double\)::\{lambda\(int, int, double, double\)#1\}/rasterize lambda/; s/[[:space:]-]+$//'
     echo '```'
   } >>"$out"
 done

@@ -5,8 +5,8 @@
 // transfer functions and image size (bench/speed/scenes/scenes.json). Prints one
 // table and writes bench/results/speed-<date>.{md,json}.
 //
-//   node bench/speed/run.mjs [--scenes a,b] [--frames N] [--no-vtk] [--no-browser]
-//                            [--no-reference] [--out-dir DIR]
+//   node bench/speed/run.mjs [--scenes a,b] [--frames N] [--vtk-zsweep-frames N]
+//                            [--no-vtk] [--no-browser] [--no-reference] [--out-dir DIR]
 import { execFile } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
@@ -14,7 +14,7 @@ import path from 'node:path';
 import { promisify } from 'node:util';
 import { startBrowser } from './lib/browser.mjs';
 import { BENCH_CACHE, ROOT, loadScene, readScenes, writeMeshBin, writeParams } from './lib/scene.mjs';
-import { cameraDeviation } from './lib/vtk-scene.mjs';
+import { cameraDeviation, vtkCameraFrames } from './lib/vtk-scene.mjs';
 import { readPngRgb, runVtk, vtkAvailable } from './lib/vtk.mjs';
 
 const exec = promisify(execFile);
@@ -25,8 +25,11 @@ const opt = (name, def) => {
   return i >= 0 ? argv[i + 1] : def;
 };
 const FRAMES = Number(opt('--frames', 5));
-// VTK's ZSweep takes ~21 s a frame on 1M tets: fewer frames on the large meshes.
-const VTK_ZSWEEP_FRAMES = { bluntfin: FRAMES, tet200k: FRAMES, lox: 3, tet1m: 3 };
+// VTK's ZSweep takes ~21 s a frame on 1M tets: --vtk-zsweep-frames N gives it fewer
+// frames (its last view then differs from the reference's, and its error is n/a).
+const VTK_ZSWEEP_FRAMES = Number(opt('--vtk-zsweep-frames', 3));
+// No new VTK frame is started after this many seconds of rendering (render.py --time-limit).
+const VTK_TIME_LIMIT_S = Number(opt('--vtk-time-limit', 240));
 const NATIVE = process.env.ZSWEEP_BENCH_NATIVE ?? path.join(ROOT, 'build/bench-speed/zsweep_bench_native');
 const REFERENCE = process.env.ZSWEEP_REFERENCE_NATIVE ?? path.join(ROOT, 'build/bench-speed-lib/zsweep_reference_native');
 const outDir = opt('--out-dir', path.join(ROOT, 'bench/results'));
@@ -165,7 +168,7 @@ async function main() {
   const cfg = readScenes();
   const names = opt('--scenes', cfg.scenes.map((s) => s.name).join(',')).split(',');
   const size = cfg.size;
-  const info = await machine();
+  const info = { ...(await machine()), size, rotateDeg: cfg.rotateDeg };
   const useVtk = !flag('--no-vtk') && vtkAvailable();
   if (!existsSync(NATIVE)) throw new Error(`${NATIVE} missing (bench/speed/run.sh builds it)`);
   mkdirSync(BENCH_CACHE, { recursive: true });
@@ -204,17 +207,17 @@ async function main() {
     }
     if (useVtk) {
       for (const [mapper, threads] of [['zsweep', null], ['raycast', 2], ['projected', null]]) {
-        const frames = mapper === 'zsweep' ? VTK_ZSWEEP_FRAMES[spec.name] ?? FRAMES : FRAMES;
+        const frames = mapper === 'zsweep' ? VTK_ZSWEEP_FRAMES : FRAMES;
         let res;
         try {
-          res = await runVtk(scene, { mapper, frames, size, rotateDeg: cfg.rotateDeg, threads });
+          res = await runVtk(scene, { mapper, frames, size, rotateDeg: cfg.rotateDeg, threads, timeLimitS: VTK_TIME_LIMIT_S });
         } catch (e) {
           notes.push(`${spec.name} VTK ${mapper}: failed (${String(e.message).split('\n')[0]})`);
           continue;
         }
         const v = res.result;
         // Our camera path must be VTK's: compare with the camera it recorded after its last frame.
-        const ours = (await loadScene(spec, { frames: v.frames_rendered, size, rotateDeg: cfg.rotateDeg })).vtkCameras.at(-1);
+        const ours = vtkCameraFrames(scene.camSpec, scene.mesh.bounds, size, v.frames_rendered, cfg.rotateDeg).at(-1).vtk;
         const dev = cameraDeviation(ours, v.camera);
         if (dev > 1e-9) notes.push(`${spec.name} VTK ${mapper}: camera differs from ours by ${dev.toExponential(2)}`);
         const sameView = v.frames_rendered === FRAMES;
@@ -224,6 +227,8 @@ async function main() {
           medianS: v.median_frame_s,
           peakMB: v.peak_rss_render_mb,
           frames: v.frames_rendered,
+          frameWallS: v.frame_wall_s,
+          frameCpuS: v.frame_cpu_s,
           rgb,
           cameraDeviation: dev,
         }, sameView ? {} : { errorNote: `last view is frame ${v.frames_rendered}, the reference's is frame ${FRAMES}` });
@@ -254,12 +259,16 @@ function report(info, rows, notes) {
   L.push(`# Speed benchmark, ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC`, '');
   L.push(`Machine: ${info.cpu}, ${info.cores} cores, ${info.memoryGiB} GiB, ${info.os}; Node ${info.node}; ${info.emscripten}; ${info.gcc}${info.chromium ? `; Chromium ${info.chromium}` : ''}.`);
   L.push(`Load average (1/5/15 min) at the start ${info.loadAvgStart.join(' / ')}, at the end ${info.loadAvgEnd.join(' / ')}; the run took ${info.minutes} min.`);
-  L.push('', `Every row: 512x512, exact integrator (VTK: its default pre-integration), the same mesh, transfer function and camera path (frame 1, then ${'2'} degrees of azimuth per frame), ${rows.length ? '' : ''}first frame including the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up), median over frames 2..N.`, '');
+  L.push('', `Every row: ${info.size.join('x')}, exact integrator (VTK: its default, vtkUnstructuredGridPreIntegration), the same mesh, transfer function and camera path: frame 1, then ${info.rotateDeg} degrees of azimuth before each later frame; ${FRAMES} frames (VTK's ZSweep: ${VTK_ZSWEEP_FRAMES}, none started after ${VTK_TIME_LIMIT_S} s). First frame includes the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up); median over frames 2..N, wall clock.`, '');
   L.push('| scene | renderer | threads | first frame s | median frame s | peak MB | error vs reference (max / mean, 8-bit) | median / VTK ZSweep |');
   L.push('|---|---|---|---|---|---|---|---|');
   for (const r of rows) {
     const err = r.error ? `${r.error.max} / ${fmt(r.error.mean, 3)}` : r.errorNote ? `n/a (${r.errorNote})` : 'n/a';
-    const ratio = r.ratioToVtkZSweep === null ? 'n/a' : `${fmt(r.ratioToVtkZSweep, 3)} (${fmt(1 / r.ratioToVtkZSweep, 1)}x faster)`;
+    const ratio = r.renderer.startsWith('VTK zsweep')
+      ? '1 (this row)'
+      : r.ratioToVtkZSweep === null || !Number.isFinite(r.ratioToVtkZSweep)
+        ? 'n/a'
+        : `${fmt(r.ratioToVtkZSweep, 3)} (${fmt(1 / r.ratioToVtkZSweep, 1)}x faster)`;
     L.push(`| ${r.label} (${r.cells.toLocaleString('en')} cells) | ${r.renderer} | ${r.threads} | ${fmt(r.firstS)} | ${fmt(r.medianS, 3)} | ${fmt(r.peakMB, 0)} | ${err} | ${ratio} |`);
   }
   L.push('', '## Re-sort after a 2-degree turn against a full sort (RenderStats.sort_ms)', '');
@@ -280,6 +289,12 @@ function report(info, rows, notes) {
   L.push('- Peak MB: zsweep native = the process\'s VmHWM after resetting it once the mesh file is read (render-phase peak, mesh arrays included, as vtk-anchor\'s peak_rss_render_mb); WASM = the module\'s WebAssembly memory after the run (it never shrinks, so it is the heap\'s peak; the JS copy of the mesh is not counted); VTK = peak_rss_render_mb of render.py (includes Python + VTK, about 180-215 MB of it).');
   L.push('- Error: the last frame against the brute-force reference (bench/lib, tests/cpp/reference: exact per-ray integration) of the same view, 8-bit RGB. VTK rows only where their last view is the reference\'s.');
   L.push('- The scenes are vtk-anchor\'s terms (bench/speed/scenes): the TF points at s normalised over the data range with opacity a and ScalarOpacityUnitDistance D become the contract\'s [min + s (max - min), r, g, b, a / D]: VTK\'s mappers use tau = opacity / unit distance per world unit. The camera is VTK\'s ResetCamera + Azimuth/Elevation/Zoom, reproduced in bench/speed/lib/vtk-scene.mjs and checked against the camera VTK records.');
+  // bench/speed/profile.sh's perf report of the same scenes, when it ran today.
+  const prof = path.join(outDir, `profile-${new Date().toISOString().slice(0, 10)}.md`);
+  if (existsSync(prof)) {
+    const body = readFileSync(prof, 'utf8').replace(/^# .*\n/, '');
+    L.push('', '## perf profile (bench/speed/profile.sh, same scenes)', '', body.trim().replace(/^## /gm, '### '));
+  }
   if (notes.length) L.push('', '## Notes', '', ...notes.map((n) => `- ${n}`));
   return L.join('\n') + '\n';
 }

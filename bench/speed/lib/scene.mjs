@@ -42,7 +42,7 @@ export async function loadScene(spec, { frames, size, rotateDeg }) {
   const tf = vtkTransferFunction(JSON.parse(readFileSync(tfPath, 'utf8')), mesh.scalarRange, spec.unitDistance);
   const camSpec = JSON.parse(readFileSync(camPath, 'utf8'));
   const cams = vtkCameraFrames(camSpec, mesh.bounds, size, frames, rotateDeg);
-  return { spec, meshPath, tfPath, camPath, mesh, tf, cameras: cams.map((c) => c.camera), vtkCameras: cams.map((c) => c.vtk) };
+  return { spec, meshPath, tfPath, camPath, camSpec, mesh, tf, cameras: cams.map((c) => c.camera), vtkCameras: cams.map((c) => c.vtk) };
 }
 
 /** ZSMESH01 (bench/speed/native/bench_native.cpp), written once per mesh into the cache. */

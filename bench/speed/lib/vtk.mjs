@@ -14,7 +14,7 @@ export function vtkAvailable() {
 }
 
 /** One render.py run; returns its result.json and the path of its PNG. */
-export async function runVtk(scene, { mapper, frames, size, rotateDeg, threads, timeoutS = 900 }) {
+export async function runVtk(scene, { mapper, frames, size, rotateDeg, threads, timeLimitS, timeoutS = 1800 }) {
   const out = path.join(BENCH_CACHE, 'vtk');
   mkdirSync(out, { recursive: true });
   const tag = `${scene.spec.name}-${mapper}`;
@@ -25,6 +25,7 @@ export async function runVtk(scene, { mapper, frames, size, rotateDeg, threads, 
     '--out', path.join(out, `${tag}.png`), '--json', path.join(out, `${tag}.json`),
   ];
   if (threads) args.push('--threads', String(threads));
+  if (timeLimitS) args.push('--time-limit', String(timeLimitS));
   await run(VTK_PYTHON, args, { timeout: timeoutS * 1000, maxBuffer: 1 << 24 });
   return { result: JSON.parse(readFileSync(path.join(out, `${tag}.json`), 'utf8')), png: path.join(out, `${tag}.png`) };
 }
