@@ -25,10 +25,9 @@ step "native ctest" ctest --test-dir build/native --output-on-failure -j2 --outp
 # 20 s from its seeds (fuzz/README.md).
 step "native ctest under ASan + UBSan" env ZSWEEP_ASAN_JUNIT="$PWD/$results/ctest-asan.xml" bash scripts/fuzz.sh asan
 step "C++ fuzzers (bounded)" bash scripts/fuzz.sh ci
-# The same gtest suite compiled to WebAssembly, under Node. Excluded: the one test
-# that asserts several threads were used (the browser module is single-threaded).
+# The same gtest suite compiled to WebAssembly (single-threaded), under Node.
 step "gtest as WASM under Node" node build/wasm-tests/cpp/bindings/zsweep_tests_wasm.cjs \
-  --gtest_filter=-Skipping.ThreadsGiveTheSameImage --gtest_output="json:$PWD/$results/gtest-wasm.json"
+  --gtest_output="json:$PWD/$results/gtest-wasm.json"
 step "type check" npx tsc --noEmit -p .
 step "vitest unit" npx vitest run --exclude 'tests/wasm/**' --exclude 'tests/cli/**' \
   --reporter=default --reporter=json --outputFile.json="$results/vitest-unit.json"

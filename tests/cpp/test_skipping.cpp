@@ -129,5 +129,9 @@ TEST(Skipping, ThreadsGiveTheSameImage) {
   expectIdentical(one, two, "2 threads");
   expectIdentical(one, four, "4 threads");
   EXPECT_EQ(one.stats.intersections, four.stats.intersections);
+#if !defined(__EMSCRIPTEN__) || defined(__EMSCRIPTEN_PTHREADS__)
   EXPECT_EQ(two.stats.threads_used, 2u);
+#else
+  EXPECT_EQ(two.stats.threads_used, 1u);  // a WASM build without pthreads renders on the calling thread
+#endif
 }
