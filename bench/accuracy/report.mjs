@@ -56,6 +56,7 @@ export function summarize(results) {
       worstOffAt: rows.reduce((a, r) => (r.error.offByMoreThanOne > a.error.offByMoreThanOne ? r : a), rows[0]),
       worstAt: rows.reduce((a, r) => (r.error.maxAll > a.error.maxAll ? r : a), rows[0]),
       nonFinite: rows.reduce((a, r) => a + r.error.nonFinite + r.error.negative, 0),
+      threadsUsed: Math.max(...rows.map((r) => r.threadsUsed)),
       largest,
       geoMedianMsLargest: big.length ? geomean(big.map((r) => r.medianFrameMs)) : null,
       relTime: ratios.length ? geomean(ratios) : null,
@@ -177,7 +178,50 @@ function sceneTitle(info, id) {
   return info.scenes.find((s) => s.id === id)?.title ?? id;
 }
 
-export function markdown({ info, results, skipped }) {
+/** The stiff and extreme suite's cases (tests/cpp/test_stiff.cpp). */
+function stiffSection(stiff) {
+  const L = [];
+  L.push('## The stiff and extreme suite');
+  L.push('');
+  L.push(`tests/cpp/test_stiff.cpp (GoogleTest, in ctest), run by this benchmark: ${stiff.cases.length} cases, ` +
+    (stiff.passed ? 'every assertion held.' : `FAILED: ${stiff.failed.join(', ')}.`) +
+    ' Exact integrator: "float" cases have a closed form (uniform tau and colour) and must be within 1e-4 per channel; ' +
+    'the others are held to the contract tests\' 2/255 max and 0.1/255 mean against the reference. The table integrator ' +
+    `must stay within ${TABLE_IMAGE_BOUND.toExponential(1)} of the exact one; no integrator may write NaN, Inf or a negative value. ` +
+    'The paper integrator is only measured (against the closed form or the reference).');
+  L.push('');
+  const ratio = (c) => (c.exactFloatBound ? c.exactFloatMax / c.exactFloatBound : c.exact8Max !== null ? Math.max(c.exact8Max / 2, c.exact8Mean / 0.1) : 0);
+  const worst = stiff.cases.reduce((a, c) => (ratio(c) > ratio(a) ? c : a), stiff.cases[0]);
+  const worstPaper = stiff.cases.reduce((a, c) => ((c.paperMax ?? 0) > (a.paperMax ?? 0) ? c : a), stiff.cases[0]);
+  const worstTable = stiff.cases.reduce((a, c) => (c.tableVsExact > a.tableVsExact ? c : a), stiff.cases[0]);
+  if (worst) {
+    L.push(`Worst case for the exact integrator (nearest its bound): **${worst.name}**: ${worst.exact}. ` +
+      `Table integrator, largest difference from exact: ${worstTable.tableVsExact.toExponential(2)} (${worstTable.name}). ` +
+      `Paper integrator, worst: ${f(worstPaper.paperMax, 2)}/255 max (${worstPaper.name}).`);
+    L.push('');
+  }
+  if (stiff.bugs) {
+    L.push('Renderer failures the suite found, as failing tests kept out of ctest until fixed (tests/cpp/stiff/renderer_bugs_test.cpp; the cases above avoid them):');
+    L.push('');
+    for (let i = 0; i < stiff.bugs.tests.length; i++) {
+      const t = stiff.bugs.tests[i];
+      const d = stiff.bugs.details[i];
+      L.push(`- \`${t.name}\`: ${t.ok ? 'passes now' : 'FAILS'}` + (d ? `: ${d.scene}, ${d.bad} of ${d.pixels} pixels beyond 1e-4 (reference: ${d.referenceBad})` : '') +
+        (!t.ok && stiff.bugs.first[i] ? `; first: ${stiff.bugs.first[i].replace(/^.*?: pixel/, 'pixel')}` : ''));
+    }
+    L.push('');
+  }
+  L.push('| case | size | exact | table - exact | paper max (1/255) | paper mean (1/255) | paper >1 level (%) |');
+  L.push('|---|---:|---|---:|---:|---:|---:|');
+  for (const c of stiff.cases) {
+    L.push(`| ${c.name} | ${c.width}x${c.height} | ${c.exact} | ${c.tableVsExact.toExponential(1)} | ${f(c.paperMax, 2)} | ${f(c.paperMean, 3)} | ${f(c.paperOff, 2)} |`);
+  }
+  L.push('');
+  return L;
+}
+
+export function markdown(data) {
+  const { info, results, skipped } = data;
   const L = [];
   const m = info.machine;
   L.push('# Error against run time');
@@ -199,14 +243,32 @@ export function markdown({ info, results, skipped }) {
   L.push('## Summary');
   L.push('');
   const sum = summarize(results);
-  L.push(`| series | runs | worst max err | worst mean err | worst RMS err | worst >1 level (%) | NaN/Inf/neg values | median frame at ${sum[0]?.largest ?? ''} px, geo-mean (ms) | time vs native exact |`);
-  L.push('|---|---:|---:|---:|---:|---:|---:|---:|---:|');
+  L.push(`| series | threads used | runs | worst max err | worst mean err | worst RMS err | worst >1 level (%) | NaN/Inf/neg values | median frame at ${sum[0]?.largest ?? ''} px, geo-mean (ms) | time vs native exact |`);
+  L.push('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
   for (const s of sum) {
-    L.push(`| ${s.key} | ${s.runs} | ${f(s.maxError, 3)} (${s.worstAt.scene} ${s.worstAt.size}) | ${f(s.worstMean, 4)} | ${f(s.worstRms, 4)} | ${pct(s.worstOff)} (${s.worstOffAt.scene}) | ${s.nonFinite} | ${g(s.geoMedianMsLargest)} | ${s.relTime ? `${f(s.relTime, 2)}x` : '–'} |`);
+    L.push(`| ${s.key} | ${s.threadsUsed} | ${s.runs} | ${f(s.maxError, 3)} (${s.worstAt.scene} ${s.worstAt.size}) | ${f(s.worstMean, 4)} | ${f(s.worstRms, 4)} | ${pct(s.worstOff)} (${s.worstOffAt.scene}) | ${s.nonFinite} | ${g(s.geoMedianMsLargest)} | ${s.relTime ? `${f(s.relTime, 2)}x` : '–'} |`);
   }
   L.push('');
   L.push('![error against run time](error-vs-runtime.svg)');
   L.push('');
+
+  // Exact (and table) runs beyond the contract tests' 2/255: every such pixel listed.
+  const over = results.filter((r) => r.integrator !== 'paper' && r.error.outliersAbove > 0);
+  if (over.length) {
+    L.push('## Exact and table beyond 2/255');
+    L.push('');
+    L.push('Runs of the exact or table integrator with pixels more than 2/255 from the reference (the bound the contract tests use), with the first such pixels (i, j): rendered rgba vs reference rgba.');
+    L.push('');
+    L.push('| scene | size | series | pixels > 2/255 | pixels |');
+    L.push('|---|---:|---|---:|---|');
+    for (const r of over) {
+      const px = r.error.outliers.map((o) => `(${o.i},${o.j}) ${f(o.diff, 1)}/255: ${o.test.map((v) => v.toFixed(4)).join(' ')} vs ${o.ref.map((v) => v.toFixed(4)).join(' ')}`).join('; ');
+      L.push(`| ${sceneTitle(info, r.scene)} | ${r.size} | ${seriesKey(r)} | ${r.error.outliersAbove} | ${px} |`);
+    }
+    L.push('');
+    L.push('Investigated on 2026-12-12 for the stiff scene at 512 px: the ray of pixel (405,125) passes about 1e-4 world units (0.005 pixel) outside the slab, past its edge y = 4, z = 4; the reference finds no hit, the sweep a short stretch that the stiff transfer function (tau up to 1e5 per unit) makes visible. The sweep snaps vertices to 1/256 pixel for coverage (cpp/sweep/raster.h), so rays within about 1/512 pixel of a silhouette edge can be counted inside: the same cause is the likely one of the crease failure listed under the stiff suite below.');
+    L.push('');
+  }
 
   // The paper integrator: where it fails.
   const paper = results.filter((r) => r.integrator === 'paper' && r.runner === 'native');
@@ -242,6 +304,7 @@ export function markdown({ info, results, skipped }) {
     L.push('');
   }
 
+  if (data.stiff) L.push(...stiffSection(data.stiff));
   L.push('## Scenes');
   L.push('');
   L.push('| scene | cells | points | camera | mesh hash |');
@@ -271,11 +334,11 @@ export function markdown({ info, results, skipped }) {
     L.push('');
     L.push(`### ${s.title}`);
     L.push('');
-    L.push('| size | series | preprocess ms | first ms | median ms | reused | core MB | RSS MB | max err r/g/b/a | mean err r/g/b/a | RMS err r/g/b/a | >1 level (%) |');
-    L.push('|---:|---|---:|---:|---:|---:|---:|---:|---|---|---|---:|');
+    L.push('| size | series | threads used | preprocess ms | first ms | median ms | reused | core MB | RSS MB | max err r/g/b/a | mean err r/g/b/a | RMS err r/g/b/a | >1 level (%) |');
+    L.push('|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|---:|');
     for (const r of rows) {
       const reused = r.orderReused.slice(1).filter(Boolean).length;
-      L.push(`| ${r.size} | ${seriesKey(r)} | ${g(r.preprocessMs)} | ${g(r.firstFrameMs)} | ${g(r.medianFrameMs)} | ${reused}/${r.frames - 1} | ${mb(r.peakMemoryBytes)} | ${mb(r.maxRssBytes)} | ${chan(r.error.max, 2)} | ${chan(r.error.mean, 3)} | ${chan(r.error.rms, 3)} | ${pct(r.error.offByMoreThanOne)} |`);
+      L.push(`| ${r.size} | ${seriesKey(r)} | ${r.threadsUsed} | ${g(r.preprocessMs)} | ${g(r.firstFrameMs)} | ${g(r.medianFrameMs)} | ${reused}/${r.frames - 1} | ${mb(r.peakMemoryBytes)} | ${mb(r.maxRssBytes)} | ${chan(r.error.max, 2)} | ${chan(r.error.mean, 3)} | ${chan(r.error.rms, 3)} | ${pct(r.error.offByMoreThanOne)} |`);
     }
   }
   L.push('');
@@ -303,7 +366,7 @@ export function writeReport(data, dir) {
   return [md, svg, json];
 }
 
-export function printSummary({ info, results, skipped }) {
+export function printSummary({ info, results, skipped, stiff }) {
   const sum = summarize(results);
   const pad = (s, n) => String(s).padEnd(n);
   const padl = (s, n) => String(s).padStart(n);
@@ -314,4 +377,9 @@ export function printSummary({ info, results, skipped }) {
     console.log(`${pad(s.key, 24)}${padl(f(s.maxError, 3), 9)}${padl(f(s.worstRms, 4), 9)}${padl(pct(s.worstOff), 10)}${padl(g(s.geoMedianMsLargest), 10)}${padl(s.relTime ? `${f(s.relTime, 2)}x` : '–', 10)}  ${s.worstAt.scene} ${s.worstAt.size}`);
   }
   console.log('(errors in 1/255 on the float image, worst channel; ms: geo-mean over scenes of the median frame)');
+  if (stiff) {
+    const paper = stiff.cases.reduce((a, c) => ((c.paperMax ?? 0) > (a.paperMax ?? 0) ? c : a), stiff.cases[0]);
+    console.log(`stiff suite: ${stiff.cases.length} cases, ${stiff.passed ? 'passed' : `FAILED ${stiff.failed.join(', ')}`}; ` +
+      `paper integrator worst ${f(paper?.paperMax, 1)}/255 (${paper?.name})`);
+  }
 }

@@ -15,6 +15,7 @@ import { spawnSync } from 'node:child_process';
 import { cpus, loadavg, totalmem } from 'node:os';
 import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { imageError, coverage } from '../lib/metrics.mjs';
 import { referenceImages, readFloatImage } from '../lib/reference.mjs';
 import { createRunner, ensureNativeTools, REPO, supports } from '../lib/runners.mjs';
@@ -75,15 +76,23 @@ function newest(dir, re) {
   return t;
 }
 
-/** Rebuilds dist/wasm and dist/lib when missing or older than their sources. */
+/**
+ * Rebuilds the modules (dist/wasm, and dist/wasm-mt when the package maps
+ * #zsweep-core-mt) and dist/lib when missing or older than cpp/ and web/, in
+ * build trees of the benchmark's own.
+ */
 function ensureDist(log) {
-  const outs = ['dist/wasm/zsweep_core.wasm', 'dist/lib/index.js'].map((f) => join(REPO, f));
-  const built = Math.min(...outs.map((f) => (existsSync(f) ? statSync(f).mtimeMs : 0)));
+  const imports = JSON.parse(readFileSync(join(REPO, 'package.json'), 'utf8')).imports ?? {};
+  const parts = [['wasm', 'dist/wasm/zsweep_core.wasm']];
+  if (imports['#zsweep-core-mt']) parts.push(['wasm-mt', 'dist/wasm-mt/zsweep_core.wasm']);
+  parts.push(['ts', 'dist/lib/index.js']);
   const src = Math.max(newest(join(REPO, 'cpp'), /\.(cpp|h|txt|js)$/), newest(join(REPO, 'web'), /\.ts$/));
-  if (built >= src) return;
-  log('building dist/wasm and dist/lib (missing or older than cpp/ and web/)');
-  const b = spawnSync('bash', [join(REPO, 'scripts/build.sh'), 'wasm', 'ts'], { stdio: 'inherit' });
-  if (b.status !== 0) throw new Error('scripts/build.sh wasm ts failed');
+  const stale = parts.filter(([, f]) => !existsSync(join(REPO, f)) || statSync(join(REPO, f)).mtimeMs < src).map(([p]) => p);
+  if (!stale.length) return;
+  log(`building ${stale.join(', ')} (missing or older than cpp/ and web/)`);
+  const env = { ...process.env, ZSWEEP_WASM_BUILD_DIR: 'build/bench-wasm', ZSWEEP_WASM_MT_BUILD_DIR: 'build/bench-wasm-mt' };
+  const b = spawnSync('bash', [join(REPO, 'scripts/build.sh'), ...stale], { stdio: 'inherit', env });
+  if (b.status !== 0) throw new Error(`scripts/build.sh ${stale.join(' ')} failed`);
 }
 
 async function loadSceneMesh(scene, loadMesh) {
@@ -110,6 +119,50 @@ function machine() {
     gcc: spawnSync('g++', ['-dumpfullversion'], { encoding: 'utf8' }).stdout?.trim() ?? '',
     emscripten: `emcc ${/\d+\.\d+\.\d+/.exec(spawnSync('emcc', ['--version'], { encoding: 'utf8' }).stdout ?? '')?.[0] ?? '?'}`,
   };
+}
+
+/** Runs the stiff suite and reads its "[ stiff    ]" lines (see test_stiff.cpp runCase). */
+export function runStiffSuite(binary) {
+  const r = spawnSync(binary, [], { encoding: 'utf8', maxBuffer: 16 << 20 });
+  const cases = [];
+  const num = (re, line) => {
+    const m = re.exec(line);
+    return m ? Number(m[1]) : null;
+  };
+  for (const line of (r.stdout ?? '').split('\n')) {
+    const m = /^\[ stiff +\] (.*?) +(\d+)x(\d+) +\| exact: (.*?) \| table-exact (\S+) \(bound (\S+)\) \| paper: (.*)$/.exec(line);
+    if (!m) continue;
+    const exact = m[4];
+    cases.push({
+      name: m[1],
+      width: Number(m[2]),
+      height: Number(m[3]),
+      exact,
+      exactFloatMax: num(/float max (\S+)/, exact),
+      exactFloatBound: num(/\(bound ([0-9.e+-]+)\)$/, exact),
+      exact8Max: num(/8-bit max (\d+)\/255/, exact),
+      exact8Mean: num(/mean (\S+)\/255/, exact),
+      tableVsExact: Number(m[5]),
+      tableBound: Number(m[6]),
+      paperMax: num(/max (\S+)\/255/, m[7]),
+      paperMean: num(/mean (\S+)\/255/, m[7]),
+      paperOff: num(/, (\S+)% >1 level/, m[7]),
+    });
+  }
+  const failed = [...(r.stdout ?? '').matchAll(/^\[  FAILED  \] (Stiff\.\S+)/gm)].map((x) => x[1]);
+  return { passed: r.status === 0, failed: [...new Set(failed)], cases };
+}
+
+/** The renderer failures the suite found (tests/cpp/stiff/renderer_bugs_test.cpp), if built. */
+export function runStiffBugs(binary) {
+  if (!existsSync(binary)) return null;
+  const r = spawnSync(binary, [], { encoding: 'utf8', maxBuffer: 16 << 20 });
+  const out = r.stdout ?? '';
+  const tests = [...out.matchAll(/^\[ +(OK|FAILED) +\] (StiffRendererBugs\.\w+) \(/gm)].map((m) => ({ name: m[2], ok: m[1] === 'OK' }));
+  const details = [...out.matchAll(/^(.*): (\d+) of (\d+) pixels beyond 1e-4 \(reference: (\d+)\)$/gm)].map((m) => ({
+    scene: m[1], bad: Number(m[2]), pixels: Number(m[3]), referenceBad: Number(m[4]) }));
+  const first = [...out.matchAll(/^(.*: pixel \d+,\d+: L .*)$/gm)].map((m) => m[1]);
+  return { passed: r.status === 0, tests, details, first };
 }
 
 async function main() {
@@ -233,6 +286,11 @@ async function main() {
     }
   }
 
+  log('stiff and extreme suite (tests/cpp/test_stiff.cpp)');
+  const stiff = runStiffSuite(tools.stiffSuite);
+  stiff.bugs = runStiffBugs(tools.stiffBugs);
+  log(`stiff suite: ${stiff.cases.length} cases, ${stiff.passed ? 'all tests passed' : 'FAILURES'}`);
+
   const info = {
     date: new Date().toISOString(),
     quick: args.quick,
@@ -248,12 +306,15 @@ async function main() {
     wallSeconds: (Date.now() - t0) / 1000,
   };
   mkdirSync(args.out, { recursive: true });
-  const files = writeReport({ info, results, skipped }, args.out);
-  printSummary({ info, results, skipped });
+  const files = writeReport({ info, results, skipped, stiff }, args.out);
+  printSummary({ info, results, skipped, stiff });
   log(`wrote ${files.join(', ')}`);
 }
 
-main().catch((e) => {
-  console.error(`bench: ${e.stack ?? e}`);
-  process.exit(1);
-});
+// Run only as a program (the module's functions can be imported).
+if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) {
+  main().catch((e) => {
+    console.error(`bench: ${e.stack ?? e}`);
+    process.exit(1);
+  });
+}

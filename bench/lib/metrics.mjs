@@ -25,6 +25,8 @@ export function quantize(v) {
  *   offByMoreThanOne: number,                        // share of pixels with some 8-bit channel off by > 1
  *   pixelsOffByMoreThanOne: number,
  *   nonFinite: number, negative: number, aboveOne: number,  // raw values of the tested image
+ *   outliers: { i: number, j: number, diff: number, test: number[], ref: number[] }[],
+ *   outliersAbove: number,                           // pixels beyond options.outlierLevel
  * }} ImageError
  */
 
@@ -32,11 +34,18 @@ export function quantize(v) {
  * Error of `test` against `ref` (float RGBA, width*height*4, row 0 at the top).
  * Both are clamped to [0,1] per channel first, as the contract stores a
  * channel; NaN counts as the largest possible error (1) and is also counted in
- * nonFinite, as are Inf and negative values seen before clamping.
+ * nonFinite, as are Inf and negative values seen before clamping. Pixels
+ * off by more than options.outlierLevel (1/255 units, default 2) are counted,
+ * the first options.maxOutliers (default 8) listed with their values.
  * @param {Float32Array} test @param {Float32Array} ref @param {number} width @param {number} height
+ * @param {{ outlierLevel?: number, maxOutliers?: number }} [options]
  * @returns {ImageError}
  */
-export function imageError(test, ref, width, height) {
+export function imageError(test, ref, width, height, options = {}) {
+  const outlierLevel = options.outlierLevel ?? 2;
+  const maxOutliers = options.maxOutliers ?? 8;
+  const outliers = [];
+  let outliersAbove = 0;
   const n = width * height;
   if (test.length !== 4 * n || ref.length !== 4 * n) {
     throw new Error(`image sizes differ: ${test.length} vs ${ref.length} values for ${width}x${height}`);
@@ -52,6 +61,7 @@ export function imageError(test, ref, width, height) {
   let aboveOne = 0;
   for (let p = 0; p < n; p++) {
     let pixelOff = false;
+    let pixelMax = 0;
     for (let c = 0; c < 4; c++) {
       const raw = test[4 * p + c];
       const r = ref[4 * p + c];
@@ -62,6 +72,7 @@ export function imageError(test, ref, width, height) {
       const rc = Math.min(1, Math.max(0, r));
       const d = Math.abs(t - rc) * 255;
       if (d > max[c]) max[c] = d;
+      if (d > pixelMax) pixelMax = d;
       if (d > worst) {
         worst = d;
         worstAt = p;
@@ -71,6 +82,13 @@ export function imageError(test, ref, width, height) {
       if (Math.abs(quantize(t) - quantize(rc)) > 1) pixelOff = true;
     }
     if (pixelOff) off++;
+    if (pixelMax > outlierLevel) {
+      outliersAbove++;
+      if (outliers.length < maxOutliers) {
+        outliers.push({ i: p % width, j: Math.floor(p / width), diff: pixelMax,
+          test: Array.from(test.subarray(4 * p, 4 * p + 4)), ref: Array.from(ref.subarray(4 * p, 4 * p + 4)) });
+      }
+    }
   }
   const mean = sum.map((s) => s / n);
   const rms = sq.map((s) => Math.sqrt(s / n));
@@ -87,6 +105,8 @@ export function imageError(test, ref, width, height) {
     nonFinite,
     negative,
     aboveOne,
+    outliers,
+    outliersAbove,
   };
 }
 

@@ -104,8 +104,9 @@ function lastJsonLine(text) {
 }
 
 /**
- * Configures and builds bench/lib/native (the core plus the two bench
- * programs) in NATIVE_BUILD_DIR, incrementally. Returns the program paths.
+ * Configures and builds bench/lib/native (the core, the two bench programs
+ * and the stiff suite) in NATIVE_BUILD_DIR, incrementally. Returns the
+ * program paths.
  */
 export function ensureNativeTools({ quiet = true } = {}) {
   const stdio = quiet ? 'pipe' : 'inherit';
@@ -119,6 +120,8 @@ export function ensureNativeTools({ quiet = true } = {}) {
   return {
     bench: join(NATIVE_BUILD_DIR, 'zsweep_bench_native'),
     reference: join(NATIVE_BUILD_DIR, 'zsweep_reference_native'),
+    stiffSuite: join(NATIVE_BUILD_DIR, 'zsweep_stiff_suite'),
+    stiffBugs: join(NATIVE_BUILD_DIR, 'zsweep_stiff_bugs'), // absent once the bugs are fixed and the tests moved
   };
 }
 
