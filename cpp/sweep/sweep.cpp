@@ -144,6 +144,7 @@ inline uint64_t sortableBits(double d) {
 // order; digits on which all keys agree cost one histogram pass only.
 void radixSortByKey(std::vector<uint32_t>& idx, const std::vector<glm::dvec3>& vq) {
   const size_t n = idx.size();
+  if (n == 0) return;  // no vertex in the sweep (every cell collapsed): key[0] below needs one
   std::vector<uint64_t> key(n), key2(n);
   std::vector<uint32_t> idx2(n);
   for (size_t i = 0; i < n; ++i) key[i] = sortableBits(vq[idx[i]].z);
