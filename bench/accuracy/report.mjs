@@ -84,7 +84,7 @@ function marker(shape, x, y, color, hollow, title = '', s = 4.5) {
 
 function logTicks(lo, hi) {
   const out = [];
-  for (let e = Math.floor(Math.log10(lo)); e <= Math.ceil(Math.log10(hi)); e++) out.push(10 ** e);
+  for (let e = Math.floor(Math.log10(lo)); e <= Math.ceil(Math.log10(hi)); e++) out.push(Number(`1e${e}`)); // exact decimal powers
   return out;
 }
 
@@ -109,7 +109,7 @@ export function svgPlot(results, info) {
     };
     return { key, rows, style };
   });
-  const FLOOR = 1e-3; // errors below this (in 1/255) are drawn on the floor line
+  const FLOOR = 1e-4; // errors below this (in 1/255) are drawn on the floor line
   const xs = results.map((r) => r.medianFrameMs);
   const xlo = 10 ** Math.floor(Math.log10(Math.min(...xs)));
   const xhi = 10 ** Math.ceil(Math.log10(Math.max(...xs)));
@@ -117,7 +117,7 @@ export function svgPlot(results, info) {
     { title: 'Max error (worst channel), 1/255', get: (r) => r.error.maxAll },
     { title: 'RMS error (worst channel), 1/255', get: (r) => r.error.rmsMax },
   ];
-  const PW = 430, PH = 340, ML = 62, MT = 46, GAP = 70, LEG = 250;
+  const PW = 430, PH = 340, ML = 62, MT = 62, GAP = 70, LEG = 250;
   const W = ML + 2 * PW + GAP + LEG + 20, H = MT + PH + 64;
   const parts = [];
   parts.push(`<svg xmlns="http://www.w3.org/2000/svg" width="${W}" height="${H}" viewBox="0 0 ${W} ${H}" font-family="Helvetica, Arial, sans-serif" font-size="11">`);
@@ -140,7 +140,7 @@ export function svgPlot(results, info) {
     for (const t of logTicks(ylo, yhi)) {
       if (t < ylo || t > yhi) continue;
       parts.push(`<line x1="${ox}" y1="${Y(t).toFixed(1)}" x2="${ox + PW}" y2="${Y(t).toFixed(1)}" stroke="#e4e4e4"/>`);
-      parts.push(`<text x="${ox - 5}" y="${(Y(t) + 4).toFixed(1)}" text-anchor="end">${t === FLOOR ? '≤0.001' : t >= 1 ? t : t.toPrecision(1)}</text>`);
+      parts.push(`<text x="${ox - 5}" y="${(Y(t) + 4).toFixed(1)}" text-anchor="end">${t === FLOOR ? '≤1e-4' : t >= 1 ? t : t < 0.001 ? t.toExponential(0) : t.toPrecision(1)}</text>`);
     }
     // The contract's test tolerance (2/255 max) and the 1-level line.
     const lineAt = pi === 0 ? [[2, 'contract test bound 2/255'], [1, '1 level']] : [[1, '1 level']];
@@ -252,6 +252,27 @@ export function markdown(data) {
   L.push('![error against run time](error-vs-runtime.svg)');
   L.push('');
 
+  // Order reuse between frames.
+  {
+    const per = info.scenes.map((sc) => {
+      const rows = results.filter((r) => r.scene === sc.id);
+      const later = rows.flatMap((r) => r.orderReused.slice(1));
+      const sorts = rows.filter((r) => r.sortMs).flatMap((r) => r.sortMs.slice(1).map((ms, k) => [ms, r.orderReused[k + 1]]));
+      const med = (v) => (v.length ? [...v].sort((a, b) => a - b)[v.length >> 1] : null);
+      return { id: sc.id, share: later.length ? later.filter(Boolean).length / later.length : 0,
+        reusedSort: med(sorts.filter((x) => x[1]).map((x) => x[0])), freshSort: med(sorts.filter((x) => !x[1]).map((x) => x[0])),
+        frame: med(rows.map((r) => r.medianFrameMs)) };
+    });
+    L.push('## Order reuse between frames');
+    L.push('');
+    L.push(`Frames after the first turn the camera by ${info.rotateDegPerFrame}°. The core starts the vertex sort from the previous frame's order and keeps it when an insertion pass within a linear budget of moves sorts it (cpp/sweep/sweep.cpp); otherwise it sorts from scratch. Share of later frames that reused the order, and the median vertex-sort time of those frames (RenderStats.sort_ms) against the median frame:`);
+    L.push('');
+    L.push('| scene | reused | sort ms, reused | sort ms, from scratch | median frame ms |');
+    L.push('|---|---:|---:|---:|---:|');
+    for (const p of per) L.push(`| ${p.id} | ${(100 * p.share).toFixed(0)}% | ${g(p.reusedSort)} | ${g(p.freshSort)} | ${g(p.frame)} |`);
+    L.push('');
+  }
+
   // Exact (and table) runs beyond the contract tests' 2/255: every such pixel listed.
   const over = results.filter((r) => r.integrator !== 'paper' && r.error.outliersAbove > 0);
   if (over.length) {
@@ -275,7 +296,9 @@ export function markdown(data) {
   if (paper.length) {
     L.push('## Where the paper integrator fails');
     L.push('');
-    L.push('The seed paper\'s closed form per segment (no breakpoint splitting), native, against the reference and against the exact integrator on the same geometry:');
+    L.push('The seed paper\'s closed form per segment (no breakpoint splitting), native, against the reference and against the exact integrator on the same geometry. ' +
+      'Its opacity update O_n = O_c + (o_c + o_n) dz / 2 (cpp/integrate/integrate.cpp, as the contract prescribes) is linear in the optical depth and clamped at 1, so it is close only while the optical depth along the whole ray stays well below 1; ' +
+      'the stiff suite below shows it from tau = 1e-2 to 1e6 per unit on a closed form.');
     L.push('');
     L.push('| scene | size | max err | mean err | RMS err | >1 level (%) | max vs exact |');
     L.push('|---|---:|---:|---:|---:|---:|---:|');
@@ -295,6 +318,20 @@ export function markdown(data) {
       `Measured here, table image against the exact image of the same runner and geometry: worst ${worst.toExponential(2)} (${f(worst * 255, 4)}/255), ${worst <= TABLE_IMAGE_BOUND ? 'within' : 'OUTSIDE'} the bound. ` +
       `Against the reference its error is the exact integrator's plus this (the contract allows the exact integrator ${EXACT_BOUND}).`);
     L.push('');
+    const extra = table.map((r) => {
+      const ex = results.find((q) => q.runner === r.runner && q.scene === r.scene && q.size === r.size && q.integrator === 'exact' && q.threads === 1 && q.skipInvisible);
+      return ex ? r.firstFrameMs - ex.firstFrameMs : null;
+    }).filter((x) => x !== null).sort((a, b) => a - b);
+    if (data.stiff?.cases.length) {
+      const st = data.stiff.cases;
+      const w = st.reduce((a, c) => (c.tableVsExact > a.tableVsExact ? c : a), st[0]);
+      L.push(`Thin and thick pieces: over the ${st.length} cases of the stiff suite (optical depth per segment 1e-12 to 1e6, segments down to 4e-9 long, tau jumping by 1e8) the table image stays within ${w.tableVsExact.toExponential(2)} of the exact one (worst: ${w.name}); the suite asserts the bound on each.`);
+      L.push('');
+    }
+    if (extra.length) {
+      L.push(`Its first frame takes a median ${f(extra[extra.length >> 1], 0)} ms longer than the exact integrator's: each process builds the table on first use (a function-local static in cpp/integrate/integrate_table.cpp, ~35k exact evaluations); later frames do not pay it.`);
+      L.push('');
+    }
     L.push('| scene | size | runner | max vs exact (1/255) | max vs reference | RMS vs reference | exact\'s max vs reference |');
     L.push('|---|---:|---|---:|---:|---:|---:|');
     for (const r of table) {
@@ -356,10 +393,11 @@ export function markdown(data) {
   return L.join('\n');
 }
 
-export function writeReport(data, dir) {
+/** Writes DIR/error-vs-runtime.{md,svg} and the raw numbers to jsonPath. */
+export function writeReport(data, dir, jsonPath) {
   const md = join(dir, 'error-vs-runtime.md');
   const svg = join(dir, 'error-vs-runtime.svg');
-  const json = join(dir, 'error-vs-runtime.json');
+  const json = jsonPath;
   writeFileSync(md, markdown(data) + '\n');
   writeFileSync(svg, svgPlot(data.results, data.info));
   writeFileSync(json, JSON.stringify(data, (k, v) => (typeof v === 'number' && !Number.isInteger(v) ? Number(v.toPrecision(6)) : v), 1) + '\n');

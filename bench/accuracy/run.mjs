@@ -1,10 +1,13 @@
 // npm run bench: error against run time of every integrator and setting, on
 // fixed scenes, at 128, 256 and 512 pixels square, natively, as WASM under
 // Node and as WASM in headless Chromium. Writes docs/reports/error-vs-runtime.md
-// (+ .svg, + .json with every number) and prints a summary.
+// and .svg, every number to bench/cache/error-vs-runtime.json, and prints a
+// summary.
 //
 //   node bench/accuracy/run.mjs [--quick] [--scenes a,b] [--sizes 128,256]
 //        [--runners native,node,chromium] [--out DIR] [--no-build]
+//   node bench/accuracy/run.mjs --report-from bench/cache/error-vs-runtime.json
+//        (re-renders the Markdown and SVG from a run's numbers)
 //
 // --quick: the small scenes at 128 and 256, fewer settings, 3 frames (a couple
 // of minutes once the reference images are cached), written to
@@ -41,6 +44,7 @@ function parseArgs(argv) {
     else if (k === '--sizes') a.sizes = val().split(',').map(Number);
     else if (k === '--runners') a.runners = val().split(',');
     else if (k === '--out') a.out = val();
+    else if (k === '--report-from') a.reportFrom = val();
     else throw new Error(`unknown argument ${k}`);
   }
   // A quick run must not replace the committed full report.
@@ -167,6 +171,14 @@ export function runStiffBugs(binary) {
 
 async function main() {
   const args = parseArgs(process.argv.slice(2));
+  if (args.reportFrom) {
+    // Only re-render the report from a run's numbers (after a change to report.mjs).
+    const data = JSON.parse(readFileSync(args.reportFrom, 'utf8'));
+    const files = writeReport(data, args.out, args.reportFrom);
+    printSummary(data);
+    console.log(`wrote ${files.join(', ')}`);
+    return;
+  }
   const t0 = Date.now();
   const log = (s) => console.log(`[${((Date.now() - t0) / 1000).toFixed(0).padStart(4)} s] ${s}`);
   const sizes = args.sizes ?? (args.quick ? [128, 256] : [128, 256, 512]);
@@ -266,6 +278,7 @@ async function main() {
               medianFrameMs: res.medianFrameMs,
               frameMs: res.frameMs,
               orderReused: res.orderReused,
+              sortMs: res.frames.map((fr) => fr.sortMs),
               threadsUsed: res.threadsUsed,
               peakMemoryBytes: res.peakMemoryBytes,
               maxRssBytes: res.maxRssBytes,
@@ -306,7 +319,7 @@ async function main() {
     wallSeconds: (Date.now() - t0) / 1000,
   };
   mkdirSync(args.out, { recursive: true });
-  const files = writeReport({ info, results, skipped, stiff }, args.out);
+  const files = writeReport({ info, results, skipped, stiff }, args.out, join(CACHE, `error-vs-runtime${args.quick ? '-quick' : ''}.json`));
   printSummary({ info, results, skipped, stiff });
   log(`wrote ${files.join(', ')}`);
 }
