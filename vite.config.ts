@@ -47,6 +47,28 @@ function cspMeta(dev: boolean): Plugin {
   };
 }
 
+/**
+ * Library build: Vite writes relative asset URLs as `new URL(new URL('x', import.meta.url).href,
+ * '' + import.meta.url)`. A consumer's bundler recognises only the plain form: it then bundles
+ * `new Worker(new URL('./w.js', import.meta.url))` as a worker (with the .wasm and chunks that
+ * worker names) instead of copying the script alone. Same URL at run time.
+ */
+function plainAssetUrls(): Plugin {
+  const nested = /new URL\(\s*(?:\/\* @vite-ignore \*\/\s*)?new URL\(`([^`$]+)`,\s*import\.meta\.url\)\.href,\s*``\s*\+\s*import\.meta\.url\)/g;
+  const plain = (code: string) =>
+    code.replace(nested, (_, file: string) => `new URL(${JSON.stringify(file.startsWith('.') ? file : `./${file}`)}, import.meta.url)`);
+  return {
+    name: 'zsweep-plain-asset-urls',
+    apply: 'build',
+    generateBundle(_, bundle) {
+      for (const out of Object.values(bundle)) {
+        if (out.type === 'chunk') out.code = plain(out.code);
+        else if (out.fileName.endsWith('.js')) out.source = plain(typeof out.source === 'string' ? out.source : new TextDecoder().decode(out.source));
+      }
+    },
+  };
+}
+
 export default defineConfig(({ command, mode }): UserConfig => {
   const dev = command === 'serve' && !process.argv.includes('preview');
   if (mode === 'lib') {
@@ -59,6 +81,7 @@ export default defineConfig(({ command, mode }): UserConfig => {
       // Asset URLs relative to the importing module, wherever the library is served from.
       base: './',
       publicDir: false,
+      plugins: [plainAssetUrls()],
       worker: { format: 'es' },
       build: {
         outDir: `${root}dist/browser`,

@@ -6,3 +6,6 @@ export { frameBounds, orbit, pan, zoom, cameraFrame, DEFAULT_VIEW } from './came
 export type { Bounds, FrameOptions } from './camera';
 export { defaultTransferFunction, DEFAULT_DEPTH } from './defaults';
 export { ZSweepError } from '../core/errors';
+export type { ZSweepErrorCode } from '../core/errors';
+// The contract's JSON and the frame statistics, so 'zsweep/viewer' users need no second import.
+export type { CameraJSON, TransferFunctionJSON, RenderStats, IntegratorName } from '../core/types';
