@@ -1,6 +1,6 @@
 // Watertight scan conversion of one triangle at pixel centres.
 //
-// Vertices are snapped to 1/256 pixel, so every edge function is an exact
+// Vertices are snapped to 1/1024 pixel, so every edge function is an exact
 // integer in double arithmetic. Each edge is evaluated in a canonical
 // direction (lexicographic order of its endpoints), so two triangles sharing
 // an edge see exactly opposite values. A sample lying exactly on an edge is
@@ -14,10 +14,12 @@
 
 namespace zsweep {
 
-constexpr double kSubpixel = 256.0;
+constexpr double kSubpixel = 1024.0;
 // Screen coordinates must stay within [-kGuardBand, size + kGuardBand] for the
-// edge functions to be exact; larger triangles are clipped first.
-constexpr double kGuardBand = 8192.0;
+// edge functions to be exact; larger triangles are clipped first. With sizes
+// up to kMaxImageSize, snapped coordinates stay below 2^25 and every product
+// of two differences below 2^52, exact in double.
+constexpr double kGuardBand = 4096.0;
 constexpr int kMaxImageSize = 16384;
 
 // A vertex in pixel units (x right, y down) with two attributes that are

@@ -51,20 +51,20 @@ double pointTriangleDistance(const glm::dvec3& p, const glm::dvec3& a, const glm
 // Depth along the line X = Z*(xs, ys, 1) where it meets the plane of abc,
 // with barycentric weights; false if the line misses the triangle.
 bool lineTriangle(double xs, double ys, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, double* z,
-                  double w[3]) {
+                  double w[3], const glm::dvec3& origin = glm::dvec3(0.0), double tol = 0) {
   glm::dvec3 d(xs, ys, 1.0);
   glm::dvec3 e1 = b - a, e2 = c - a;
   glm::dvec3 pv = glm::cross(d, e2);
   double det = glm::dot(e1, pv);
   if (det == 0) return false;
   double inv = 1.0 / det;
-  glm::dvec3 tv = -a;  // line origin is the eye (0,0,0)
+  glm::dvec3 tv = origin - a;
   double u = glm::dot(tv, pv) * inv;
-  if (u < 0 || u > 1) return false;
+  if (u < -tol || u > 1 + tol) return false;
   glm::dvec3 qv = glm::cross(tv, e1);
   double v = glm::dot(d, qv) * inv;
-  if (v < 0 || u + v > 1) return false;
-  *z = glm::dot(e2, qv) * inv;
+  if (v < -tol || u + v > 1 + tol) return false;
+  *z = origin.z + glm::dot(e2, qv) * inv;
   w[0] = 1 - u - v;
   w[1] = u;
   w[2] = v;
@@ -372,7 +372,7 @@ void Sweep::markSkippedCells(bool skip_invisible, RenderStats* stats) {
       x0 = std::min(x0, sx_[v[i]]); x1 = std::max(x1, sx_[v[i]]);
       y0 = std::min(y0, sy_[v[i]]); y1 = std::max(y1, sy_[v[i]]);
     }
-    // A margin of a pixel covers the snapping of vertices to 1/256 pixel.
+    // A margin of a pixel covers the snapping of vertices to 1/1024 pixel.
     if (all_simple && (x1 < -1 || y1 < -1 || x0 > width_ + 1 || y0 > height_ + 1)) {
       cell_skip_[k] = 1;
       ++stats->cells_skipped_offscreen;
@@ -766,10 +766,14 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
 
 void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
   // An eye inside the mesh: every ray starts inside the cell E holding the
-  // eye. Seed each pixel with the line's last crossing of E's boundary behind
-  // the eye, marked as a boundary crossing, so the parity is "inside" and the
-  // scalar at the eye is interpolated as the contract says.
-  const glm::dvec3 eye(0.0);
+  // eye. Seed each pixel with the line's last crossing of E's boundary at or
+  // behind the near plane, marked as a boundary crossing, so the parity is
+  // "inside" and the scalar at the eye is interpolated as the contract says.
+  // E is located from a point a near-plane depth in front of the eye, so an eye
+  // exactly on a face, edge or vertex finds the cell the view looks into; rays
+  // that leave through another cell at the eye then start from the eye's
+  // scalar, and their crossings at the eye fall before the near plane.
+  const glm::dvec3 probe(0.0, 0.0, zn_);
   uint32_t tri[kMaxCellTriangles][3];
   for (size_t c = 0; c < mesh.numCells(); ++c) {
     const CellFaces& cf = *cellFaces(mesh.cell_types[c]);
@@ -780,7 +784,8 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
       lo = glm::min(lo, q);
       hi = glm::max(hi, q);
     }
-    if (lo.x > 0 || lo.y > 0 || lo.z > 0 || hi.x < 0 || hi.y < 0 || hi.z < 0) continue;
+    if (lo.x > probe.x || lo.y > probe.y || lo.z > probe.z || hi.x < probe.x || hi.y < probe.y || hi.z < probe.z)
+      continue;
     const int nt = cellTriangles(cf, v, tri);
     glm::dvec3 q[kMaxCellTriangles][3];
     for (int t = 0; t < nt; ++t)
@@ -790,7 +795,7 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
     for (int t = 0; t < nt; ++t) {
       if (triangleCollapsed(tri[t])) continue;
       double z, w[3];
-      if (lineTriangle(1e-7, 3e-7, q[t][0], q[t][1], q[t][2], &z, w) && z > 0) ++crossings;
+      if (lineTriangle(1e-7, 3e-7, q[t][0], q[t][1], q[t][2], &z, w, probe) && z > probe.z) ++crossings;
     }
     if (crossings % 2 == 0) continue;
     seed_z_.assign(size_t(width_) * height_, std::numeric_limits<double>::quiet_NaN());
@@ -803,7 +808,9 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
         for (int t = 0; t < nt; ++t) {
           if (triangleCollapsed(tri[t])) continue;
           double z, w[3];
-          if (!lineTriangle(xs, ys, q[t][0], q[t][1], q[t][2], &z, w) || z > 0) continue;
+          // A little slack in the edge tests: a line through the eye on an
+          // edge of E must not slip between its triangles.
+          if (!lineTriangle(xs, ys, q[t][0], q[t][1], q[t][2], &z, w, glm::dvec3(0.0), 1e-9) || z > zn_) continue;
           if (z > bz) {
             bz = z;
             bs = w[0] * mesh.scalars[tri[t][0]] + w[1] * mesh.scalars[tri[t][1]] + w[2] * mesh.scalars[tri[t][2]];
@@ -811,7 +818,7 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
           }
         }
         if (found) {
-          seed_z_[size_t(iy) * width_ + ix] = bz;
+          seed_z_[size_t(iy) * width_ + ix] = std::min(bz, 0.0);
           seed_s_[size_t(iy) * width_ + ix] = float(bs);
         }
       }
