@@ -5,6 +5,7 @@
 #   bash scripts/fuzz.sh ci         the bounded CI run: 20 s per C++ fuzzer (ZSWEEP_FUZZ_SECONDS)
 #   bash scripts/fuzz.sh asan       the native ctest suite built with ASan + UBSan (build/native-asan)
 #   bash scripts/fuzz.sh build      only build the fuzzers (build/fuzz, clang++-14)
+# ZSWEEP_FUZZ_TARGETS="mesh camera" runs only those C++ fuzzers.
 # The fuzzers start from fuzz/corpus/<target> (committed seeds) and keep what they add in
 # build/fuzz/corpus/<target>; an input that breaks an invariant or trips a sanitizer is
 # written to build/fuzz/artifacts/<target>/ and makes the script exit non-zero. Copy it to
@@ -72,7 +73,10 @@ case "$mode" in
   asan)
     mkdir -p "$asan_dir"
     if [ ! -f "$asan_dir/build.ninja" ]; then
-      cmake -G Ninja -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZSWEEP_SANITIZE=ON \
+      # clang when present: its -fsanitize=undefined includes float-cast-overflow, gcc's does not.
+      cxx=()
+      if command -v "${ZSWEEP_FUZZ_CXX:-clang++-14}" >/dev/null; then cxx=(-DCMAKE_CXX_COMPILER="${ZSWEEP_FUZZ_CXX:-clang++-14}"); fi
+      cmake -G Ninja -S . -B "$asan_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZSWEEP_SANITIZE=ON "${cxx[@]}" \
         >"$asan_dir.configure.log" 2>&1 || { cat "$asan_dir.configure.log"; exit 1; }
     fi
     ninja -C "$asan_dir" -j"$jobs" || exit 1
@@ -88,7 +92,7 @@ esac
 
 build_fuzzers || exit 1
 failed=()
-for t in mesh tf camera; do
+for t in ${ZSWEEP_FUZZ_TARGETS:-mesh tf camera}; do
   run_fuzzer "$t" "$seconds" || failed+=("fuzz_$t")
 done
 if [ "$mode" != ci ]; then

@@ -706,11 +706,12 @@ inline Run runInput(Target target, const uint8_t* data, size_t size, bool verbos
   }
 
   // The base scene: a built-in mesh, a preset TF and a framing camera; all valid.
-  const MeshBuf base = builtinMesh(in.u8());
+  const int builtin = in.u8();
+  const MeshBuf base = builtinMesh(builtin);
   const Box bb = meshBox(base);
   const int preset = in.u8();
   const Camera base_cam = framedCamera(in, bb);
-  if (verbose) run.note("base: built-in mesh, TF preset " + std::to_string(preset % 6) + ", camera " + describeCamera(base_cam));
+  if (verbose) run.note("base: built-in mesh " + std::to_string(builtin % 6) + ", TF preset " + std::to_string(preset % 6) + ", camera " + describeCamera(base_cam));
   {
     const Status sm = r.setMesh(base.input());
     const Status st = r.setTransferFunction(presetTF(preset, 0, 1, bb.d));
