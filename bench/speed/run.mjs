@@ -29,7 +29,7 @@ const FRAMES = Number(opt('--frames', 5));
 // frames (its last view then differs from the reference's, and its error is n/a).
 const VTK_ZSWEEP_FRAMES = Number(opt('--vtk-zsweep-frames', 3));
 // No new VTK frame is started after this many seconds of rendering (render.py --time-limit).
-const VTK_TIME_LIMIT_S = Number(opt('--vtk-time-limit', 240));
+const VTK_TIME_LIMIT_S = Number(opt('--vtk-time-limit', 900));
 const NATIVE = process.env.ZSWEEP_BENCH_NATIVE ?? path.join(ROOT, 'build/bench-speed/zsweep_bench_native');
 const REFERENCE = process.env.ZSWEEP_REFERENCE_NATIVE ?? path.join(ROOT, 'build/bench-speed-lib/zsweep_reference_native');
 const outDir = opt('--out-dir', path.join(ROOT, 'bench/results'));
@@ -220,8 +220,10 @@ async function main() {
         const ours = vtkCameraFrames(scene.camSpec, scene.mesh.bounds, size, v.frames_rendered, cfg.rotateDeg).at(-1).vtk;
         const dev = cameraDeviation(ours, v.camera);
         if (dev > 1e-9) notes.push(`${spec.name} VTK ${mapper}: camera differs from ours by ${dev.toExponential(2)}`);
+        // The error is against the reference of VTK's own last view (cached like the others).
         const sameView = v.frames_rendered === FRAMES;
-        const rgb = sameView ? await readPngRgb(res.png) : null;
+        const vref = sameView ? ref : await reference(scene, vtkCameraFrames(scene.camSpec, scene.mesh.bounds, size, v.frames_rendered, cfg.rotateDeg).at(-1).camera, size);
+        const rgb = await readPngRgb(res.png);
         add(`VTK ${mapper} (${v.mapper_class})`, threads ?? 1, {
           firstS: v.first_frame_s,
           medianS: v.median_frame_s,
@@ -231,7 +233,7 @@ async function main() {
           frameCpuS: v.frame_cpu_s,
           rgb,
           cameraDeviation: dev,
-        }, sameView ? {} : { errorNote: `last view is frame ${v.frames_rendered}, the reference's is frame ${FRAMES}` });
+        }, sameView ? {} : { error: imageError(rgb, vref.rgb), errorNote: vref.rgb ? `last view: frame ${v.frames_rendered}` : vref.note });
       }
     }
   }
@@ -263,7 +265,7 @@ function report(info, rows, notes) {
   L.push('| scene | renderer | threads | first frame s | median frame s | peak MB | error vs reference (max / mean, 8-bit) | median / VTK ZSweep |');
   L.push('|---|---|---|---|---|---|---|---|');
   for (const r of rows) {
-    const err = r.error ? `${r.error.max} / ${fmt(r.error.mean, 3)}` : r.errorNote ? `n/a (${r.errorNote})` : 'n/a';
+    const err = r.error ? `${r.error.max} / ${fmt(r.error.mean, 3)}${r.errorNote ? ` (${r.errorNote})` : ''}` : r.errorNote ? `n/a (${r.errorNote})` : 'n/a';
     const ratio = r.renderer.startsWith('VTK zsweep')
       ? '1 (this row)'
       : r.ratioToVtkZSweep === null || !Number.isFinite(r.ratioToVtkZSweep)
@@ -287,7 +289,7 @@ function report(info, rows, notes) {
   }
   L.push('', '## How to read it', '');
   L.push('- Peak MB: zsweep native = the process\'s VmHWM after resetting it once the mesh file is read (render-phase peak, mesh arrays included, as vtk-anchor\'s peak_rss_render_mb); WASM = the module\'s WebAssembly memory after the run (it never shrinks, so it is the heap\'s peak; the JS copy of the mesh is not counted); VTK = peak_rss_render_mb of render.py (includes Python + VTK, about 180-215 MB of it).');
-  L.push('- Error: the last frame against the brute-force reference (bench/lib, tests/cpp/reference: exact per-ray integration) of the same view, 8-bit RGB. VTK rows only where their last view is the reference\'s.');
+  L.push('- Error: the last frame against the brute-force reference (bench/lib, tests/cpp/reference: exact per-ray integration) of the same view, 8-bit RGB, max and mean over all pixels and channels. VTK\'s ZSweep renders fewer frames: its error is against the reference of its own last view. VTK\'s mappers integrate with a pre-integration table and rasterise pixel coverage differently (vtk-anchor README: a 1-2 px silhouette band), so their max errors sit on the silhouette.');
   L.push('- The scenes are vtk-anchor\'s terms (bench/speed/scenes): the TF points at s normalised over the data range with opacity a and ScalarOpacityUnitDistance D become the contract\'s [min + s (max - min), r, g, b, a / D]: VTK\'s mappers use tau = opacity / unit distance per world unit. The camera is VTK\'s ResetCamera + Azimuth/Elevation/Zoom, reproduced in bench/speed/lib/vtk-scene.mjs and checked against the camera VTK records.');
   // bench/speed/profile.sh's perf report of the same scenes, when it ran today.
   const prof = path.join(outDir, `profile-${new Date().toISOString().slice(0, 10)}.md`);

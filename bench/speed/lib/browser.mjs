@@ -32,13 +32,17 @@ export async function startBrowser({ isolated = true } = {}) {
   page.on('console', (m) => {
     if (m.type() === 'error') problems.push(m.text());
   });
-  await page.goto(`http://127.0.0.1:${port}/index.html`);
+  const url = `http://127.0.0.1:${port}/index.html`;
+  await page.goto(url);
   await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
   return {
     version: browser.version(),
     problems,
     /** meshFile: absolute path of a ZSMESH01 file under the repository. */
     async run(job) {
+      // A fresh page per job: one module per realm, and its memory never shrinks.
+      await page.goto(url);
+      await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
       const meshUrl = `/@fs${job.meshFile}`;
       return page.evaluate((j) => window.zsBench.run(j), { ...job, meshFile: undefined, meshUrl });
     },
