@@ -94,3 +94,10 @@ test('setSize changes the image size; the canvas shows the new frame pixel for p
   expect([shown.width, shown.height]).toEqual([120, 90]);
   expect(compare(shown, await viewerImage(page), 0).maxChannelDiff).toBe(0);
 });
+
+test('the isolated demo renders its tiles on as many threads as the machine has (up to the pool)', async ({ page }) => {
+  expect(await page.evaluate(() => globalThis.crossOriginIsolated)).toBe(true);
+  const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+  const used = await page.evaluate(() => window.__zsweep.lastRender?.stats.threadsUsed);
+  expect(used).toBe(Math.max(1, Math.min(cores, 5)));
+});

@@ -33,6 +33,8 @@ export interface CoreOptions {
   background: [number, number, number];
   initialK: number;
   reuseOrder: boolean;
+  /** Image tiles rendered in parallel; 0 = as many as the module and the machine allow. */
+  threads: number;
 }
 
 export type Phase = 'read' | 'parse' | 'preprocess' | 'render';

@@ -20,6 +20,12 @@ export interface ViewerOptions {
   initialK?: number;
   /** Start each frame's vertex sort from the previous order (default true). */
   reuseOrder?: boolean;
+  /**
+   * Threads rendering image tiles (default 0: as many as the pthread module
+   * and navigator.hardwareConcurrency allow; 1 where the page is not
+   * cross-origin isolated, which loads the single-thread module).
+   */
+  threads?: number;
   /** Mouse, touch and keyboard controls on the canvas (default true). */
   interactive?: boolean;
   /** Linear scale of the image while the user drags (default 0.5: a quarter of the pixels). */
@@ -154,6 +160,7 @@ export class Viewer extends EventTarget {
       background: options.background ?? [0, 0, 0],
       initialK: options.initialK ?? 16,
       reuseOrder: options.reuseOrder ?? true,
+      threads: options.threads ?? 0,
     };
     const useOffscreen = (options.offscreen ?? true) && typeof canvas.transferControlToOffscreen === 'function';
     let offscreen: OffscreenCanvas | undefined;

@@ -4,7 +4,7 @@
 import { ZSweepRenderer } from '../core/renderer';
 import { loadMesh } from '../loaders';
 import { ZSweepError, type ZSweepErrorCode } from '../core/errors';
-import type { FromWorker, LoadReport, RenderReply, SerializedError, ToWorker } from './protocol';
+import type { CoreOptions, FromWorker, LoadReport, RenderReply, SerializedError, ToWorker } from './protocol';
 import { histogram } from './histogram';
 
 declare const self: DedicatedWorkerGlobalScope;
@@ -54,13 +54,22 @@ function draw(pixels: Uint8ClampedArray, width: number, height: number, dw: numb
   ctx.drawImage(scratch, 0, 0, dw, dh);
 }
 
+// Threads 0 (or more than available) means as many as the module's pool and
+// the machine allow; the single-thread module allows one.
+function coreOptions(r: ZSweepRenderer, o: Partial<CoreOptions>): Partial<CoreOptions> {
+  if (o.threads === undefined) return o;
+  const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 1;
+  const limit = Math.max(1, Math.min(r.maxThreads, cores));
+  return { ...o, threads: o.threads >= 1 ? Math.min(o.threads, limit) : limit };
+}
+
 async function handle(msg: ToWorker): Promise<void> {
   const reply = (value?: unknown, transfer: Transferable[] = []) =>
     post({ type: 'reply', id: msg.id, ok: true, value }, transfer);
   switch (msg.type) {
     case 'init': {
       renderer = await ZSweepRenderer.create(msg.wasmUrl ? { wasmUrl: msg.wasmUrl } : undefined);
-      renderer.setOptions(msg.options);
+      renderer.setOptions(coreOptions(renderer, msg.options));
       if (msg.canvas) {
         canvas = msg.canvas;
         ctx = canvas.getContext('2d', { alpha: false });
@@ -124,7 +133,7 @@ async function handle(msg: ToWorker): Promise<void> {
       reply();
       return;
     case 'options':
-      need().setOptions(msg.options);
+      need().setOptions(coreOptions(need(), msg.options));
       reply();
       return;
     case 'render': {
