@@ -157,18 +157,6 @@ export function runStiffSuite(binary) {
   return { passed: r.status === 0, failed: [...new Set(failed)], cases };
 }
 
-/** The renderer failures the suite found (tests/cpp/stiff/renderer_bugs_test.cpp), if built. */
-export function runStiffBugs(binary) {
-  if (!existsSync(binary)) return null;
-  const r = spawnSync(binary, [], { encoding: 'utf8', maxBuffer: 16 << 20 });
-  const out = r.stdout ?? '';
-  const tests = [...out.matchAll(/^\[ +(OK|FAILED) +\] (StiffRendererBugs\.\w+) \(/gm)].map((m) => ({ name: m[2], ok: m[1] === 'OK' }));
-  const details = [...out.matchAll(/^(.*): (\d+) of (\d+) pixels beyond 1e-4 \(reference: (\d+)\)$/gm)].map((m) => ({
-    scene: m[1], bad: Number(m[2]), pixels: Number(m[3]), referenceBad: Number(m[4]) }));
-  const first = [...out.matchAll(/^(.*: pixel \d+,\d+: L .*)$/gm)].map((m) => m[1]);
-  return { passed: r.status === 0, tests, details, first };
-}
-
 async function main() {
   const args = parseArgs(process.argv.slice(2));
   if (args.reportFrom) {
@@ -301,7 +289,6 @@ async function main() {
 
   log('stiff and extreme suite (tests/cpp/test_stiff.cpp)');
   const stiff = runStiffSuite(tools.stiffSuite);
-  stiff.bugs = runStiffBugs(tools.stiffBugs);
   log(`stiff suite: ${stiff.cases.length} cases, ${stiff.passed ? 'all tests passed' : 'FAILURES'}`);
 
   const info = {

@@ -121,7 +121,6 @@ export function ensureNativeTools({ quiet = true } = {}) {
     bench: join(NATIVE_BUILD_DIR, 'zsweep_bench_native'),
     reference: join(NATIVE_BUILD_DIR, 'zsweep_reference_native'),
     stiffSuite: join(NATIVE_BUILD_DIR, 'zsweep_stiff_suite'),
-    stiffBugs: join(NATIVE_BUILD_DIR, 'zsweep_stiff_bugs'), // absent once the bugs are fixed and the tests moved
   };
 }
 

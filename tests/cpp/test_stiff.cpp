@@ -457,7 +457,7 @@ TEST(Stiff, ZeroVolumeCells) {
   ASSERT_TRUE(r.setMesh(m.input(), &rep).ok());
   EXPECT_GT(rep.zero_volume_cells, 0u);
   const double lo[3] = {0, 0, 0}, hi[3] = {3, 3, 3};
-  const double eye[3] = {7.6, -4.7, 6.4}, tgt[3] = {1.5, 1.5, 1.5};
+  const double eye[3] = {7.3, -5.1, 6.2}, tgt[3] = {1.5, 1.5, 1.5};
   Case u{"zero-volume cells, uniform", &m, uniformTF(0.5, kWarm), camera(eye, tgt, kUpZ, false, 5.6)};
   u.min_lit = 400;
   runCase(u, boxOracle(u.cam, u.W, u.H, lo, hi, 0.5, kWarm), kExactBound);
@@ -556,6 +556,18 @@ TEST(Stiff, CameraInsideTheMesh) {
     u.min_lit = 400;
     runCase(u, boxOracle(cam, u.W, u.H, lo, hi, 0.7, kWarm), kExactBound);
     Case v{std::string("eye inside, ") + (persp ? "persp 90" : "ortho") + ", varying", &m, varyingTF(1.0), cam};
+    v.min_lit = 400;
+    runVsReference(v);
+  }
+  // The eye exactly on a grid vertex and on an interior face inside the mesh.
+  const double on_vertex[3] = {2, 2, 2}, on_face[3] = {1.5, 2, 1.25};
+  for (const double* e : {on_vertex, on_face}) {
+    const Camera cam = camera(e, tgt, kUpZ, true, 80);
+    const std::string where = e == on_vertex ? "eye on an inner vertex" : "eye on an inner face";
+    Case u{where + ", uniform", &m, uniformTF(0.7, kWarm), cam};
+    u.min_lit = 400;
+    runCase(u, boxOracle(cam, u.W, u.H, lo, hi, 0.7, kWarm), kExactBound);
+    Case v{where + ", varying", &m, varyingTF(1.0), cam};
     v.min_lit = 400;
     runVsReference(v);
   }

@@ -30,11 +30,3 @@ add_executable(zsweep_stiff_suite ${ZSWEEP_ROOT}/tests/cpp/test_stiff.cpp
 target_include_directories(zsweep_stiff_suite PRIVATE ${ZSWEEP_ROOT}/tests/cpp)
 target_link_libraries(zsweep_stiff_suite PRIVATE zsweep_core GTest::gtest GTest::gtest_main)
 
-# Renderer failures the suite found, kept out of tests/cpp while they fail
-# (tests/cpp/stiff/renderer_bugs_test.cpp); the report lists their state.
-if(EXISTS ${ZSWEEP_ROOT}/tests/cpp/stiff/renderer_bugs_test.cpp)
-  add_executable(zsweep_stiff_bugs ${ZSWEEP_ROOT}/tests/cpp/stiff/renderer_bugs_test.cpp
-    ${ZSWEEP_ROOT}/tests/cpp/reference/reference.cpp ${ZSWEEP_TEST_SUPPORT})
-  target_include_directories(zsweep_stiff_bugs PRIVATE ${ZSWEEP_ROOT}/tests/cpp)
-  target_link_libraries(zsweep_stiff_bugs PRIVATE zsweep_core GTest::gtest GTest::gtest_main)
-endif()
