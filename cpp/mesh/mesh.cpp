@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <new>
+#include <cstdio>
 #include <string>
 
 namespace zsweep {
@@ -63,6 +64,12 @@ const char* typeName(uint8_t t) {
 
 Status invalid(std::string m) { return Status::error(StatusCode::InvalidMesh, std::move(m)); }
 
+std::string fmtG(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
   auto t0 = std::chrono::steady_clock::now();
   if (in.num_points == 0) return invalid("mesh has no points");
@@ -73,10 +80,15 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
     return invalid("mesh too large: at most 2^32-1 points, cells and connectivity entries");
 
   for (size_t i = 0; i < in.num_points; ++i) {
-    for (int k = 0; k < 3; ++k)
-      if (!std::isfinite(in.points[3 * i + k]))
-        return invalid("point " + std::to_string(i) + " has a non-finite coordinate (" +
-                       std::to_string(in.points[3 * i + k]) + ")");
+    for (int k = 0; k < 3; ++k) {
+      const double x = in.points[3 * i + k];
+      if (!std::isfinite(x))
+        return invalid("point " + std::to_string(i) + " has a non-finite coordinate (" + std::to_string(x) + ")");
+      // Differences and products of coordinates must not overflow a double.
+      if (std::fabs(x) > kMaxCoordinate)
+        return invalid("point " + std::to_string(i) + " has coordinate " + fmtG(x) + ", beyond the supported +-" +
+                       fmtG(kMaxCoordinate));
+    }
     if (!std::isfinite(in.scalars[i]))
       return invalid("point " + std::to_string(i) + " has a non-finite scalar");
   }

@@ -12,6 +12,9 @@
 namespace zsweep {
 
 constexpr uint32_t kNoCell = 0xffffffffu;
+// Largest |coordinate| accepted (mesh points, camera positions): far beyond
+// any real mesh, small enough that view transforms cannot overflow.
+constexpr double kMaxCoordinate = 1e100;
 
 struct Mesh {
   size_t num_points = 0;

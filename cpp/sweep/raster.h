@@ -59,6 +59,12 @@ inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, doub
 }
 
 inline bool inside(double v, bool tie_in) { return v > 0 || (v == 0 && tie_in); }
+
+// Pixel index of a snapped coordinate, clamped in double first so no value
+// (however far off screen after a degenerate camera) overflows an int.
+inline int firstPixel(double q) { return int(std::ceil(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
+inline int lastPixel(double q) { return int(std::floor(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
+inline bool finite3(const double a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 }  // namespace raster_detail
 
 // Calls sink(ix, iy, a1, a2) for every pixel whose centre the triangle covers.
@@ -78,12 +84,13 @@ inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
     qy[i] = std::nearbyint(v[i].y * kSubpixel);
   }
   const double half = kSubpixel / 2;
+  if (!finite3(qx) || !finite3(qy)) return false;  // a vertex the view cannot place covers nothing
   double minx = std::min({qx[0], qx[1], qx[2]}), maxx = std::max({qx[0], qx[1], qx[2]});
   double miny = std::min({qy[0], qy[1], qy[2]}), maxy = std::max({qy[0], qy[1], qy[2]});
-  int ix0 = std::max(rx0, int(std::ceil((minx - half) / kSubpixel)));
-  int ix1 = std::min(rx1, int(std::floor((maxx - half) / kSubpixel)));
-  int iy0 = std::max(ry0, int(std::ceil((miny - half) / kSubpixel)));
-  int iy1 = std::min(ry1, int(std::floor((maxy - half) / kSubpixel)));
+  int ix0 = std::max(rx0, firstPixel(minx));
+  int ix1 = std::min(rx1, lastPixel(maxx));
+  int iy0 = std::max(ry0, firstPixel(miny));
+  int iy1 = std::min(ry1, lastPixel(maxy));
   if (ix0 > ix1 || iy0 > iy1) return false;
 
   const double sx0 = ix0 * kSubpixel + half, sy0 = iy0 * kSubpixel + half;
@@ -145,13 +152,13 @@ inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
         if (!inside(w, tie)) hi = -1;
       } else if (d > 0) {  // passes from some i on
         double g = std::ceil(-w / d);
-        int i = g < 0 ? 0 : g > nx + 1 ? nx + 1 : int(g);
+        int i = !(g > 0) ? 0 : g > nx + 1 ? nx + 1 : int(g);  // NaN-safe
         while (i > 0 && inside(w + (i - 1) * d, tie)) --i;
         while (i <= nx && !inside(w + i * d, tie)) ++i;
         lo = std::max(lo, i);
       } else {  // passes up to some i
         double g = std::floor(w / -d);
-        int i = g < -1 ? -1 : g > nx ? nx : int(g);
+        int i = !(g > -1) ? -1 : g > nx ? nx : int(g);  // NaN-safe
         while (i < nx && inside(w + (i + 1) * d, tie)) ++i;
         while (i >= 0 && !inside(w + i * d, tie)) --i;
         hi = std::min(hi, i);
@@ -169,16 +176,21 @@ inline bool rasterTriangle(const RasterVertex v[3], int width, int height, Sink&
 
 // Pixel rectangle a triangle may cover (inclusive; empty if x1 < x0).
 inline void rasterBounds(const RasterVertex v[3], int* x0, int* y0, int* x1, int* y1) {
-  const double half = kSubpixel / 2;
   double qx[3], qy[3];
   for (int i = 0; i < 3; ++i) {
     qx[i] = std::nearbyint(v[i].x * kSubpixel);
     qy[i] = std::nearbyint(v[i].y * kSubpixel);
   }
-  *x0 = int(std::ceil((std::min({qx[0], qx[1], qx[2]}) - half) / kSubpixel));
-  *x1 = int(std::floor((std::max({qx[0], qx[1], qx[2]}) - half) / kSubpixel));
-  *y0 = int(std::ceil((std::min({qy[0], qy[1], qy[2]}) - half) / kSubpixel));
-  *y1 = int(std::floor((std::max({qy[0], qy[1], qy[2]}) - half) / kSubpixel));
+  using namespace raster_detail;
+  if (!finite3(qx) || !finite3(qy)) {
+    *x0 = *y0 = 0;
+    *x1 = *y1 = -1;
+    return;
+  }
+  *x0 = firstPixel(std::min({qx[0], qx[1], qx[2]}));
+  *x1 = lastPixel(std::max({qx[0], qx[1], qx[2]}));
+  *y0 = firstPixel(std::min({qy[0], qy[1], qy[2]}));
+  *y1 = lastPixel(std::max({qy[0], qy[1], qy[2]}));
 }
 
 }  // namespace zsweep

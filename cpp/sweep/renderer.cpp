@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <new>
+#include <algorithm>
 #include <string>
 
 #include "integrate/integrate.h"
@@ -85,6 +86,20 @@ Status Renderer::render() {
   View view;
   Status st = makeView(I.camera, I.options.width, I.options.height, &view);
   if (!st.ok()) return st;
+  {
+    // A pixel must stay resolvable against the mesh's coordinates: an
+    // orthographic pixel of 1e-12 of the mesh size (or finer) is not.
+    const Mesh& m = I.mesh;
+    double ext = 0;
+    for (int k = 0; k < 3; ++k) ext = std::max(ext, m.bounds[2 * k + 1] - m.bounds[2 * k]);
+    double far = 0;
+    for (int k = 0; k < 3; ++k)
+      far = std::max({far, std::fabs(m.bounds[2 * k]), std::fabs(m.bounds[2 * k + 1]), std::fabs(I.camera.eye[k])});
+    if (!view.perspective && 1.0 / view.scale < 1e-12 * std::max(ext, 1e-15 * far))
+      return Status::error(StatusCode::InvalidCamera,
+                           "orthographic height " + std::to_string(I.camera.height) +
+                               " makes a pixel smaller than 1e-12 of the mesh size; zoom out");
+  }
   if (I.options.memory_budget_bytes > 0) {
     const double need = Sweep::estimateFrameBytes(I.mesh, I.options) + double(I.mesh.memoryBytes());
     if (need > I.options.memory_budget_bytes)

@@ -6,9 +6,12 @@ namespace zsweep {
 
 Status makeView(const Camera& cam, int width, int height, View* out) {
   auto bad = [](const char* m) { return Status::error(StatusCode::InvalidCamera, m); };
-  for (int k = 0; k < 3; ++k)
+  for (int k = 0; k < 3; ++k) {
     if (!std::isfinite(cam.eye[k]) || !std::isfinite(cam.target[k]) || !std::isfinite(cam.up[k]))
       return bad("camera eye, target and up must be finite");
+    if (std::fabs(cam.eye[k]) > 1e100 || std::fabs(cam.target[k]) > 1e100 || std::fabs(cam.up[k]) > 1e100)
+      return bad("camera eye, target and up must lie within +-1e100");
+  }
   glm::dvec3 eye(cam.eye[0], cam.eye[1], cam.eye[2]);
   glm::dvec3 target(cam.target[0], cam.target[1], cam.target[2]);
   glm::dvec3 up(cam.up[0], cam.up[1], cam.up[2]);
@@ -38,7 +41,7 @@ Status makeView(const Camera& cam, int width, int height, View* out) {
     v.scale = height / cam.height;  // = width / (height_world * aspect)
     (void)aspect;
   } else if (cam.projection == Projection::Perspective) {
-    if (!(cam.fovy > 0 && cam.fovy < 180)) return bad("perspective fovy must be in (0, 180) degrees");
+    if (!(cam.fovy >= 1e-6 && cam.fovy < 180)) return bad("perspective fovy must be in [1e-6, 180) degrees");
     v.perspective = true;
     double t = std::tan(cam.fovy * M_PI / 360.0);
     v.focal = height / (2.0 * t);

@@ -453,7 +453,8 @@ inline bool validMesh(const MeshBuf& m) {
   if (m.null_mask) return false;
   const size_t np = m.numPoints();
   if (np == 0 || m.types.empty()) return false;
-  for (double v : m.points) if (!std::isfinite(v)) return false;
+  // The core's documented range: |coordinate| <= 1e100 (kMaxCoordinate).
+  for (double v : m.points) if (!std::isfinite(v) || std::fabs(v) > 1e100) return false;
   for (float v : m.scalars) if (!std::isfinite(v)) return false;
   size_t need = 0;
   for (uint8_t t : m.types) {
@@ -482,12 +483,15 @@ inline int validTF(const zsweep::TransferFunction& tf) {
 // 1 valid, 0 invalid, -1 either: up within rounding of parallel, or magnitudes
 // where double lengths over- or underflow.
 inline int validCamera(const zsweep::Camera& c) {
-  for (int k = 0; k < 3; ++k)
+  for (int k = 0; k < 3; ++k) {
     if (!std::isfinite(c.eye[k]) || !std::isfinite(c.target[k]) || !std::isfinite(c.up[k])) return 0;
+    // The documented range of camera positions.
+    if (std::fabs(c.eye[k]) > 1e100 || std::fabs(c.target[k]) > 1e100 || std::fabs(c.up[k]) > 1e100) return 0;
+  }
   if (c.projection == zsweep::Projection::Orthographic) {
     if (!(c.height > 0) || !std::isfinite(c.height)) return 0;
   } else if (c.projection == zsweep::Projection::Perspective) {
-    if (!(c.fovy > 0 && c.fovy < 180)) return 0;
+    if (!(c.fovy >= 1e-6 && c.fovy < 180)) return 0;  // the documented minimum field of view
   } else {
     return 0;
   }
@@ -641,7 +645,12 @@ inline bool renderChecked(Run& run, zsweep::Renderer& r, const zsweep::RenderOpt
   const zsweep::Status s = r.render();
   if (!checkStatus(run, what, s)) return false;
   if (!s.ok()) {
-    if (s.code != zsweep::StatusCode::OutOfMemory) return run.fail(std::string(what) + " failed with everything set: " + statusStr(s));
+    // Also allowed: an orthographic pixel finer than 1e-12 of the mesh size,
+    // which only render() can judge (it needs camera and mesh together).
+    const bool tiny_pixel =
+        s.code == zsweep::StatusCode::InvalidCamera && s.message.find("smaller than 1e-12 of the mesh size") != std::string::npos;
+    if (s.code != zsweep::StatusCode::OutOfMemory && !tiny_pixel)
+      return run.fail(std::string(what) + " failed with everything set: " + statusStr(s));
     return true;
   }
   *rendered = true;
