@@ -247,13 +247,13 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t he
                                             double bg_b, int32_t initial_k, int32_t reuse_order,
                                             int32_t threads, int32_t skip_invisible) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
-  if (integrator != 0 && integrator != 1)
-    return fail(h, StatusCode::InvalidArgument, "integrator must be 0 (exact) or 1 (paper)");
+  if (integrator != 0 && integrator != 1 && integrator != 2)
+    return fail(h, StatusCode::InvalidArgument, "integrator must be 0 (exact), 1 (paper) or 2 (table)");
   return guarded(h, [&] {
     zsweep::RenderOptions o;
     o.width = width;
     o.height = height;
-    o.integrator = integrator == 0 ? zsweep::Integrator::Exact : zsweep::Integrator::Paper;
+    o.integrator = static_cast<zsweep::Integrator>(integrator);
     o.background[0] = bg_r;
     o.background[1] = bg_g;
     o.background[2] = bg_b;

@@ -37,6 +37,17 @@ function readPng(path: string): PNG {
 }
 
 describe('success', () => {
+  test('--integrator table renders within its stated bound of exact (6e-4 of a piece\'s opacity: at most 1 level here)', () => {
+    expect(run([...base(), '--integrator', 'table', '--stats', 'stats.json']).status).toBe(0);
+    expect(JSON.parse(readFileSync(join(dir, 'stats.json'), 'utf8')).integrator).toBe('table');
+    const table = readPng(join(dir, 'out.png'));
+    expect(run(base()).status).toBe(0);
+    const exact = readPng(join(dir, 'out.png'));
+    let worst = 0;
+    for (let i = 0; i < exact.data.length; i++) worst = Math.max(worst, Math.abs(exact.data[i] - table.data[i]));
+    expect(worst).toBeLessThanOrEqual(1);
+  });
+
   test('renders a PNG of the requested size with one summary line per frame', () => {
     const res = run(base());
     expect(res.stderr).toBe('');

@@ -22,7 +22,8 @@ Options of render:
                          "height"} or {..., "projection": "perspective", "fovy"}
   --size W H             image size in pixels
   --out FILE             PNG to write (8-bit RGB); written only when every frame succeeds
-  --integrator NAME      exact (default) or paper (the seed paper's approximation)
+  --integrator NAME      exact (default), paper (the seed paper's approximation) or
+                         table (pre-integrated weights, error <= 6e-4 of a piece's opacity)
   --background R,G,B     background colour, each in [0, 1] (default 0,0,0)
   --scalar NAME          point (or cell) array to render (default: the first point scalar)
   --threads N            image tiles rendered in parallel (default 1; under Node the
@@ -116,7 +117,8 @@ export function parseArgs(argv: string[]): CliArgs {
       }
       case '--integrator': {
         const v = value();
-        if (v !== 'exact' && v !== 'paper') throw new UsageError(`--integrator must be exact or paper, got ${JSON.stringify(v)}`);
+        if (v !== 'exact' && v !== 'paper' && v !== 'table')
+          throw new UsageError(`--integrator must be exact, paper or table, got ${JSON.stringify(v)}`);
         opt.integrator = v;
         break;
       }

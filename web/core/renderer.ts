@@ -515,7 +515,7 @@ export class ZSweepRenderer {
         this.#handle,
         o.width,
         o.height,
-        o.integrator === 'exact' ? 0 : 1,
+        o.integrator === 'exact' ? 0 : o.integrator === 'paper' ? 1 : 2,
         o.background[0],
         o.background[1],
         o.background[2],

@@ -38,7 +38,8 @@ export type CameraJSON =
   | { eye: number[]; target: number[]; up: number[]; projection: 'orthographic'; height: number }
   | { eye: number[]; target: number[]; up: number[]; projection: 'perspective'; fovy: number };
 
-export type IntegratorName = 'exact' | 'paper';
+/** exact: the contract's integral; paper: the seed's closed form; table: pre-integrated weights (error <= 6e-4 of a piece's opacity). */
+export type IntegratorName = 'exact' | 'paper' | 'table';
 
 export interface RenderOptions {
   width: number;

@@ -208,8 +208,8 @@ export function mergeOptions(current: RenderOptions, partial: unknown): RenderOp
     out[key] = v;
   }
   if (partial.integrator !== undefined) {
-    if (partial.integrator !== 'exact' && partial.integrator !== 'paper') {
-      throw new ZSweepError(code, `option "integrator" must be "exact" or "paper", got ${describe(partial.integrator)}`);
+    if (partial.integrator !== 'exact' && partial.integrator !== 'paper' && partial.integrator !== 'table') {
+      throw new ZSweepError(code, `option "integrator" must be "exact", "paper" or "table", got ${describe(partial.integrator)}`);
     }
     out.integrator = partial.integrator;
   }

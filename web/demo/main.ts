@@ -296,7 +296,7 @@ $('export-png').addEventListener('click', async () => {
 const integrator = $<HTMLSelectElement>('integrator');
 integrator.addEventListener('change', () =>
   viewer
-    .setOptions({ integrator: integrator.value as 'exact' | 'paper' })
+    .setOptions({ integrator: integrator.value as 'exact' | 'paper' | 'table' })
     .then(() => viewer.render())
     .catch(() => {}),
 );
