@@ -7,28 +7,14 @@
 #include <set>
 
 #include "mesh/mesh.h"
+#include "support/meshes.h"
 
 using namespace zsweep;
 
 namespace {
 
-struct Arrays {
-  std::vector<double> p;
-  std::vector<float> s;
-  std::vector<uint8_t> t;
-  std::vector<uint32_t> c;
-  MeshInput in() const {
-    MeshInput m;
-    m.points = p.data();
-    m.scalars = s.data();
-    m.num_points = s.size();
-    m.cell_types = t.data();
-    m.num_cells = t.size();
-    m.connectivity = c.data();
-    m.connectivity_size = c.size();
-    return m;
-  }
-};
+// Plain mesh arrays, as the other tests build them.
+using Arrays = zstest::Mesh;
 
 // An n^3 grid of unit cubes, each split into 5 tets with alternating parity
 // (a conforming mesh); optionally jittered interior points.
@@ -41,10 +27,10 @@ Arrays tetGrid(int n, double jitter, unsigned seed) {
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {
         bool interior = i > 0 && j > 0 && k > 0 && i < n && j < n && k < n;
-        a.p.push_back(i + (interior ? U(rng) : 0));
-        a.p.push_back(j + (interior ? U(rng) : 0));
-        a.p.push_back(k + (interior ? U(rng) : 0));
-        a.s.push_back(float(i + 2 * j + 3 * k));
+        a.points.push_back(i + (interior ? U(rng) : 0));
+        a.points.push_back(j + (interior ? U(rng) : 0));
+        a.points.push_back(k + (interior ? U(rng) : 0));
+        a.scalars.push_back(float(i + 2 * j + 3 * k));
       }
   static const int even[5][4] = {{0, 1, 3, 4}, {1, 2, 3, 6}, {1, 4, 5, 6}, {3, 4, 6, 7}, {1, 3, 4, 6}};
   static const int odd[5][4] = {{0, 1, 2, 5}, {0, 2, 3, 7}, {0, 4, 5, 7}, {2, 5, 6, 7}, {0, 2, 7, 5}};
@@ -55,8 +41,8 @@ Arrays tetGrid(int n, double jitter, unsigned seed) {
                          id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
         const int(*split)[4] = ((i + j + k) % 2 == 0) ? even : odd;
         for (int t = 0; t < 5; ++t) {
-          a.t.push_back(10);
-          for (int q = 0; q < 4; ++q) a.c.push_back(h[split[t][q]]);
+          a.types.push_back(10);
+          for (int q = 0; q < 4; ++q) a.conn.push_back(h[split[t][q]]);
         }
       }
   return a;
@@ -86,7 +72,7 @@ TEST(Mesh, SparsificationKeepsEveryFace) {
     Arrays a = tetGrid(3 + seed, 0.2, seed);
     Mesh m;
     LoadReport rep;
-    ASSERT_TRUE(buildMesh(a.in(), &m, &rep).ok());
+    ASSERT_TRUE(buildMesh(a.input(), &m, &rep).ok());
     EXPECT_EQ(triangleSet(m, true), triangleSet(m, false));
     EXPECT_LT(rep.cells_kept, rep.cells);
     EXPECT_EQ(rep.triangles, triangleSet(m, false).size());
@@ -100,7 +86,7 @@ TEST(Mesh, BoundaryTrianglesOfAGrid) {
   Arrays a = tetGrid(n, 0.0, 1);
   Mesh m;
   LoadReport rep;
-  ASSERT_TRUE(buildMesh(a.in(), &m, &rep).ok());
+  ASSERT_TRUE(buildMesh(a.input(), &m, &rep).ok());
   EXPECT_EQ(rep.boundary_triangles, size_t(6 * n * n * 2));
   EXPECT_EQ(rep.boundary_vertices, size_t((n + 1) * (n + 1) * (n + 1) - (n - 1) * (n - 1) * (n - 1)));
   EXPECT_EQ(rep.inverted_cells_reordered, 0u);
@@ -112,11 +98,11 @@ TEST(Mesh, BoundaryTrianglesOfAGrid) {
 
 TEST(Mesh, InvertedCellsAreReordered) {
   Arrays a = tetGrid(2, 0.0, 1);
-  for (size_t c = 0; c < a.t.size(); c += 3) std::swap(a.c[4 * c], a.c[4 * c + 1]);
+  for (size_t c = 0; c < a.types.size(); c += 3) std::swap(a.conn[4 * c], a.conn[4 * c + 1]);
   Mesh m;
   LoadReport rep;
-  ASSERT_TRUE(buildMesh(a.in(), &m, &rep).ok());
-  EXPECT_EQ(rep.inverted_cells_reordered, (a.t.size() + 2) / 3);
+  ASSERT_TRUE(buildMesh(a.input(), &m, &rep).ok());
+  EXPECT_EQ(rep.inverted_cells_reordered, (a.types.size() + 2) / 3);
   for (size_t c = 0; c < m.numCells(); ++c) EXPECT_GT(cellSignedVolume(10, m.cellVertices(c), m.points.data()), 0);
 }
 
@@ -135,30 +121,30 @@ TEST(Mesh, ValidationNamesTheProblem) {
   Arrays good = tetGrid(1, 0.0, 1);
   auto expectError = [](const Arrays& a, StatusCode code, const std::string& needle) {
     Mesh m;
-    Status st = buildMesh(a.in(), &m, nullptr);
+    Status st = buildMesh(a.input(), &m, nullptr);
     EXPECT_EQ(st.code, code);
     EXPECT_NE(st.message.find(needle), std::string::npos) << st.message;
   };
-  { Arrays a = good; a.c[7] = 999; expectError(a, StatusCode::InvalidMesh, "cell 1"); }
-  { Arrays a = good; a.c[7] = 999; expectError(a, StatusCode::InvalidMesh, "point 999"); }
-  { Arrays a = good; a.p[4] = std::nan(""); expectError(a, StatusCode::InvalidMesh, "point 1"); }
-  { Arrays a = good; a.p[0] = INFINITY; expectError(a, StatusCode::InvalidMesh, "point 0"); }
-  { Arrays a = good; a.s[3] = std::nanf(""); expectError(a, StatusCode::InvalidMesh, "point 3 has a non-finite scalar"); }
-  { Arrays a = good; a.t[2] = 24; expectError(a, StatusCode::InvalidMesh, "cell 2 has unknown VTK type 24"); }
-  { Arrays a = good; a.c.pop_back(); expectError(a, StatusCode::InvalidMesh, "cell 4"); }
+  { Arrays a = good; a.conn[7] = 999; expectError(a, StatusCode::InvalidMesh, "cell 1"); }
+  { Arrays a = good; a.conn[7] = 999; expectError(a, StatusCode::InvalidMesh, "point 999"); }
+  { Arrays a = good; a.points[4] = std::nan(""); expectError(a, StatusCode::InvalidMesh, "point 1"); }
+  { Arrays a = good; a.points[0] = INFINITY; expectError(a, StatusCode::InvalidMesh, "point 0"); }
+  { Arrays a = good; a.scalars[3] = std::nanf(""); expectError(a, StatusCode::InvalidMesh, "point 3 has a non-finite scalar"); }
+  { Arrays a = good; a.types[2] = 24; expectError(a, StatusCode::InvalidMesh, "cell 2 has unknown VTK type 24"); }
+  { Arrays a = good; a.conn.pop_back(); expectError(a, StatusCode::InvalidMesh, "cell 4"); }
   { Arrays a; expectError(a, StatusCode::InvalidMesh, "no points"); }
-  { Arrays a = good; a.t.clear(); a.c.clear(); expectError(a, StatusCode::InvalidMesh, "no cells"); }
+  { Arrays a = good; a.types.clear(); a.conn.clear(); expectError(a, StatusCode::InvalidMesh, "no cells"); }
 }
 
 TEST(Mesh, ZeroVolumeAndCollapsedCellsAreTolerated) {
   Arrays a;
-  a.p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 1};
-  a.s = {0, 1, 2, 3, 4};
-  a.t = {10, 10, 10};
-  a.c = {0, 1, 2, 4, /* flat */ 0, 1, 2, 3, /* repeated vertex */ 0, 1, 1, 4};
+  a.points = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 1};
+  a.scalars = {0, 1, 2, 3, 4};
+  a.types = {10, 10, 10};
+  a.conn = {0, 1, 2, 4, /* flat */ 0, 1, 2, 3, /* repeated vertex */ 0, 1, 1, 4};
   Mesh m;
   LoadReport rep;
-  ASSERT_TRUE(buildMesh(a.in(), &m, &rep).ok());
+  ASSERT_TRUE(buildMesh(a.input(), &m, &rep).ok());
   EXPECT_EQ(rep.zero_volume_cells, 2u);
   EXPECT_EQ(rep.collapsed_triangles_dropped, 2u);  // (1,1,4) and (0,1,1)
 }

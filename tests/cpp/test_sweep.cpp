@@ -4,29 +4,15 @@
 #include <cmath>
 #include <vector>
 
+#include "support/meshes.h"
 #include "zsweep/zsweep.h"
 
 using namespace zsweep;
 
 namespace {
 
-struct Scene {
-  std::vector<double> p;
-  std::vector<float> s;
-  std::vector<uint8_t> t;
-  std::vector<uint32_t> c;
-  MeshInput in() const {
-    MeshInput m;
-    m.points = p.data();
-    m.scalars = s.data();
-    m.num_points = s.size();
-    m.cell_types = t.data();
-    m.num_cells = t.size();
-    m.connectivity = c.data();
-    m.connectivity_size = c.size();
-    return m;
-  }
-};
+// Plain mesh arrays, as the other tests build them.
+using Scene = zstest::Mesh;
 
 // The paper's pathological case: needles whose apex is met early in the sweep
 // but whose faces cross the centre pixel only far behind, so the centre list
@@ -34,25 +20,25 @@ struct Scene {
 Scene needles(int n) {
   Scene sc;
   for (int i = 0; i < n; ++i) {
-    uint32_t base = uint32_t(sc.s.size());
+    uint32_t base = uint32_t(sc.scalars.size());
     double a = 2 * M_PI * i / n;
     // Apex far to the side, near the front.
-    sc.p.insert(sc.p.end(), {8 * std::cos(a), 8 * std::sin(a), 0.01 * i});
+    sc.points.insert(sc.points.end(), {8 * std::cos(a), 8 * std::sin(a), 0.01 * i});
     // Small base triangle around the view axis, far behind, one per depth.
     double z = 50 + 1.0 * i, r = 0.3;
     for (int k = 0; k < 3; ++k) {
       double b = a + 2 * M_PI * k / 3;
-      sc.p.insert(sc.p.end(), {r * std::cos(b), r * std::sin(b), z});
+      sc.points.insert(sc.points.end(), {r * std::cos(b), r * std::sin(b), z});
     }
-    for (int k = 0; k < 4; ++k) sc.s.push_back(float(k) / 3);
-    sc.t.push_back(10);
-    sc.c.insert(sc.c.end(), {base, base + 1, base + 2, base + 3});
+    for (int k = 0; k < 4; ++k) sc.scalars.push_back(float(k) / 3);
+    sc.types.push_back(10);
+    sc.conn.insert(sc.conn.end(), {base, base + 1, base + 2, base + 3});
   }
   return sc;
 }
 
 void setup(Renderer& r, const Scene& sc, int k, int size) {
-  ASSERT_TRUE(r.setMesh(sc.in()).ok());
+  ASSERT_TRUE(r.setMesh(sc.input()).ok());
   TransferFunction tf;
   tf.points = {{0, 1, 0.5, 0, 0.05}, {1, 0, 0.5, 1, 0.2}};
   ASSERT_TRUE(r.setTransferFunction(tf).ok());
@@ -120,8 +106,8 @@ TEST(Sweep, ErrorsKeepThePreviousState) {
   ASSERT_TRUE(r.render().ok());
   std::vector<uint8_t> before(r.rgba8(), r.rgba8() + 16 * 16 * 4);
   Scene bad = sc;
-  bad.c[5] = 12345;
-  EXPECT_EQ(r.setMesh(bad.in()).code, StatusCode::InvalidMesh);
+  bad.conn[5] = 12345;
+  EXPECT_EQ(r.setMesh(bad.input()).code, StatusCode::InvalidMesh);
   TransferFunction tf;
   tf.points = {{1, 0, 0, 0, 1}, {0, 0, 0, 0, 1}};
   EXPECT_EQ(r.setTransferFunction(tf).code, StatusCode::InvalidTransferFunction);
