@@ -34,7 +34,8 @@ for s in "${scenes[@]}"; do
     echo "## $s"
     echo
     echo '```'
-    perf report -i "$data" --no-children --sort symbol --stdio -g none 2>/dev/null | grep -E '^ +[0-9.]+%' | head -20 |
+    # sed -n, not head: an early close would SIGPIPE perf and, with pipefail, end the script.
+    perf report -i "$data" --no-children --sort symbol --stdio -g none 2>/dev/null | grep -E '^ +[0-9.]+%' | sed -n '1,20p' |
       sed -E 's/zsweep::Sweep::rasterize\(zsweep::Sweep::TileWorker&, zsweep::RasterVertex const\*, unsigned int, double, double\)::\{lambda\(int, int, double, double\)#1\}/rasterize lambda/; s/[[:space:]-]+$//'
     echo '```'
   } >>"$out"

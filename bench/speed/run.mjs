@@ -7,8 +7,9 @@
 //
 //   node bench/speed/run.mjs [--scenes a,b] [--frames N] [--vtk-zsweep-frames N]
 //                            [--no-vtk] [--no-browser] [--no-reference] [--out-dir DIR]
+//   node bench/speed/run.mjs --report-only bench/results/speed-<date>.json
 import { execFile } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { promisify } from 'node:util';
@@ -165,6 +166,15 @@ async function runNode(scene, meshBin, size, threads, build) {
 const fmt = (x, d = 2) => (x === undefined || x === null || Number.isNaN(x) ? 'n/a' : x.toFixed(d));
 
 async function main() {
+  if (flag('--report-only')) {
+    // Rewrites the .md of a run from its .json (e.g. after bench/speed/profile.sh).
+    const file = opt('--report-only');
+    const doc = JSON.parse(readFileSync(file, 'utf8'));
+    doc.machine.finishedAt ??= statSync(file).mtime.toISOString().slice(0, 16).replace('T', ' ');
+    writeFileSync(file.replace(/\.json$/, '.md'), report(doc.machine, doc.rows, doc.notes));
+    log(`rewrote ${file.replace(/\.json$/, '.md')}`);
+    return;
+  }
   const cfg = readScenes();
   const names = opt('--scenes', cfg.scenes.map((s) => s.name).join(',')).split(',');
   const size = cfg.size;
@@ -243,6 +253,7 @@ async function main() {
   }
   info.loadAvgEnd = os.loadavg().map((x) => +x.toFixed(2));
   info.minutes = +((Date.now() - t0) / 60000).toFixed(1);
+  info.finishedAt = new Date().toISOString().slice(0, 16).replace('T', ' ');
   for (const r of rows) {
     const vz = rows.find((q) => q.scene === r.scene && q.renderer.startsWith('VTK zsweep'));
     r.ratioToVtkZSweep = vz ? r.medianS / vz.medianS : null;
@@ -258,7 +269,7 @@ async function main() {
 
 function report(info, rows, notes) {
   const L = [];
-  L.push(`# Speed benchmark, ${new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC`, '');
+  L.push(`# Speed benchmark, ${info.finishedAt ?? new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC`, '');
   L.push(`Machine: ${info.cpu}, ${info.cores} cores, ${info.memoryGiB} GiB, ${info.os}; Node ${info.node}; ${info.emscripten}; ${info.gcc}${info.chromium ? `; Chromium ${info.chromium}` : ''}.`);
   L.push(`Load average (1/5/15 min) at the start ${info.loadAvgStart.join(' / ')}, at the end ${info.loadAvgEnd.join(' / ')}; the run took ${info.minutes} min.`);
   L.push('', `Every row: ${info.size.join('x')}, exact integrator (VTK: its default, vtkUnstructuredGridPreIntegration), the same mesh, transfer function and camera path: frame 1, then ${info.rotateDeg} degrees of azimuth before each later frame; ${FRAMES} frames (VTK's ZSweep: ${VTK_ZSWEEP_FRAMES}, none started after ${VTK_TIME_LIMIT_S} s). First frame includes the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up); median over frames 2..N, wall clock.`, '');
@@ -286,6 +297,12 @@ function report(info, rows, notes) {
     const s = r.split;
     const other = s.renderMs - s.sortMs - s.collectMs - s.binMs - s.tilesMs;
     L.push(`| ${r.label} | ${fmt(s.renderMs, 0)} | ${fmt(s.sortMs, 1)} | ${fmt(s.collectMs, 0)} | ${fmt(s.binMs, 0)} | ${fmt(s.tilesMs, 0)} | ${fmt(other, 0)} | ${r.facesProjected.toLocaleString('en')} | ${r.cellsSkippedInvisible.toLocaleString('en')} / ${r.cellsSkippedOffscreen.toLocaleString('en')} |`);
+  }
+  const nat = rows.filter((q) => q.renderer === 'zsweep native' && q.threads === 1);
+  if (nat.length) {
+    const pct = (f) => nat.map((r) => (100 * f(r.split)) / r.split.renderMs);
+    const range = (a) => `${Math.min(...a).toFixed(1)}-${Math.max(...a).toFixed(1)}%`;
+    L.push('', `Share of a frame (native, 1 thread): tiles (projecting faces, pixel lists, exact compositing) ${range(pct((s) => s.tilesMs))}; collect + bin ${range(pct((s) => s.collectMs + s.binMs))}; vertex sort ${range(pct((s) => s.sortMs))}. The perf profile below splits the tiles phase by function.`);
   }
   L.push('', '## How to read it', '');
   L.push('- Peak MB: zsweep native = the process\'s VmHWM after resetting it once the mesh file is read (render-phase peak, mesh arrays included, as vtk-anchor\'s peak_rss_render_mb); WASM = the module\'s WebAssembly memory after the run (it never shrinks, so it is the heap\'s peak; the JS copy of the mesh is not counted); VTK = peak_rss_render_mb of render.py (includes Python + VTK, about 180-215 MB of it).');
