@@ -11,6 +11,7 @@
 export { ZSweepRenderer, parseCamera, parseTransferFunction, preloadModule } from './core/renderer';
 export type { ModuleOptions } from './core/renderer';
 export { ZSweepError, STATUS_CODES } from './core/errors';
+export { rotateCamera } from './core/camera';
 export type { ZSweepErrorCode } from './core/errors';
 export type * from './core/types';
 export { loadMesh, detectFormat } from './loaders';

@@ -179,7 +179,7 @@ async function main() {
   if (args.build) ensureDist(log);
   log('building the native bench tools (build/bench-native)');
   const tools = ensureNativeTools();
-  const { loadMesh } = await import(join(REPO, 'dist/lib/index.js'));
+  const { loadMesh, rotateCamera } = await import(join(REPO, 'dist/lib/index.js'));
 
   // Meshes as dumps, named by their content. The cache ignores itself in git.
   mkdirSync(join(CACHE, 'meshes'), { recursive: true });
@@ -230,7 +230,7 @@ async function main() {
               height: size,
               ...set,
               tf: p.scene.tf,
-              cameras: cameraPath(p.camera, framesFor(size, args.quick), ROTATE_DEG),
+              cameras: cameraPath(p.camera, framesFor(size, args.quick), ROTATE_DEG, rotateCamera),
               imagePath: join(imageDir, `${kind}-${p.scene.id}-${size}-${set.integrator}-t${set.threads}-${set.skipInvisible ? 's' : 'n'}.f32`),
             };
             const ok = supports(runner, job);

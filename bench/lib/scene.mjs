@@ -111,25 +111,11 @@ export function toMeshData(m) {
 }
 
 /**
- * The camera turned by deg degrees about its target, around its up vector
- * (Rodrigues; the same rotation as the CLI's --rotate).
- * @param {Camera} c @param {number} deg @returns {Camera}
+ * Cameras of frames 0..n-1: frame f turned by f * deg with the library's
+ * rotateCamera (the CLI's --rotate), passed in from the built package.
+ * @param {Camera} c @param {number} n @param {number} deg @param {(c: Camera, deg: number) => Camera} rotateCamera
  */
-export function rotateCamera(c, deg) {
-  const a = (deg * Math.PI) / 180;
-  const ul = Math.hypot(c.up[0], c.up[1], c.up[2]);
-  const k = c.up.map((v) => v / ul);
-  const v = [c.eye[0] - c.target[0], c.eye[1] - c.target[1], c.eye[2] - c.target[2]];
-  const cos = Math.cos(a);
-  const sin = Math.sin(a);
-  const kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
-  const kxv = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]];
-  const r = v.map((vi, i) => vi * cos + kxv[i] * sin + k[i] * kv * (1 - cos));
-  return { ...c, eye: [c.target[0] + r[0], c.target[1] + r[1], c.target[2] + r[2]] };
-}
-
-/** Cameras of frames 0..n-1: frame f turned by f * deg. @param {Camera} c @param {number} n @param {number} deg */
-export function cameraPath(c, n, deg) {
+export function cameraPath(c, n, deg, rotateCamera) {
   const out = [];
   for (let f = 0; f < n; f++) out.push(f === 0 ? c : rotateCamera(c, f * deg));
   return out;

@@ -6,6 +6,7 @@
 import { readFile, rename, stat, unlink, writeFile } from 'node:fs/promises';
 import { basename, dirname, resolve } from 'node:path';
 import { PNG } from 'pngjs';
+import { rotateCamera } from '../core/camera';
 import { ZSweepError } from '../core/errors';
 import { ZSweepRenderer, parseCamera, parseTransferFunction } from '../core/renderer';
 import type { CameraJSON, RenderStats, TransferFunctionJSON } from '../core/types';
@@ -82,20 +83,7 @@ async function writeAtomic(path: string, data: Uint8Array | string): Promise<voi
   }
 }
 
-/** Rotates the camera by deg degrees about its target, around its (normalized) up vector. */
-export function rotateCamera(c: CameraJSON, deg: number): CameraJSON {
-  const a = (deg * Math.PI) / 180;
-  const ul = Math.hypot(c.up[0], c.up[1], c.up[2]);
-  const k = c.up.map((v) => v / ul);
-  const v = [c.eye[0] - c.target[0], c.eye[1] - c.target[1], c.eye[2] - c.target[2]];
-  const cos = Math.cos(a);
-  const sin = Math.sin(a);
-  const kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
-  const kxv = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]];
-  // Rodrigues: v cos + (k x v) sin + k (k . v)(1 - cos)
-  const r = v.map((vi, i) => vi * cos + kxv[i] * sin + k[i] * kv * (1 - cos));
-  return { ...c, eye: [c.target[0] + r[0], c.target[1] + r[1], c.target[2] + r[2]] };
-}
+export { rotateCamera };
 
 function median(values: number[]): number {
   const s = [...values].sort((x, y) => x - y);

@@ -1,5 +1,6 @@
 /** Camera math for the viewer: framing the mesh bounds and the orbit / pan / zoom
  *  moves of the interaction. Pure functions over the contract's camera JSON. */
+import { rotateAbout } from '../core/camera';
 import type { CameraJSON } from '../core/types';
 
 export type Vec3 = [number, number, number];
@@ -25,12 +26,7 @@ export function cameraFrame(c: CameraJSON): { forward: Vec3; right: Vec3; up: Ve
   return { forward, right, up: cross(right, forward), distance: norm(toTarget) };
 }
 
-/** Rotates v about the unit axis k by angle (Rodrigues). */
-function rotate(v: readonly number[], k: readonly number[], angle: number): Vec3 {
-  const c = Math.cos(angle);
-  const s = Math.sin(angle);
-  return add(add(mul(v, c), mul(cross(k, v), s)), mul(k, dot(k, v) * (1 - c)));
-}
+const rotate = rotateAbout;
 
 /** Default view direction (from the target towards the eye) and up of resetCamera. */
 export const DEFAULT_VIEW = { direction: [1, -1.4, 0.9] as Vec3, up: [0, 0, 1] as Vec3 };
