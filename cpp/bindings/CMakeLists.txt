@@ -13,6 +13,9 @@ target_compile_options(zsweep_core PUBLIC -fwasm-exceptions)
 # 128-bit SIMD (Chromium and Node 20 run it): the integrators' two-lane series
 # and the compiler's auto-vectorisation use it.
 target_compile_options(zsweep_core PUBLIC -msimd128)
+# Saturating float-to-int conversions (no range-check branches around each
+# trunc) and memory.copy/fill for memcpy/memset; both run wherever SIMD does.
+target_compile_options(zsweep_core PUBLIC -mnontrapping-fptoint -mbulk-memory)
 
 # The pthread build (-DZSWEEP_WASM_THREADS=ON, its own build tree, output
 # dist/wasm-mt/): the core's image tiles run on std::thread, i.e. Web Workers

@@ -1,11 +1,20 @@
 // Per-pixel depth-sorted lists of face intersections (the paper's pixel
-// lists), nodes drawn from one pool with a free list. Only pending
-// (not yet composited) intersections live in a list; the last composited one
-// is kept in the pixel's state, which is what the next segment starts from.
+// lists) for one tile. Only pending (not yet composited) intersections live in
+// a list; the last composited one is kept in the pixel's state, which is what
+// the next segment starts from.
+//
+// Each list is a contiguous window [start, start + count) of a block that the
+// pixel owns in one arena: inserting from the tail is a short shift inside the
+// block and compositing consumes from the front by moving `start`, so neither
+// touches a pointer. A full block is compacted or, if more than half full,
+// replaced by one twice its size at the end of the arena (the old one is
+// wasted until the tile ends). Blocks are given out at a pixel's first
+// insertion, so only covered pixels take list memory.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -13,23 +22,16 @@
 
 namespace zsweep {
 
-constexpr uint32_t kNil = 0xffffffffu;
 // Intersection flags: the triangle is on the mesh boundary (flips
 // inside/outside); the cell behind it along the ray is invisible; the cell in
 // front of it is invisible. A segment is left out only when both its ends say
 // so, which also holds when warped cells make crossings come out of order.
 constexpr uint32_t kFlipsInside = 1, kSkipAfter = 2, kSkipBefore = 4;
 
-struct ListNode {
+struct ListEntry {
   double z;        // view depth (orders the list)
   float s;         // scalar at the intersection
   uint32_t flags;  // kFlipsInside | kSkipAfter | kSkipBefore
-  uint32_t prev, next;
-};
-
-// What insertion touches, kept apart from the compositing state.
-struct ListHead {
-  uint32_t head = kNil, tail = kNil, count = 0;
 };
 
 // The ray so far: accumulated colour and transmittance (in double between
@@ -45,14 +47,14 @@ struct PixelState {
 
 class PixelLists {
  public:
+  static constexpr uint32_t kFirstBlock = 8;
+
   void reset(int width, int height) {
-    width_ = width;
     const size_t n = size_t(width) * size_t(height);
-    heads_.assign(n, ListHead());
+    slots_.assign(n, Slot());
     pixels_.assign(n, PixelState());
     head_z_.assign(n, std::numeric_limits<double>::infinity());
-    nodes_.clear();
-    free_ = kNil;
+    used_ = 0;
     clearBox();
   }
   // Bounding box of the pixels holding pending intersections (paper 3.3):
@@ -64,75 +66,79 @@ class PixelLists {
     x1 = std::max(x1, ax1); y1 = std::max(y1, ay1);
   }
   double headZ(size_t p) const { return head_z_[p]; }
-  const ListHead& list(size_t p) const { return heads_[p]; }
+  uint32_t count(size_t p) const { return slots_[p].count; }
+  // The pending entries of pixel p, nearest first (count(p) of them).
+  const ListEntry* entries(size_t p) const {
+    const Slot& sl = slots_[p];
+    return arena_.data() + sl.off + sl.start;
+  }
+  // Drops the n nearest entries of pixel p.
+  void consume(size_t p, uint32_t n) {
+    Slot& sl = slots_[p];
+    sl.count -= n;
+    if (sl.count == 0) {
+      sl.start = 0;
+      head_z_[p] = std::numeric_limits<double>::infinity();
+    } else {
+      sl.start += n;
+      head_z_[p] = arena_[sl.off + sl.start].z;
+    }
+  }
   PixelState& pixel(size_t p) { return pixels_[p]; }
   const PixelState& pixel(size_t p) const { return pixels_[p]; }
-  ListNode& node(uint32_t i) { return nodes_[i]; }
   size_t bytes() const {
-    return heads_.capacity() * sizeof(ListHead) + pixels_.capacity() * sizeof(PixelState) +
-           nodes_.capacity() * sizeof(ListNode) + head_z_.capacity() * sizeof(double);
+    return slots_.capacity() * sizeof(Slot) + pixels_.capacity() * sizeof(PixelState) +
+           arena_.capacity() * sizeof(ListEntry) + head_z_.capacity() * sizeof(double);
   }
 
   // Inserts from the tail; returns how many places before the tail it landed.
   uint32_t insert(uint32_t p, double z, float s, uint32_t flags) {
-    uint32_t n;
-    if (free_ != kNil) {
-      n = free_;
-      free_ = nodes_[n].next;
-    } else {
-      n = uint32_t(nodes_.size());
-      nodes_.push_back(ListNode());
+    Slot& sl = slots_[p];
+    if (sl.start + sl.count == sl.cap) makeRoom(sl);
+    ListEntry* e = arena_.data() + sl.off + sl.start;
+    uint32_t i = sl.count;
+    while (i > 0 && e[i - 1].z > z) {
+      e[i] = e[i - 1];
+      --i;
     }
-    ListHead& L = heads_[p];
-    ListNode& nd = nodes_[n];
-    nd.z = z;
-    nd.s = s;
-    nd.flags = flags;
-    uint32_t after = L.tail, depth = 0;
-    while (after != kNil && nodes_[after].z > z) {
-      after = nodes_[after].prev;
-      ++depth;
-    }
-    nd.prev = after;
-    if (after == kNil) {
-      nd.next = L.head;
-      if (L.head != kNil) nodes_[L.head].prev = n;
-      L.head = n;
-      head_z_[p] = z;
-    } else {
-      nd.next = nodes_[after].next;
-      if (nd.next != kNil) nodes_[nd.next].prev = n;
-      nodes_[after].next = n;
-    }
-    if (nd.next == kNil) L.tail = n;
-    ++L.count;
+    e[i] = {z, s, flags};
+    const uint32_t depth = sl.count - i;
+    ++sl.count;
+    if (i == 0) head_z_[p] = z;
     return depth;
   }
 
-  // Removes and frees the head node of pixel p.
-  void popHead(uint32_t p) {
-    ListHead& L = heads_[p];
-    const uint32_t h = L.head;
-    L.head = nodes_[h].next;
-    if (L.head != kNil) {
-      nodes_[L.head].prev = kNil;
-      head_z_[p] = nodes_[L.head].z;
-    } else {
-      L.tail = kNil;
-      head_z_[p] = std::numeric_limits<double>::infinity();
+ private:
+  struct Slot {
+    uint32_t off = 0, cap = 0, start = 0, count = 0;
+  };
+
+  void makeRoom(Slot& sl) {
+    if (sl.start > 0 && sl.count <= sl.cap / 2) {
+      // Mostly consumed: slide the window back to the block's front.
+      std::memmove(arena_.data() + sl.off, arena_.data() + sl.off + sl.start, sl.count * sizeof(ListEntry));
+      sl.start = 0;
+      return;
     }
-    --L.count;
-    nodes_[h].next = free_;
-    free_ = h;
+    const uint32_t cap = sl.cap ? 2 * sl.cap : kFirstBlock;
+    const uint32_t off = grow(cap);
+    if (sl.count) std::memcpy(arena_.data() + off, arena_.data() + sl.off + sl.start, sl.count * sizeof(ListEntry));
+    sl.off = off;
+    sl.cap = cap;
+    sl.start = 0;
+  }
+  uint32_t grow(uint32_t n) {
+    const size_t off = used_;
+    used_ += n;
+    if (used_ > arena_.size()) arena_.resize(std::max(used_, 2 * arena_.size()));
+    return uint32_t(off);
   }
 
- private:
-  std::vector<ListHead> heads_;
+  std::vector<Slot> slots_;
   std::vector<PixelState> pixels_;
-  std::vector<ListNode> nodes_;
-  std::vector<double> head_z_;  // +inf for an empty list
-  uint32_t free_ = kNil;
-  int width_ = 0;
+  std::vector<ListEntry> arena_;  // kept between tiles: its size is reached once
+  std::vector<double> head_z_;    // +inf for an empty list
+  size_t used_ = 0;
 };
 
 }  // namespace zsweep

@@ -11,6 +11,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#if defined(__GNUC__) || defined(__clang__)
+#define ZSWEEP_INLINE __attribute__((always_inline))
+#else
+#define ZSWEEP_INLINE
+#endif
 
 namespace zsweep {
 
@@ -21,6 +28,8 @@ constexpr double kSubpixel = 1024.0;
 // of two differences below 2^52, exact in double.
 constexpr double kGuardBand = 4096.0;
 constexpr int kMaxImageSize = 16384;
+// Bounding boxes narrower than this many samples are tested sample by sample.
+constexpr int kBoxTestWidth = 16;
 
 // A vertex in pixel units (x right, y down) with two attributes that are
 // affine in screen space (depth-like a1, scalar-like a2).
@@ -33,7 +42,9 @@ namespace raster_detail {
 struct Edge {
   double e0;      // value at the first sample of the bounding box
   double dx, dy;  // increment per pixel step in x and in y
-  bool tie_in;    // whether E == 0 counts as inside
+  // E is an exact integer at every sample, so "E > 0, or E == 0 when the
+  // perturbation says inside" is the single comparison E > th, th = -1/2 or 1/2.
+  double th;
 };
 
 inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, double ry, double sx0, double sy0,
@@ -54,11 +65,9 @@ inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, doub
   e.e0 = sgn * E(sx0, sy0);
   e.dx = sgn * (-ey) * kSubpixel;
   e.dy = sgn * ex * kSubpixel;
-  e.tie_in = sgn * pert > 0;
+  e.th = sgn * pert > 0 ? -0.5 : 0.5;
   return e;
 }
-
-inline bool inside(double v, bool tie_in) { return v > 0 || (v == 0 && tie_in); }
 
 // Pixel index of a snapped coordinate, clamped in double first so no value
 // (however far off screen after a degenerate camera) overflows an int.
@@ -124,7 +133,8 @@ inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
   // evaluation (the values are integers), so slivers cost their area, not
   // their bounding box.
   const int nx = ix1 - ix0;
-  auto emit = [&](int ix, int iy) {
+  // Inlined by force: clang (WASM) otherwise calls it once per pixel.
+  auto emit = [&](int ix, int iy) ZSWEEP_INLINE {
     const double cx = ix + 0.5 - v[0].x, cy = iy + 0.5 - v[0].y;
     double a1 = v[0].a1 + g1x * cx + g1y * cy;
     double a2 = v[0].a2 + g2x * cx + g2y * cy;
@@ -132,35 +142,73 @@ inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
     a2 = std::min(hi2, std::max(lo2, a2));
     sink(ix, iy, a1, a2);
   };
-  if (nx < 4) {
-    // Narrow: test every sample of the box (the span search would cost more).
-    for (int iy = iy0; iy <= iy1; ++iy) {
-      const double dyr = iy - iy0;
-      double w0 = e[0].e0 + dyr * e[0].dy, w1 = e[1].e0 + dyr * e[1].dy, w2 = e[2].e0 + dyr * e[2].dy;
-      for (int ix = ix0; ix <= ix1; ++ix, w0 += e[0].dx, w1 += e[1].dx, w2 += e[2].dx)
-        if (inside(w0, e[0].tie_in) && inside(w1, e[1].tie_in) && inside(w2, e[2].tie_in)) emit(ix, iy);
+  const int ny = iy1 - iy0;
+  if (nx < 8 && ny < 8) {
+    // Small (most faces of a fine mesh): every sample of an 8-wide box into a
+    // 64-bit mask with fixed-length, branch-free loops, then one emit per set
+    // bit. Which samples a triangle covers is what branches would mispredict
+    // on. The edge values are integers below 2^53, exact in any order.
+    double cx[3][8];
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 8; ++c) cx[k][c] = e[k].e0 + c * e[k].dx;
+    const double t0 = e[0].th, t1 = e[1].th, t2 = e[2].th;
+    const uint64_t cols = (uint64_t(2) << nx) - 1;
+    uint64_t m = 0;
+    for (int r = 0; r <= ny; ++r) {
+      const double r0 = r * e[0].dy, r1 = r * e[1].dy, r2 = r * e[2].dy;
+      uint64_t row = 0;
+      for (int c = 0; c < 8; ++c)
+        row |= uint64_t((cx[0][c] + r0 > t0) & (cx[1][c] + r1 > t1) & (cx[2][c] + r2 > t2)) << c;
+      m |= (row & cols) << (8 * r);
+    }
+    for (; m; m &= m - 1) {
+      const int b = __builtin_ctzll(m);
+      emit(ix0 + (b & 7), iy0 + (b >> 3));
     }
     return true;
   }
+  if (nx < kBoxTestWidth) {
+    // Narrow (most faces of a fine mesh): test every sample of the box, three
+    // adds and compares each; the span search costs more per row than that.
+    // The tests of a row go into a bit mask without a branch (whether a
+    // sample is covered is what a branch would mispredict on); the covered
+    // samples of a row are contiguous (the triangle is convex).
+    const double t0 = e[0].th, t1 = e[1].th, t2 = e[2].th;
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      const double dyr = iy - iy0;
+      double w0 = e[0].e0 + dyr * e[0].dy, w1 = e[1].e0 + dyr * e[1].dy, w2 = e[2].e0 + dyr * e[2].dy;
+      uint32_t mask = 0;
+      for (int i = 0; i <= nx; ++i, w0 += e[0].dx, w1 += e[1].dx, w2 += e[2].dx)
+        mask |= uint32_t((w0 > t0) & (w1 > t1) & (w2 > t2)) << i;
+      if (!mask) continue;
+      const int lo = __builtin_ctz(mask), hi = 31 - __builtin_clz(mask);
+      for (int i = lo; i <= hi; ++i) emit(ix0 + i, iy);
+    }
+    return true;
+  }
+  // The reciprocals only guess the crossing; the exact tests around the guess
+  // decide, so rounding in them cannot change the coverage.
+  const double inv[3] = {e[0].dx != 0 ? 1.0 / e[0].dx : 0.0, e[1].dx != 0 ? 1.0 / e[1].dx : 0.0,
+                         e[2].dx != 0 ? 1.0 / e[2].dx : 0.0};
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double dyr = iy - iy0;
     int lo = 0, hi = nx;
     for (int k = 0; k < 3 && lo <= hi; ++k) {
       const double w = e[k].e0 + dyr * e[k].dy, d = e[k].dx;
-      const bool tie = e[k].tie_in;
+      const double th = e[k].th;
       if (d == 0) {
-        if (!inside(w, tie)) hi = -1;
+        if (!(w > th)) hi = -1;
       } else if (d > 0) {  // passes from some i on
-        double g = std::ceil(-w / d);
+        double g = std::ceil(-w * inv[k]);
         int i = !(g > 0) ? 0 : g > nx + 1 ? nx + 1 : int(g);  // NaN-safe
-        while (i > 0 && inside(w + (i - 1) * d, tie)) --i;
-        while (i <= nx && !inside(w + i * d, tie)) ++i;
+        while (i > 0 && w + (i - 1) * d > th) --i;
+        while (i <= nx && !(w + i * d > th)) ++i;
         lo = std::max(lo, i);
       } else {  // passes up to some i
-        double g = std::floor(w / -d);
+        double g = std::floor(-w * inv[k]);
         int i = !(g > -1) ? -1 : g > nx ? nx : int(g);  // NaN-safe
-        while (i < nx && inside(w + (i + 1) * d, tie)) ++i;
-        while (i >= 0 && !inside(w + i * d, tie)) --i;
+        while (i < nx && w + (i + 1) * d > th) ++i;
+        while (i >= 0 && !(w + i * d > th)) --i;
         hi = std::min(hi, i);
       }
     }

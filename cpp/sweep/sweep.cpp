@@ -89,9 +89,9 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
-  // Per worker: one tile's pixel states and up to ~64 pending nodes a pixel.
+  // Per worker: one tile's pixel states and list blocks for up to ~64 pending entries a pixel (x2: a grown block leaves its old one behind).
   const double tile_px = double(kTileSize) * kTileSize;
-  const double per_worker = tile_px * (sizeof(PixelState) + sizeof(double) + 64 * sizeof(ListNode));
+  const double per_worker = tile_px * (sizeof(PixelState) + sizeof(double) + 2 * 64 * sizeof(ListEntry) + 16);
   return n * per_vertex + faces * per_face + double(std::max(1, opt.threads)) * per_worker +
          px * (4 + 4 * sizeof(float)) + double(mesh.numCells()) + double(mesh.kept.size());
 }
@@ -530,24 +530,30 @@ void Sweep::binFaces() {
 
 void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax) {
   const bool persp = view_->perspective;
-  RenderStats& st = w.stats;
   PixelLists& L = w.lists;
   const uint32_t K = w.k;
   const int ox = w.ox, oy = w.oy, tw = w.w;
+  // Counters stay in registers for the face and are added once.
+  uint64_t hist[4] = {0, 0, 0, 0}, n = 0;
+  uint32_t longest = 0;
   int box[4];
-  const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) {
+  const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) ZSWEEP_INLINE {
     const double z = persp ? 1.0 / a1 : a1;
     double s = persp ? a2 * z : a2;
     s = std::min(smax, std::max(smin, s));
     const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
     const uint32_t depth = L.insert(p, z, float(s), flags);
-    ++st.insertion_depth_histogram[depth < 3 ? depth : 3];
-    ++st.intersections;
-    const uint32_t cnt = L.list(p).count;
-    if (cnt > st.max_list_length) st.max_list_length = cnt;
-    if (cnt > K) w.k_trigger = true;
+    ++hist[depth < 3 ? depth : 3];
+    ++n;
+    longest = std::max(longest, L.count(p));
   }, box);
-  if (any) L.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
+  if (!any) return;
+  L.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
+  RenderStats& st = w.stats;
+  for (int k = 0; k < 4; ++k) st.insertion_depth_histogram[k] += hist[k];
+  st.intersections += n;
+  st.max_list_length = std::max(st.max_list_length, longest);
+  if (longest > K) w.k_trigger = true;
 }
 
 uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
@@ -585,37 +591,51 @@ uint32_t Sweep::compositeWith(TileWorker& w, double zlimit, bool final, Integrat
       const double hz = L.headZ(p);
       if (hz == std::numeric_limits<double>::infinity()) continue;
       if (hz <= zl) {
+        // The ray's state in locals for the walk (the compiler cannot keep it
+        // in registers through stores to the pixel array), written back once.
         PixelState& px = L.pixel(p);
-        const double tscale = view_->depthToPath(ix + w.ox, iy + w.oy);
+        const double tscale = w.tscale[p];
         RayAccum acc;
         acc.r = px.r; acc.g = px.g; acc.b = px.b; acc.T = px.T;
-        while (L.list(p).head != kNil) {
-          const ListNode& nd = L.node(L.list(p).head);
-          if (nd.z > zl) break;
-          const detail::Cursor cur = detail::cursorAt(tf, nd.s);
-          if (px.has_last && px.inside && !((px.last_flags & kSkipAfter) && (nd.flags & kSkipBefore))) {
-            double t0 = px.last_z * tscale, t1 = nd.z * tscale;
+        double last_z = px.last_z, last_s = px.last_s;
+        detail::Cursor last_tf = px.last_tf;
+        bool has_last = px.has_last, inside = px.inside;
+        uint32_t last_flags = px.last_flags;
+        const ListEntry* e = L.entries(p);
+        const uint32_t n = L.count(p);
+        uint32_t i = 0;
+        for (; i < n && e[i].z <= zl; ++i) {
+          const ListEntry nd = e[i];
+          const detail::Cursor cur = tf_lookup_.at(nd.s);
+          if (has_last && inside && !((last_flags & kSkipAfter) && (nd.flags & kSkipBefore))) {
+            const double t0 = last_z * tscale, t1 = nd.z * tscale;
             if (t1 > 0 && t1 > t0) {
               if (t0 < 0) {
                 // Only the part in front of the eye counts.
-                const double s0 = px.last_s + (double(nd.s) - px.last_s) * (-t0 / (t1 - t0));
-                integrate(tf, detail::cursorAt(tf, s0), cur, s0, nd.s, t1, acc);
+                const double s0 = last_s + (double(nd.s) - last_s) * (-t0 / (t1 - t0));
+                integrate(tf, tf_lookup_.at(s0), cur, s0, nd.s, t1, acc);
               } else {
-                integrate(tf, px.last_tf, cur, px.last_s, nd.s, t1 - t0, acc);
+                integrate(tf, last_tf, cur, last_s, nd.s, t1 - t0, acc);
               }
             }
           }
-          px.inside ^= uint8_t(nd.flags & kFlipsInside);
-          px.last_flags = uint8_t(nd.flags);
-          px.last_z = nd.z;
-          px.last_s = nd.s;
-          px.last_tf = cur;
-          px.has_last = 1;
-          L.popHead(p);
+          inside ^= (nd.flags & kFlipsInside) != 0;
+          last_flags = nd.flags;
+          last_z = nd.z;
+          last_s = nd.s;
+          last_tf = cur;
+          has_last = true;
         }
+        L.consume(p, i);
         px.r = acc.r; px.g = acc.g; px.b = acc.b; px.T = acc.T;
+        px.last_z = last_z;
+        px.last_s = float(last_s);
+        px.last_tf = last_tf;
+        px.has_last = has_last;
+        px.inside = inside;
+        px.last_flags = uint8_t(last_flags);
       }
-      const uint32_t left = L.list(p).count;
+      const uint32_t left = L.count(p);
       if (left > 0) {
         max_left = std::max(max_left, left);
         L.expandBox(ix, iy, ix, iy);
@@ -650,6 +670,9 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
   w.k = uint32_t(opt.initial_k);
   w.k_trigger = false;
   w.lists.reset(w.w, w.h);
+  w.tscale.resize(size_t(w.w) * w.h);
+  for (int iy = 0; iy < w.h; ++iy)
+    for (int ix = 0; ix < w.w; ++ix) w.tscale[size_t(iy) * w.w + ix] = view_->depthToPath(ix + w.ox, iy + w.oy);
   if (!seed_z_.empty())
     for (int iy = 0; iy < w.h; ++iy)
       for (int ix = 0; ix < w.w; ++ix) {
@@ -689,6 +712,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
                    RenderStats* stats) {
   mesh_ = &mesh;
   tf_ = &tf;
+  tf_lookup_.build(tf);
   view_ = &view;
   integrator_ = opt.integrator;
   width_ = view.width;

@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "integrate/integrate.h"
+#include "integrate/tf_lookup.h"
 #include "mesh/mesh.h"
 #include "sweep/pixel_lists.h"
 #include "sweep/raster.h"
@@ -48,6 +49,7 @@ class Sweep {
   // The state of one worker rendering one tile at a time.
   struct TileWorker {
     PixelLists lists;
+    std::vector<double> tscale;  // path length per unit depth, per pixel of the tile
     RenderStats stats;
     uint32_t k = 16;
     bool k_trigger = false;
@@ -74,6 +76,7 @@ class Sweep {
   // Per frame.
   const Mesh* mesh_ = nullptr;
   const TFTable* tf_ = nullptr;
+  TFLookup tf_lookup_;
   const View* view_ = nullptr;
   Integrator integrator_ = Integrator::Exact;
   int width_ = 0, height_ = 0, tiles_x_ = 0, tiles_y_ = 0;
