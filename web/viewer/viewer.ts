@@ -308,14 +308,12 @@ export class Viewer extends EventTarget {
     }
   }
 
-  /** Changes the image size (the canvas backing size follows). */
+  /** Changes the image size. The canvas backing size follows with the first frame drawn at
+   *  the new size (resizing a canvas clears it): until then, and if that frame fails (say
+   *  for memory), the canvas keeps showing the last frame. */
   setSize(width: number, height: number): void {
     this.displayWidth = Math.max(1, Math.round(width));
     this.displayHeight = Math.max(1, Math.round(height));
-    if (this.ctx) {
-      this.canvas.width = this.displayWidth;
-      this.canvas.height = this.displayHeight;
-    }
     this.autoFrame();
   }
 
