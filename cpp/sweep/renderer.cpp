@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <new>
+#include <stdexcept>
 #include <algorithm>
 #include <string>
 
@@ -110,17 +111,32 @@ Status Renderer::render() {
                                std::to_string(int64_t(I.options.memory_budget_bytes / 1048576)) +
                                " MiB; use a smaller image or a larger budget");
   }
+  {
+    // A framebuffer beyond the address space (32-bit WASM) fails before any
+    // allocation, so a refused size leaves no half-grown buffer behind.
+    const double floats = 4.0 * double(I.options.width) * double(I.options.height);
+    if (floats > double(std::vector<float>().max_size()))
+      return Status::error(StatusCode::OutOfMemory,
+                           "a " + std::to_string(I.options.width) + "x" + std::to_string(I.options.height) +
+                               " image needs more memory for its framebuffers than this build can address; "
+                               "use a smaller image");
+  }
   RenderStats s;
   s.preprocess_ms = I.report.preprocess_ms;
   auto t0 = std::chrono::steady_clock::now();
 #if defined(__cpp_exceptions)
-  try {
-    I.sweep.render(I.mesh, I.tf, view, I.options, &s);
-  } catch (const std::bad_alloc&) {
+  const auto outOfMemory = [&] {
     I.sweep.releaseFrame();
     return Status::error(StatusCode::OutOfMemory, "not enough memory to render a " +
                                                       std::to_string(I.options.width) + "x" +
                                                       std::to_string(I.options.height) + " image of this mesh");
+  };
+  try {
+    I.sweep.render(I.mesh, I.tf, view, I.options, &s);
+  } catch (const std::bad_alloc&) {
+    return outOfMemory();
+  } catch (const std::length_error&) {  // a vector beyond the address space
+    return outOfMemory();
   }
 #else
   I.sweep.render(I.mesh, I.tf, view, I.options, &s);

@@ -33,11 +33,16 @@ test('buffers larger than a 32-bit std::vector holds are OUT_OF_MEMORY', async (
   try {
     r.render();
     const before = r.readPixels();
+    const memBefore = r.memoryBytes;
     // 16384^2 float RGBA is 4 GiB: more than the whole address space.
-    expect(oomOf(() => {
+    const e = oomOf(() => {
       r.setOptions({ width: 16384, height: 16384 });
       r.render();
-    })).toBeDefined();
+    });
+    expect(e).toBeDefined();
+    expect(e!.message).toMatch(/16384x16384.*memory/);
+    // Refused before allocating: no half-grown 1 GiB 8-bit framebuffer is left behind.
+    expect(r.memoryBytes - memBefore).toBeLessThan(64 * 2 ** 20);
     r.setOptions({ width: 40, height: 30 });
     r.render();
     expect(r.readPixels()).toEqual(before);
