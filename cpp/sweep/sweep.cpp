@@ -1,25 +1,18 @@
 #include "sweep/sweep.h"
 
-// Native builds and the Emscripten pthread build run tiles on several threads.
-#if !defined(ZSWEEP_HAVE_THREADS)
-#if !defined(__EMSCRIPTEN__) || defined(__EMSCRIPTEN_PTHREADS__)
-#define ZSWEEP_HAVE_THREADS 1
-#else
-#define ZSWEEP_HAVE_THREADS 0
-#endif
-#endif
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
-#if ZSWEEP_HAVE_THREADS
-#include <thread>
-#endif
+#include <memory>
 
 namespace zsweep {
+
+namespace detail {
+FrameDigest* frame_digest_for_testing = nullptr;
+}  // namespace detail
 
 namespace {
 
@@ -108,6 +101,20 @@ void Sweep::releaseFrame() {
   seed_s_ = {};
 }
 
+size_t Sweep::chunksFor(size_t items, size_t min_chunk, size_t per_thread) const {
+  const size_t threads = size_t(pool_.size());
+  if (threads <= 1) return 1;
+  if (detail::min_chunk_for_testing) min_chunk = detail::min_chunk_for_testing;
+  return std::max<size_t>(1, std::min(items / std::max<size_t>(min_chunk, 1), per_thread * threads));
+}
+
+namespace {
+// Smallest chunks worth handing to another thread.
+constexpr size_t kMinVertexChunk = 16384, kMinCellChunk = 8192, kMinFaceChunk = 8192;
+// Face records a chunk of the collection stages before storing them.
+constexpr uint32_t kStage = 2048;
+}  // namespace
+
 void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   const size_t n = mesh.num_points;
   vq_.resize(n);
@@ -116,22 +123,33 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   simple_.resize(n);
   const double lo_x = -kGuardBand, hi_x = width_ + kGuardBand;
   const double lo_y = -kGuardBand, hi_y = height_ + kGuardBand;
-  for (size_t i = 0; i < n; ++i) {
-    glm::dvec3 q = view.toView(&mesh.points[3 * i]);
-    vq_[i] = q;
-    bool ok = !view.perspective || q.z >= zn_;
-    double px = 0, py = 0;
-    if (ok) {
-      view.toScreen(q, &px, &py);
-      ok = px >= lo_x && px <= hi_x && py >= lo_y && py <= hi_y;
+  const size_t nchunks = chunksFor(n, kMinVertexChunk, 1);
+  pool_.parallelFor(nchunks, [&](size_t ch) {
+    const size_t i1 = WorkerPool::chunkBegin(n, nchunks, ch + 1);
+    for (size_t i = WorkerPool::chunkBegin(n, nchunks, ch); i < i1; ++i) {
+      glm::dvec3 q = view.toView(&mesh.points[3 * i]);
+      vq_[i] = q;
+      bool ok = !view.perspective || q.z >= zn_;
+      double px = 0, py = 0;
+      if (ok) {
+        view.toScreen(q, &px, &py);
+        ok = px >= lo_x && px <= hi_x && py >= lo_y && py <= hi_y;
+      }
+      sx_[i] = px;
+      sy_[i] = py;
+      simple_[i] = ok;
     }
-    sx_[i] = px;
-    sy_[i] = py;
-    simple_[i] = ok;
-  }
+  });
 }
 
 namespace {
+
+// FNV-1a over the bytes of an array.
+uint64_t hashBytes(const void* p, size_t n, uint64_t h = 1469598103934665603ull) {
+  const unsigned char* b = static_cast<const unsigned char*>(p);
+  for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  return h;
+}
 
 // Order-preserving map of a double to an unsigned integer.
 inline uint64_t sortableBits(double d) {
@@ -202,7 +220,10 @@ void Sweep::sortVertices(bool reuse, RenderStats* stats) {
     done = ok;
     stats->order_reused = ok;
   }
+  sort_tmp_bytes_ = 0;
   if (!done) {
+    // The radix sort's keys, their copy and the index copy.
+    sort_tmp_bytes_ = used * (2 * sizeof(uint64_t) + sizeof(uint32_t));
     if (!have_prev) {
       order_.clear();
       order_.reserve(used);
@@ -352,16 +373,15 @@ void Sweep::updateVisibility() {
   visibility_valid_ = true;
 }
 
-void Sweep::markSkippedCells(bool skip_invisible, RenderStats* stats) {
+void Sweep::markSkippedCells(size_t k0, size_t k1, bool skip_invisible, SkipCounts* counts) {
   // A kept cell is left out when it cannot touch the image: wholly beyond one
   // side of it, or invisible with only invisible, non-boundary neighbours (all
   // its faces then lie between invisible cells). Boundary cells keep every
   // face so the inside/outside parity and every integrated segment stay as
   // they would be without skipping.
   const Mesh& m = *mesh_;
-  const size_t nk = m.kept.size();
-  cell_skip_.assign(nk, 0);
-  for (size_t k = 0; k < nk; ++k) {
+  for (size_t k = k0; k < k1; ++k) {
+    cell_skip_[k] = 0;
     const size_t c = m.kept[k];
     const uint32_t* v = m.cellVertices(c);
     const int n = cellVertexCount(m.cell_types[c]);
@@ -375,7 +395,7 @@ void Sweep::markSkippedCells(bool skip_invisible, RenderStats* stats) {
     // A margin of a pixel covers the snapping of vertices to 1/1024 pixel.
     if (all_simple && (x1 < -1 || y1 < -1 || x0 > width_ + 1 || y0 > height_ + 1)) {
       cell_skip_[k] = 1;
-      ++stats->cells_skipped_offscreen;
+      ++counts->offscreen;
       continue;
     }
     if (!skip_invisible || visible_[c] || (m.cell_flags[c] & 1)) continue;
@@ -386,26 +406,90 @@ void Sweep::markSkippedCells(bool skip_invisible, RenderStats* stats) {
     }
     if (!needed) {
       cell_skip_[k] = 2;
-      ++stats->cells_skipped_invisible;
+      ++counts->invisible;
     }
   }
 }
 
-void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
-  // The sweep proper (paper section 2). Events are the vertices in depth
-  // order; a face is projected at the event of its first vertex in that
-  // order. Listing faces cell by cell (each unique face from its owning
-  // cell) and then bucketing them by event gives the same order as visiting
-  // each vertex's use set, with one pass over the cells instead of one per
-  // cell vertex and no per-event hash of seen faces.
-  const Mesh& mesh = *mesh_;
-  const bool persp = view_->perspective;
-  const size_t nv = order_.size();
+namespace {
 
+// std::nearbyint(v * kSubpixel), the rasterizer's snapping; where that is a
+// library call (x86-64 without SSE4.1), in the default rounding mode: adding and taking away 2^52
+// rounds to an integer, ties to even, exactly as nearbyint does; copysign
+// keeps the sign of a zero; larger magnitudes (and infinities, NaN) are
+// integers already.
+inline double snap(double v) {
+  const double x = v * kSubpixel;
+#if defined(__SSE4_1__) || defined(__wasm__) || defined(__aarch64__)
+  return std::nearbyint(x);  // one instruction here
+#endif
+  constexpr double k2p52 = 4503599627370496.0;
+  if (!(std::fabs(x) < k2p52)) return x;
+  const double r = x >= 0 ? (x + k2p52) - k2p52 : (x - k2p52) + k2p52;
+  return std::copysign(r, x);
+}
+
+}  // namespace
+
+template <bool kFlags, class Emit>
+void Sweep::visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Emit&& emit) const {
+  const Mesh& mesh = *mesh_;
+  const size_t c = mesh.kept[kc];
+  const uint16_t mask = mesh.kept_boundary_mask[kc], owned = mesh.kept_owned_mask[kc];
+  const uint8_t type = mesh.cell_types[c];
+  uint32_t tri[kMaxCellTriangles][3];
+  const int n = cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
+  const double outward = kFlags && skip_invisible ? outwardSign(type) : 0.0;
+  for (int j = 0; j < n; ++j) {
+    if (!((owned >> j) & 1u)) continue;
+    const uint32_t* t = tri[j];
+    uint32_t flags = (mask >> j) & 1u;
+    if (skip_invisible && !flags) {
+      // Interior face: which of its two cells lies behind it along the
+      // rays, and which in front?
+      const uint32_t nb = mesh.kept_neighbors[mesh.kept_slot_offset[kc] + j];
+      const bool vis_c = visible_[c] || (mesh.cell_flags[c] & 1);
+      const bool vis_nb = nb != kNoCell && (visible_[nb] || (mesh.cell_flags[nb] & 1));
+      if (!vis_c && !vis_nb) {
+        ++*skipped;
+        continue;
+      }
+      if (kFlags) {
+        // Facing from the winding of the snapped screen triangle, the very
+        // coordinates the rasterizer tests samples with, so near edge-on
+        // faces agree with the coverage; y points down on screen, which
+        // makes positive area mean the rays leave c. Faces that get clipped
+        // use their view-space normal (the view frame is left-handed, hence
+        // the minus).
+        double facing;
+        if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
+          const double x0 = snap(sx_[t[0]]), y0 = snap(sy_[t[0]]);
+          const double x1 = snap(sx_[t[1]]), y1 = snap(sy_[t[1]]);
+          const double x2 = snap(sx_[t[2]]), y2 = snap(sy_[t[2]]);
+          facing = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) * outward;
+        } else {
+          const glm::dvec3& p0 = vq_[t[0]];
+          const glm::dvec3 nrm = glm::cross(vq_[t[1]] - p0, vq_[t[2]] - p0) * -outward;
+          facing = view_->perspective ? glm::dot(nrm, p0) : nrm.z;
+        }
+        if (facing != 0) {
+          const bool behind_visible = facing > 0 ? vis_nb : vis_c;  // > 0: the rays leave c here
+          const bool front_visible = facing > 0 ? vis_c : vis_nb;
+          if (!behind_visible) flags |= kSkipAfter;
+          if (!front_visible) flags |= kSkipBefore;
+        }
+      }
+    }
+    emit(t, flags);
+  }
+}
+
+void Sweep::computeEpochs(uint32_t* epoch) const {
   // z-targets: when the sweep reaches one, compositing up to it is safe and
-  // the next target is the farthest vertex adjacent to it. epoch[r] counts
-  // the targets reached up to event r.
-  std::vector<uint32_t> epoch(nv);
+  // the next target is the farthest vertex adjacent to it. A recurrence along
+  // the order, but cheap: only the targets themselves scan their use sets.
+  const Mesh& mesh = *mesh_;
+  const size_t nv = order_.size();
   double ztarget = -std::numeric_limits<double>::infinity();
   uint32_t e = 0;
   for (size_t i = 0; i < nv; ++i) {
@@ -423,109 +507,163 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
     }
     epoch[i] = e;
   }
+}
 
-  std::vector<FaceRec> unsorted;
-  std::vector<uint32_t> event;
-  unsorted.reserve(mesh.kept.size() * 2 + 16);
-  event.reserve(mesh.kept.size() * 2 + 16);
-  uint32_t tri[kMaxCellTriangles][3];
-  for (size_t kc = 0; kc < mesh.kept.size(); ++kc) {
-    if (cell_skip_[kc]) continue;
-    const size_t c = mesh.kept[kc];
-    const uint16_t mask = mesh.kept_boundary_mask[kc], owned = mesh.kept_owned_mask[kc];
-    const uint8_t type = mesh.cell_types[c];
-    const int n = cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
-    for (int j = 0; j < n; ++j) {
-      if (!((owned >> j) & 1u)) continue;
-      const uint32_t* t = tri[j];
-      uint32_t flags = (mask >> j) & 1u;
-      if (skip_invisible && !flags) {
-        // Interior face: which of its two cells lies behind it along the
-        // rays, and which in front?
-        const uint32_t nb = mesh.kept_neighbors[mesh.kept_slot_offset[kc] + j];
-        const bool vis_c = visible_[c] || (mesh.cell_flags[c] & 1);
-        const bool vis_nb = nb != kNoCell && (visible_[nb] || (mesh.cell_flags[nb] & 1));
-        if (!vis_c && !vis_nb) {
-          ++stats->faces_skipped_invisible;
-          continue;
-        }
-        // Facing from the winding of the snapped screen triangle, the very
-        // coordinates the rasterizer tests samples with, so near edge-on
-        // faces agree with the coverage; y points down on screen, which
-        // makes positive area mean the rays leave c. Faces that get clipped
-        // use their view-space normal (the view frame is left-handed, hence
-        // the minus).
-        double facing;
-        if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
-          const double x0 = std::nearbyint(sx_[t[0]] * kSubpixel), y0 = std::nearbyint(sy_[t[0]] * kSubpixel);
-          const double x1 = std::nearbyint(sx_[t[1]] * kSubpixel), y1 = std::nearbyint(sy_[t[1]] * kSubpixel);
-          const double x2 = std::nearbyint(sx_[t[2]] * kSubpixel), y2 = std::nearbyint(sy_[t[2]] * kSubpixel);
-          facing = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) * outwardSign(type);
-        } else {
-          const glm::dvec3& p0 = vq_[t[0]];
-          const glm::dvec3 nrm = glm::cross(vq_[t[1]] - p0, vq_[t[2]] - p0) * -outwardSign(type);
-          facing = persp ? glm::dot(nrm, p0) : nrm.z;
-        }
-        if (facing != 0) {
-          const bool behind_visible = facing > 0 ? vis_nb : vis_c;  // > 0: the rays leave c here
-          const bool front_visible = facing > 0 ? vis_c : vis_nb;
-          if (!behind_visible) flags |= kSkipAfter;
-          if (!front_visible) flags |= kSkipBefore;
-        }
-      }
-      unsorted.push_back({{t[0], t[1], t[2]}, flags});
-      event.push_back(std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]}));
+void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
+  // The sweep proper (paper section 2). Events are the vertices in depth
+  // order; a face is projected at the event of its first vertex in that
+  // order. Listing faces cell by cell (each unique face from its owning
+  // cell) and bucketing them by event, stably, gives the same order as
+  // visiting each vertex's use set, with one pass over the cells instead of
+  // one per cell vertex and no per-event hash of seen faces.
+  //
+  // In parallel and with the very order of one thread: the kept cells are
+  // cut into contiguous chunks; each chunk counts its faces per event, the
+  // counts are summed event by event and, within an event, chunk by chunk,
+  // into where each chunk's next face of each event goes; then every chunk
+  // lists its faces again, straight into their places. No unsorted face list
+  // is stored: the second listing recomputes it.
+  const Mesh& mesh = *mesh_;
+  const size_t nk = mesh.kept.size(), nv = order_.size();
+  cell_skip_.resize(nk);
+  // Per-chunk event counts (nv each) cost no more than the unsorted list and
+  // its events (20 bytes for each of at least 2 faces a kept cell) did.
+  const size_t nchunks = std::min(chunksFor(nk, kMinCellChunk, 2), 1 + 10 * nk / std::max<size_t>(nv, 1));
+  std::unique_ptr<uint32_t[]> epoch(new uint32_t[nv]);
+  std::unique_ptr<uint32_t[]> place(new uint32_t[nchunks * nv]);
+  std::vector<SkipCounts> counts(nchunks);
+  collect_tmp_bytes_ = (nchunks + 1) * nv * sizeof(uint32_t) + nchunks * kStage * (sizeof(FaceRec) + sizeof(uint32_t));
+
+  // Pass 1: skipped cells and faces per event, chunk by chunk; the epochs
+  // (a recurrence along the order) on one thread meanwhile.
+  pool_.parallelFor(nchunks + 1, [&](size_t task) {
+    if (task == 0) {
+      computeEpochs(epoch.get());
+      return;
     }
+    const size_t ch = task - 1;
+    const size_t k0 = WorkerPool::chunkBegin(nk, nchunks, ch), k1 = WorkerPool::chunkBegin(nk, nchunks, ch + 1);
+    SkipCounts& sc = counts[ch];
+    markSkippedCells(k0, k1, skip_invisible, &sc);
+    uint32_t* count = place.get() + ch * nv;
+    std::fill(count, count + nv, 0u);
+    for (size_t kc = k0; kc < k1; ++kc) {
+      if (cell_skip_[kc]) continue;
+      visitCellFaces<false>(kc, skip_invisible, &sc.faces_invisible, [&](const uint32_t* t, uint32_t) {
+        ++count[std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]})];
+      });
+    }
+  });
+  for (const SkipCounts& sc : counts) {
+    stats->cells_skipped_offscreen += sc.offscreen;
+    stats->cells_skipped_invisible += sc.invisible;
+    stats->faces_skipped_invisible += sc.faces_invisible;
   }
 
-  // Bucket by event (counting sort, stable).
-  std::vector<uint32_t> start(nv + 1, 0);
-  for (uint32_t r : event) ++start[r + 1];
-  for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
-  faces_.resize(unsorted.size());
-  for (size_t f = 0; f < unsorted.size(); ++f) {
-    FaceRec rec = unsorted[f];
-    rec.epoch_flags |= epoch[event[f]] << 3;
-    faces_[start[event[f]]++] = rec;
-  }
+  // Counts to places: event-major, chunk-minor (a stable counting sort).
+  uint32_t total = 0;
+  for (size_t r = 0; r < nv; ++r)
+    for (size_t ch = 0; ch < nchunks; ++ch) {
+      uint32_t& x = place[ch * nv + r];
+      const uint32_t cnt = x;
+      x = total;
+      total += cnt;
+    }
+  faces_.resize(total);
+
+  // Pass 2: every chunk lists its faces again, into their places.
+  pool_.parallelFor(nchunks, [&](size_t ch) {
+    const size_t k0 = WorkerPool::chunkBegin(nk, nchunks, ch), k1 = WorkerPool::chunkBegin(nk, nchunks, ch + 1);
+    uint32_t* next = place.get() + ch * nv;
+    FaceRec* out = faces_.data();
+    // Places and epochs are scattered over arrays of the size of the mesh:
+    // records are staged in order with their events and stored in bursts,
+    // where the lookups and stores of many faces overlap.
+    std::unique_ptr<FaceRec[]> stage(new FaceRec[kStage]);
+    std::unique_ptr<uint32_t[]> stage_event(new uint32_t[kStage]);
+    uint32_t n = 0;
+    auto flush = [&] {
+      for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t r = stage_event[i];
+        FaceRec rec = stage[i];
+        rec.epoch_flags |= epoch[r] << 3;
+        out[next[r]++] = rec;
+      }
+      n = 0;
+    };
+    uint64_t skipped = 0;
+    for (size_t kc = k0; kc < k1; ++kc) {
+      if (cell_skip_[kc]) continue;
+      visitCellFaces<true>(kc, skip_invisible, &skipped, [&](const uint32_t* t, uint32_t flags) {
+        stage_event[n] = std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]});
+        stage[n++] = FaceRec{{t[0], t[1], t[2]}, flags};
+      });
+      if (n + kMaxCellTriangles > kStage) flush();
+    }
+    flush();
+  });
 }
 
 void Sweep::binFaces() {
   // Bucket the faces by image tile, keeping sweep order within each tile, so
-  // every tile runs its own sweep over a working set that fits in cache.
-  const size_t ntiles = size_t(tiles_x_) * size_t(tiles_y_);
+  // every tile runs its own sweep over a working set that fits in cache. In
+  // contiguous chunks of faces, each with its own tile counts, summed tile by
+  // tile and chunk by chunk: the order of one thread.
+  const size_t ntiles = size_t(tiles_x_) * size_t(tiles_y_), nf = faces_.size();
   tile_offsets_.assign(ntiles + 1, 0);
-  std::vector<int16_t> range(faces_.size() * 4);
-  RasterVertex tris[10][3];
-  for (size_t f = 0; f < faces_.size(); ++f) {
-    double smin, smax;
-    const int nt = projectFace(faces_[f].v, tris, &smin, &smax);
-    int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
-    for (int k = 0; k < nt; ++k) {
-      int a0, b0, a1, b1;
-      rasterBounds(tris[k], &a0, &b0, &a1, &b1);
-      x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
+  // Per-chunk tile counts no larger than the faces' tile ranges.
+  const size_t nchunks = std::min(chunksFor(nf, kMinFaceChunk, 4), 1 + nf / ntiles);
+  std::unique_ptr<int16_t[]> range(new int16_t[nf * 4]);
+  std::unique_ptr<uint32_t[]> place(new uint32_t[nchunks * ntiles]);
+  bin_tmp_bytes_ = nf * 4 * sizeof(int16_t) + nchunks * ntiles * sizeof(uint32_t);
+  pool_.parallelFor(nchunks, [&](size_t ch) {
+    uint32_t* count = place.get() + ch * ntiles;
+    std::fill(count, count + ntiles, 0u);
+    RasterVertex tris[10][3];
+    const size_t f1 = WorkerPool::chunkBegin(nf, nchunks, ch + 1);
+    for (size_t f = WorkerPool::chunkBegin(nf, nchunks, ch); f < f1; ++f) {
+      double smin, smax;
+      const int nt = projectFace(faces_[f].v, tris, &smin, &smax);
+      int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+      for (int k = 0; k < nt; ++k) {
+        int a0, b0, a1, b1;
+        rasterBounds(tris[k], &a0, &b0, &a1, &b1);
+        x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
+      }
+      x0 = std::max(x0, 0); y0 = std::max(y0, 0);
+      x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
+      int16_t* r = &range[4 * f];
+      if (x0 > x1 || y0 > y1) {
+        r[0] = 1; r[2] = 0; r[1] = 1; r[3] = 0;
+        continue;
+      }
+      r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
+      r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
+      for (int ty = r[1]; ty <= r[3]; ++ty)
+        for (int tx = r[0]; tx <= r[2]; ++tx) ++count[size_t(ty) * tiles_x_ + tx];
     }
-    x0 = std::max(x0, 0); y0 = std::max(y0, 0);
-    x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
-    int16_t* r = &range[4 * f];
-    if (x0 > x1 || y0 > y1) {
-      r[0] = 1; r[2] = 0; r[1] = 1; r[3] = 0;
-      continue;
+  });
+  uint32_t total = 0;
+  for (size_t t = 0; t < ntiles; ++t) {
+    tile_offsets_[t] = total;
+    for (size_t ch = 0; ch < nchunks; ++ch) {
+      uint32_t& x = place[ch * ntiles + t];
+      const uint32_t cnt = x;
+      x = total;
+      total += cnt;
     }
-    r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
-    r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
-    for (int ty = r[1]; ty <= r[3]; ++ty)
-      for (int tx = r[0]; tx <= r[2]; ++tx) ++tile_offsets_[size_t(ty) * tiles_x_ + tx + 1];
   }
-  for (size_t t = 0; t < ntiles; ++t) tile_offsets_[t + 1] += tile_offsets_[t];
-  tile_faces_.resize(tile_offsets_[ntiles]);
-  std::vector<uint32_t> fill(tile_offsets_.begin(), tile_offsets_.end() - 1);
-  for (size_t f = 0; f < faces_.size(); ++f) {
-    const int16_t* r = &range[4 * f];
-    for (int ty = r[1]; ty <= r[3]; ++ty)
-      for (int tx = r[0]; tx <= r[2]; ++tx) tile_faces_[fill[size_t(ty) * tiles_x_ + tx]++] = uint32_t(f);
-  }
+  tile_offsets_[ntiles] = total;
+  tile_faces_.resize(total);
+  pool_.parallelFor(nchunks, [&](size_t ch) {
+    uint32_t* next = place.get() + ch * ntiles;
+    const size_t f1 = WorkerPool::chunkBegin(nf, nchunks, ch + 1);
+    for (size_t f = WorkerPool::chunkBegin(nf, nchunks, ch); f < f1; ++f) {
+      const int16_t* r = &range[4 * f];
+      for (int ty = r[1]; ty <= r[3]; ++ty)
+        for (int tx = r[0]; tx <= r[2]; ++tx) tile_faces_[next[size_t(ty) * tiles_x_ + tx]++] = uint32_t(f);
+    }
+  });
 }
 
 void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax) {
@@ -695,6 +833,18 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   height_ = view.height;
   tiles_x_ = (width_ + kTileSize - 1) / kTileSize;
   tiles_y_ = (height_ + kTileSize - 1) / kTileSize;
+  // Every parallel phase below writes each chunk's results to places fixed
+  // by the chunk alone, so the frame is the same with any number of threads.
+  pool_.setSize(opt.threads);
+#if defined(__EMSCRIPTEN__)
+  // A pthread module has a fixed pool of Workers for every renderer in it:
+  // give them back at the end of the frame (also when it throws).
+  struct GiveBack {
+    WorkerPool& p;
+    ~GiveBack() { p.stop(); }
+  } give_back{pool_};
+#endif
+  sort_tmp_bytes_ = collect_tmp_bytes_ = bin_tmp_bytes_ = 0;
 
   zn_ = 0;
   if (view.perspective) setupPerspective(mesh, view);
@@ -705,13 +855,18 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   if (view.perspective) seedEyeCell(mesh, view);
   if (opt.skip_invisible) updateVisibility();
   auto tc = Clock::now();
-  markSkippedCells(opt.skip_invisible, stats);
   collectFaces(opt.skip_invisible, stats);
   stats->collect_ms = msSince(tc);
   tc = Clock::now();
   binFaces();
   stats->bin_ms = msSince(tc);
   stats->faces_projected = faces_.size();
+  if (detail::frame_digest_for_testing) {
+    detail::frame_digest_for_testing->faces = hashBytes(faces_.data(), faces_.size() * sizeof(FaceRec));
+    detail::frame_digest_for_testing->tiles =
+        hashBytes(tile_faces_.data(), tile_faces_.size() * sizeof(uint32_t),
+                  hashBytes(tile_offsets_.data(), tile_offsets_.size() * sizeof(uint32_t)));
+  }
 
   const size_t np = size_t(width_) * size_t(height_);
   rgba8_.resize(np * 4);
@@ -719,14 +874,12 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   // Tiles are independent once the faces are binned: workers take them from
   // a shared counter, each with its own lists, and write disjoint pixels.
   const int ntiles = tiles_x_ * tiles_y_;
-  int nthreads = std::max(1, std::min(opt.threads, ntiles));
-#if !ZSWEEP_HAVE_THREADS
-  nthreads = 1;
-#endif
+  const int nthreads = ntiles > 1 ? std::max(1, std::min(pool_.threads(), ntiles)) : 1;
   std::vector<TileWorker> workers(static_cast<size_t>(nthreads));
   std::vector<size_t> peak(static_cast<size_t>(nthreads), 0);
   std::atomic<int> next{0};
   auto work = [&](int id) {
+    if (id >= nthreads) return;
     TileWorker& w = workers[size_t(id)];
     for (int t; (t = next.fetch_add(1)) < ntiles;) {
       renderTile(w, t, opt);
@@ -734,14 +887,10 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
     }
   };
   tc = Clock::now();
-#if ZSWEEP_HAVE_THREADS
-  std::vector<std::thread> pool;
-  for (int i = 1; i < nthreads; ++i) pool.emplace_back(work, i);
-  work(0);
-  for (std::thread& th : pool) th.join();
-#else
-  work(0);
-#endif
+  if (nthreads > 1)
+    pool_.run(work);
+  else
+    work(0);
   stats->tiles_ms = msSince(tc);
   stats->threads_used = uint32_t(nthreads);
   size_t lists_peak = 0;
@@ -755,13 +904,18 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
     for (int k = 0; k < 4; ++k) stats->insertion_depth_histogram[k] += ws.insertion_depth_histogram[k];
     lists_peak += peak[size_t(i)];
   }
-  stats->peak_memory_bytes = lists_peak + vq_.capacity() * sizeof(glm::dvec3) +
-                             (sx_.capacity() + sy_.capacity()) * sizeof(double) + simple_.capacity() +
-                             (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
-                             faces_.capacity() * sizeof(FaceRec) +
-                             (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +
-                             faces_.size() * 4 * sizeof(int16_t) + rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
-                             seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float);
+  // What the frame keeps, plus the largest of the temporaries of its phases
+  // (sort, face collection, binning, tile lists: never alive at once).
+  const size_t kept_bytes = vq_.capacity() * sizeof(glm::dvec3) + (sx_.capacity() + sy_.capacity()) * sizeof(double) +
+                            simple_.capacity() +
+                            (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
+                            faces_.capacity() * sizeof(FaceRec) +
+                            (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +
+                            rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
+                            seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float) +
+                            visible_.capacity() + cell_skip_.capacity();
+  stats->peak_memory_bytes =
+      kept_bytes + std::max({lists_peak, sort_tmp_bytes_, collect_tmp_bytes_, bin_tmp_bytes_});
 }
 
 void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {

@@ -13,8 +13,18 @@
 #include "sweep/pixel_lists.h"
 #include "sweep/raster.h"
 #include "sweep/view.h"
+#include "sweep/worker_pool.h"
 
 namespace zsweep {
+
+namespace detail {
+// Tests only: when set, every frame stores here hashes of its face list (sweep
+// order, epochs, flags) and of its tile bins, set from the rendering thread.
+struct FrameDigest {
+  uint64_t faces = 0, tiles = 0;
+};
+extern FrameDigest* frame_digest_for_testing;
+}  // namespace detail
 
 class Sweep {
  public:
@@ -59,9 +69,22 @@ class Sweep {
   void setupPerspective(const Mesh& mesh, const View& view);
   void seedEyeCell(const Mesh& mesh, const View& view);
   void updateVisibility();
-  void markSkippedCells(bool skip_invisible, RenderStats* stats);
+  // Work left out by one chunk of kept cells.
+  struct SkipCounts {
+    uint64_t offscreen = 0, invisible = 0, faces_invisible = 0;
+  };
+  void markSkippedCells(size_t k0, size_t k1, bool skip_invisible, SkipCounts* counts);
   void collectFaces(bool skip_invisible, RenderStats* stats);
+  // Calls emit(t, flags) for each face kept cell kc projects; kFlags: with the
+  // skip flags of interior faces (else only the boundary bit).
+  template <bool kFlags, class Emit>
+  void visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Emit&& emit) const;
+  // epoch[r]: the z-targets reached up to event r (paper section 2).
+  void computeEpochs(uint32_t* epoch) const;
   void binFaces();
+  // Chunks for a phase over `items`: 1 with one thread, else up to
+  // per_thread per thread and at least min_chunk items each.
+  size_t chunksFor(size_t items, size_t min_chunk, size_t per_thread) const;
   // Screen triangles of a face after near-plane and guard-band clipping.
   int projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const;
   void renderTile(TileWorker& w, int tile, const RenderOptions& opt);
@@ -91,6 +114,11 @@ class Sweep {
   std::vector<uint8_t> cell_skip_;  // per kept cell: 1 off screen, 2 invisible with invisible neighbours
   std::vector<uint8_t> rgba8_;
   std::vector<float> rgbaf_;
+  // Bytes of the frame's temporaries, by phase (they never coexist).
+  size_t sort_tmp_bytes_ = 0, collect_tmp_bytes_ = 0, bin_tmp_bytes_ = 0;
+  // The frame's threads: started on first use, kept between frames natively
+  // (a WASM build gives its Workers back at the end of each frame).
+  WorkerPool pool_;
 };
 
 }  // namespace zsweep
