@@ -877,12 +877,22 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   const int nthreads = ntiles > 1 ? std::max(1, std::min(pool_.threads(), ntiles)) : 1;
   std::vector<TileWorker> workers(static_cast<size_t>(nthreads));
   std::vector<size_t> peak(static_cast<size_t>(nthreads), 0);
+  // With several threads, the busiest tiles (most faces) first, so that no
+  // thread is left with a long tile at the end; tiles are independent and
+  // their statistics sums and maxima, so the order changes nothing else.
+  std::vector<int> tile_order(static_cast<size_t>(ntiles));
+  for (int t = 0; t < ntiles; ++t) tile_order[size_t(t)] = t;
+  if (nthreads > 1)
+    std::stable_sort(tile_order.begin(), tile_order.end(), [&](int a, int b) {
+      return tile_offsets_[size_t(a) + 1] - tile_offsets_[size_t(a)] >
+             tile_offsets_[size_t(b) + 1] - tile_offsets_[size_t(b)];
+    });
   std::atomic<int> next{0};
   auto work = [&](int id) {
     if (id >= nthreads) return;
     TileWorker& w = workers[size_t(id)];
-    for (int t; (t = next.fetch_add(1)) < ntiles;) {
-      renderTile(w, t, opt);
+    for (int i; (i = next.fetch_add(1)) < ntiles;) {
+      renderTile(w, tile_order[size_t(i)], opt);
       peak[size_t(id)] = std::max(peak[size_t(id)], w.lists.bytes());
     }
   };
