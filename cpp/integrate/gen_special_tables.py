@@ -1,15 +1,30 @@
 #!/usr/bin/env python3
 """Generates special_tables.h: piecewise polynomial tables for erfcx and
-Dawson's integral, and the thin-segment series of the colour weights.
+Dawson's integral, and the tiered series of the colour weights of a linear
+piece (seriesWeights, the exact integrator's path for max(a, b) <= SERIES_TIERS[-1]).
 
 Run: python3 cpp/integrate/gen_special_tables.py > cpp/integrate/special_tables.h
-Needs mpmath (only to generate; the C++ has no dependency). The script checks
-every table against mpmath in double-precision Horner evaluation and fails
-if the relative error exceeds the bound stated in the header.
+(about a minute). Needs mpmath (only to generate; the C++ has no dependency).
+The script checks every table against mpmath in double-precision evaluation and
+fails if the relative error exceeds the bound stated in the header.
+
+The series tiers. In s = a + b and t = b - a (a = tau_f D, b = tau_b D),
+  zh = (wf + wb) / 2 = (1 - zeta) / 2 = -expm1(-s / 2) / 2        (degree nz in s)
+  dh = (wf - wb) / 2 = sum d_ik s^i t^k                            (total degree nd)
+so wf = zh + dh, wb = zh - dh, zeta = 1 - 2 zh. |dh| <= zh / 3, so wf and wb
+inherit zh's relative accuracy with no cancellation, and only the bivariate dh
+needs the two lanes: dh = E(s, t^2) + t O(s, t^2) with (E, O) one 2-lane vector.
+Each tier's polynomials are near-minimax fits (Lawson-weighted least squares in
+mpmath) of the exact series over the whole square max(a, b) <= r, relative to
+zh; the terms of degree <= 1 keep their Taylor values, so the relative error
+vanishes as max(a, b) -> 0. The check evaluates the emitted code's exact
+operation sequence in Python floats (IEEE double, as the C++ without FMA) against
+mpmath at ~3000 points per tier, including a = 0, b = 0, a = b and nearly equal.
 """
+import random
 import sys
 from fractions import Fraction
-from math import comb, factorial
+from math import comb, cos, factorial, pi
 
 import mpmath as mp
 
@@ -19,7 +34,12 @@ K0 = 7           # first interval used: y >= 0.07, i.e. x <= 53 (x >= 50 is asym
 DAW_DIVX_FROM = 80  # for y >= 0.8 (x <= 1) the Dawson table holds F(x) / x
 DEG = {"erfcx": 6, "dawson": 8}
 BOUND = 4e-16    # max relative error accepted for each table
-THIN_ORDER = 9   # total degree of the thin-segment series in (a, b)
+# Series tiers (r, nd, nz): used for max(a, b) <= r (and above the previous r).
+SERIES_TIERS = [(2.0 ** -5.5, 6, 7), (2.0 ** -3, 8, 8), (1.0, 12, 12)]
+ZETA_FROM_WEIGHTS_MAX = 0.125  # zeta = 1 - (wf + wb) up to here (zeta ~ 1); 1 - 2 zh above
+SERIES_M = 34          # order of the exact series the tiers are fitted to (terms < 1e-33 at max(a, b) = 1)
+SERIES_METHOD_BOUND = [6e-17, 6e-17, 8e-17]   # max relative error of the fitted polynomials, per tier
+SERIES_BOUND = [4e-16, 4e-16, 6e-16]   # max relative error of wf, wb and zeta in double, per tier
 LOW_ORDER = 4    # the table integrator's short series, for max(a, b) <= LOW_R
 LOW_R = 2.0 ** -6
 
@@ -146,23 +166,329 @@ def check_thin(wf, wb, order, r):
     return worst
 
 
+# ---------------------------------------------------------------------------
+# Tiered series of the colour weights in s = a + b, t = b - a.
+
+def st_series(order):
+    """Exact series of zh (dict i -> coeff of s^i) and dh (dict (i, k) -> coeff of s^i t^k)."""
+    wf, wb = thin_series(order)
+    dh = {}
+    for key in set(wf) | set(wb):
+        i, j = key
+        c = (wf.get(key, 0) - wb.get(key, 0)) / 2
+        # a^i b^j = ((s - t) / 2)^i ((s + t) / 2)^j
+        for p in range(i + 1):
+            for q in range(j + 1):
+                k = (i - p + j - q, p + q)
+                dh[k] = dh.get(k, 0) + c * comb(i, p) * (-1) ** p * comb(j, q) / Fraction(2) ** (i + j)
+    dh = {k: v for k, v in dh.items() if v != 0}
+    zh = {n: Fraction((-1) ** (n + 1), factorial(n) * 2 ** (n + 1)) for n in range(1, order + 1)}
+    return zh, dh
+
+
+def mpf(q):
+    return mp.mpf(q.numerator) / q.denominator
+
+
+class Exact:
+    """zh and dh in mpmath: zh in closed form, dh from the series of order SERIES_M
+    (its first omitted term is below 1e-30 relative for max(a, b) <= 1/8)."""
+
+    def __init__(self, order):
+        zh, dh = st_series(order)
+        self.zh_series = {i: mpf(c) for i, c in zh.items()}
+        self.dh_series = {k: mpf(c) for k, c in dh.items()}
+        rows = {}
+        for (i, k), c in self.dh_series.items():
+            rows.setdefault(i, {})[k] = c
+        self.rows = [[rows.get(i, {}).get(k, mp.mpf(0)) for k in range(order + 1 - i)] for i in range(order + 1)]
+
+    @staticmethod
+    def zh(s):
+        return -mp.expm1(-mp.mpf(s) / 2) / 2
+
+    def dh(self, s, t):
+        s, t = mp.mpf(s), mp.mpf(t)
+        acc = mp.mpf(0)
+        for row in reversed(self.rows):
+            p = mp.mpf(0)
+            for c in reversed(row):
+                p = p * t + c
+            acc = acc * s + p
+        return acc
+
+
+def cheb01(n):
+    """Chebyshev-Lobatto points of [0, 1]."""
+    return [(1 - cos(pi * i / n)) / 2 for i in range(n + 1)]
+
+
+def lsq(rows, ys):
+    """Least squares by the normal equations in mpmath (40 digits: ample for these sizes)."""
+    n = len(rows[0])
+    a = [[mp.mpf(0)] * n for _ in range(n)]
+    r = [mp.mpf(0)] * n
+    for row, y in zip(rows, ys):
+        for i in range(n):
+            ri = row[i]
+            r[i] += ri * y
+            ai = a[i]
+            for j in range(i, n):
+                ai[j] += ri * row[j]
+    for i in range(n):
+        for j in range(i):
+            a[i][j] = a[j][i]
+    x = mp.lu_solve(mp.matrix(a), mp.matrix(r))
+    return [x[i] for i in range(n)]
+
+
+def lawson(rows, ys, iters=8):
+    """Near-minimax fit on the points: least squares reweighted by the residuals (Lawson)."""
+    w = [mp.mpf(1)] * len(rows)
+    best = None
+    for _ in range(iters):
+        x = lsq([[v * wi for v in row] for row, wi in zip(rows, w)], [y * wi for y, wi in zip(ys, w)])
+        res = [abs(sum(c * v for c, v in zip(x, row)) - y) for row, y in zip(rows, ys)]
+        worst = max(res)
+        if best is None or worst < best[0]:
+            best = (worst, x)
+        w = [wi * mp.sqrt(ri / worst) + mp.mpf(1e-6) for wi, ri in zip(w, res)]
+        total = sum(w)
+        w = [wi * len(w) / total for wi in w]
+    return best[1]
+
+
+def fit_zh(ex, r, n):
+    """zh on s in [0, 2r], relative error; the s term keeps its Taylor value 1/4."""
+    sc = 2 * r
+    mons = list(range(2, n + 1))
+    rows, ys = [], []
+    for x in cheb01(120)[1:]:
+        s = mp.mpf(sc * x)
+        z = ex.zh(s)
+        rows.append([(s / sc) ** i / z for i in mons])
+        ys.append((z - ex.zh_series[1] * s) / z)
+    coef = {1: ex.zh_series[1]}
+    for i, c in zip(mons, lawson(rows, ys)):
+        coef[i] = c / sc ** i
+    return coef
+
+
+def fit_dh(ex, r, n):
+    """dh on max(a, b) <= r, error relative to zh; the terms of degree <= 1 keep their Taylor values."""
+    sc = 2 * r
+    fixed = {k: c for k, c in ex.dh_series.items() if sum(k) <= 1}
+    mons = [(i, k) for i in range(n + 1) for k in range(n + 1 - i) if i + k > 1]
+    rows, ys = [], []
+    xs = cheb01(max(16, n + 8))
+    for x in xs:
+        for y in xs:
+            a, b = r * x, r * y
+            if a + b == 0:
+                continue
+            s, t = mp.mpf(a) + b, mp.mpf(b) - a
+            z = ex.zh(s)
+            rows.append([(s / sc) ** i * (t / sc) ** k / z for (i, k) in mons])
+            ys.append((ex.dh(s, t) - sum(c * s ** i * t ** k for (i, k), c in fixed.items())) / z)
+    coef = dict(fixed)
+    for (i, k), c in zip(mons, lawson(rows, ys)):
+        coef[(i, k)] = c / sc ** (i + k)
+    return coef
+
+
+class Tier:
+    """One tier's polynomials as the emitted code evaluates them.
+    v[j]: coefficient pairs (d[i, 2j], d[i, 2j+1]), i = 0..nd-2j, of the vector V_j(s),
+    evaluated as A(s^2) + s B(s^2) (even and odd i; Horner in s when of degree < 2);
+    (E, O) = sum_j (t^2)^j V_j(s). zv: pairs (z[2j], z[2j+1]) in u = s^2. The terms of
+    degree 1 (s / 4 - t / 12 = a / 3 + b / 6 in wf) are computed from a and b, so that the
+    rounding of s and t only touches the small rest."""
+
+    def __init__(self, ex, r, nd, nz):
+        self.r, self.nd, self.nz = r, nd, nz
+        self.dcoef = {k: float(c) for k, c in fit_dh(ex, r, nd).items()}
+        self.zcoef = {i: float(c) for i, c in fit_zh(ex, r, nz).items()}
+        # The terms of degree 1, s / 4 in zh and -t / 12 in dh, come from a and b directly
+        # (lin below): wf = a/3 + b/6 + ..., wb = a/6 + b/3 + ...; the vectors hold the rest.
+        assert self.zcoef[1] == 0.25 and self.dcoef[(0, 1)] == -1 / 12 and (1, 0) not in self.dcoef
+        d = lambda i, k: 0.0 if i + k <= 1 else self.dcoef.get((i, k), 0.0)
+        z = lambda i: 0.0 if i <= 1 else self.zcoef.get(i, 0.0)
+        self.v = [[(d(i, 2 * j), d(i, 2 * j + 1)) for i in range(nd - 2 * j + 1)] for j in range(nd // 2 + 1)]
+        self.zv = [(z(2 * j), z(2 * j + 1)) for j in range(nz // 2 + 1)]
+
+    def eval(self, a, b):
+        """The emitted code's operations in Python floats (IEEE double, no FMA)."""
+        s = a + b
+        t = b - a
+        u = s * s
+        w = t * t
+
+        def horner(cs, x):
+            p0, p1 = cs[-1]
+            for c0, c1 in reversed(cs[:-1]):
+                if (c0, c1) == (0.0, 0.0):
+                    p0, p1 = x * p0, x * p1
+                else:
+                    p0, p1 = c0 + x * p0, c1 + x * p1
+            return p0, p1
+
+        def split(cs):  # V_j(s) = A(u) + s B(u): half the dependency chain of Horner in s
+            if len(cs) < 3:
+                return horner(cs, s)
+            a0, a1 = horner(cs[0::2], u)
+            b0, b1 = horner(cs[1::2], u)
+            return a0 + s * b0, a1 + s * b1
+
+        vs = [split(cs) for cs in self.v]
+        e0, e1 = vs[-1]
+        for v0, v1 in reversed(vs[:-1]):
+            e0, e1 = v0 + w * e0, v1 + w * e1
+        dh = e0 + t * e1
+        z0, z1 = horner(self.zv, u)
+        cz = z0 + s * z1
+        third, sixth = 1 / 3, 1 / 6
+        wf = (a * third + b * sixth) + (cz + dh)
+        wb = (a * sixth + b * third) + (cz - dh)
+        if self.r <= ZETA_FROM_WEIGHTS_MAX:
+            return wf, wb, 1.0 - (wf + wb)
+        return wf, wb, (1.0 - 0.5 * s) - 2.0 * cz
+
+    def code(self, name):
+        def pair(c):
+            return f"V{{{c[0]!r}, {c[1]!r}}}"
+
+        def horner(cs, x):
+            e = pair(cs[-1])
+            for c in reversed(cs[:-1]):
+                e = f"{x} * ({e})" if c == (0.0, 0.0) else f"{pair(c)} + {x} * ({e})"
+            return e
+
+        out = [f"inline void {name}(double a, double b, double s, double t, double* wf, double* wb, double* zeta) {{",
+               "  typedef double V __attribute__((vector_size(16)));",
+               "  const V vs = {s, s}, vu = vs * vs, vw = {t * t, t * t};"]
+        for j, cs in enumerate(self.v):
+            if len(cs) < 3:
+                out.append(f"  const V v{j} = {horner(cs, 'vs')};")
+            else:  # A(u) + s B(u), u = s^2
+                out.append(f"  const V v{j} = ({horner(cs[0::2], 'vu')}) + vs * ({horner(cs[1::2], 'vu')});")
+        e = f"v{len(self.v) - 1}"
+        for j in reversed(range(len(self.v) - 1)):
+            e = f"v{j} + vw * ({e})"
+        out.append(f"  const V eo = {e};  // (E, O): dh = E + t O")
+        out.append(f"  const V z = {horner(self.zv, 'vu')};  // zh - s / 4 = z0 + s z1")
+        out += ["  const double cz = z[0] + s * z[1], dh = eo[0] + t * eo[1];",
+                "  // The terms of degree 1 from a and b (no rounding of s and t in them), the rest added once.",
+                "  const V w = (V{a, a} * V{1.0 / 3, 1.0 / 6} + V{b, b} * V{1.0 / 6, 1.0 / 3}) + (V{cz, cz} + V{dh, -dh});",
+                "  *wf = w[0];",
+                "  *wb = w[1];",
+                "  *zeta = 1.0 - (w[0] + w[1]);" if self.r <= ZETA_FROM_WEIGHTS_MAX else
+                "  *zeta = (1.0 - 0.5 * s) - 2.0 * cz;  // 1 - 2 zh (1 - s / 2 is exact for s >= 1)",
+                "}"]
+        return "\n".join(out)
+
+
+def check_tier(ex, tier, lo, seed):
+    """Worst relative errors over max(a, b) <= tier.r (dense where the tier is used,
+    lo < max(a, b)): (method, wf, wb, zeta). method: the polynomials with their double
+    coefficients evaluated exactly at the code's s and t (no rounding in the evaluation)."""
+    rnd = random.Random(seed)
+    r = tier.r
+    pts = [(r * x, r * y) for x in cheb01(24) for y in cheb01(24)]
+    for _ in range(2400):
+        hi = lo + (r - lo) * rnd.random() if rnd.random() < 0.8 else r * rnd.random()
+        kind = rnd.randrange(6)
+        f = [0.0, 1.0, rnd.random(), 1 - 2.0 ** -rnd.uniform(1, 45), 2.0 ** -rnd.uniform(1, 60),
+             rnd.uniform(0.5, 1)][kind]
+        pts.append((hi, hi * f) if rnd.random() < 0.5 else (hi * f, hi))
+    worst = [0.0] * 4
+    for a, b in pts:
+        if a + b == 0:
+            continue
+        s, t = a + b, b - a  # as the code rounds them
+        zs, ds = ex.zh(s), ex.dh(s, t)
+        zp = sum(c * mp.mpf(s) ** i for i, c in tier.zcoef.items())
+        dp = sum(c * mp.mpf(s) ** i * mp.mpf(t) ** k for (i, k), c in tier.dcoef.items())
+        method = max(abs((zp + dp) / (zs + ds) - 1), abs((zp - dp) / (zs - ds) - 1))
+        sa, ta = mp.mpf(a) + b, mp.mpf(b) - a  # exact
+        z, d = ex.zh(sa), ex.dh(sa, ta)
+        wf, wb, zeta = tier.eval(a, b)
+        errs = (method, abs(wf / (z + d) - 1), abs(wb / (z - d) - 1), abs(zeta / (1 - 2 * z) - 1))
+        if max(errs[1:3]) > max(worst[1:3]):
+            where = (a, b)
+        worst = [max(w, float(e)) for w, e in zip(worst, errs)]
+    print(f"  worst wf, wb at a = {where[0]!r}, b = {where[1]!r}", file=sys.stderr)
+    return worst
+
+
+def check_exact(ex):
+    """The series reference against quadrature of the weights' definitions."""
+    worst = 0
+    for a, b in [(1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, 0.3), (0.02, 0.7), (1e-3, 2e-3)]:
+        a, b = mp.mpf(a), mp.mpf(b)
+        tau = lambda x: a + (b - a) * x
+        phi = lambda x: a * x + (b - a) * x * x / 2
+        wf = mp.quad(lambda x: (1 - x) * tau(x) * mp.exp(-phi(x)), [0, 1])
+        wb = mp.quad(lambda x: x * tau(x) * mp.exp(-phi(x)), [0, 1])
+        zh, dh = ex.zh(a + b), ex.dh(a + b, b - a)
+        worst = max(worst, abs((zh + dh) / wf - 1), abs((zh - dh) / wb - 1))
+    if worst > 1e-30:
+        sys.exit(f"series reference off by {worst}")
+
+
+def series_tiers():
+    ex = Exact(SERIES_M)
+    check_exact(ex)
+    tiers, lo = [], 0.0
+    for k, (r, nd, nz) in enumerate(SERIES_TIERS):
+        tier = Tier(ex, r, nd, nz)
+        tier.errors = check_tier(ex, tier, lo, seed=k)
+        print(f"series tier {k}: max(a, b) <= {r:.6g}, degrees {nd}/{nz}: fit {tier.errors[0]:.2g}, "
+              f"double {max(tier.errors[1:]):.2g}", file=sys.stderr)
+        if tier.errors[0] > SERIES_METHOD_BOUND[k] or max(tier.errors[1:]) > SERIES_BOUND[k]:
+            sys.exit(f"series tier {k} (r = {r}): errors {tier.errors} exceed the bounds")
+        tiers.append(tier)
+        lo = r
+    return tiers
+
+
+def dispatch_code(tiers):
+    out = ["// The colour weights of a linear piece (a, b >= 0) from the series tier for its",
+           "// max(a, b); false (nothing written) if max(a, b) > kSeriesMax or a or b is NaN.",
+           "inline bool seriesWeights(double a, double b, double* wf, double* wb, double* zeta) {",
+           "  const double s = a + b, t = b - a;",
+           "  const double h2 = s + __builtin_fabs(t);  // 2 max(a, b) to rounding; NaN if a or b is NaN",
+           ]
+    for k, tier in enumerate(tiers):
+        out.append(f"  if (h2 <= {2 * tier.r!r}) {{")
+        out.append(f"    seriesTier{k}(a, b, s, t, wf, wb, zeta);")
+        out.append("    return true;")
+        out.append("  }")
+    out += ["  return false;", "}"]
+    return "\n".join(out)
+
+
 def main():
-    out = []
     w = sys.stdout.write
     ex_rows, ex_w = table("erfcx", erfcx)
     dw_rows, dw_w = table("dawson", dawson)
     as_w = check_asymptotic()
-    wf, wb = thin_series(THIN_ORDER)
-    thin_r = 0.125
-    th_w = check_thin(wf, wb, THIN_ORDER, thin_r)
-    if th_w > 1e-13:
-        sys.exit(f"thin series error {th_w:g}")
+    tiers = series_tiers()
+    lo_f, lo_b = thin_series(LOW_ORDER)
+    lo_w = check_thin(lo_f, lo_b, LOW_ORDER, LOW_R)
+    if lo_w > 1e-9:
+        sys.exit(f"low-order thin series error {lo_w:g}")
     w("// Generated by gen_special_tables.py: do not edit.\n")
     w(f"// Max relative error in double Horner vs mpmath: erfcx {ex_w:.2g}, Dawson {dw_w:.2g},\n")
-    w(f"// asymptotic x >= 50 {as_w:.2g}; thin series (order {THIN_ORDER}) for max(a, b) <= {thin_r}: {th_w:.2g}.\n")
+    w(f"// asymptotic x >= 50 {as_w:.2g}.\n")
+    w("// Series tiers of the colour weights (the fit alone / wf, wb, zeta in double):\n")
+    lo = 0.0
+    for k, t in enumerate(tiers):
+        e = t.errors
+        w(f"//   {k}: {lo:.6g} < max(a, b) <= {t.r:.6g}, dh degree {t.nd}, zh degree {t.nz}: "
+          f"{e[0]:.2g} / {e[1]:.2g}, {e[2]:.2g}, {e[3]:.2g}\n")
+        lo = t.r
     w("#pragma once\n\nnamespace zsweep {\nnamespace special {\n\n")
-    w(f"constexpr int kTableN = {N};\nconstexpr int kTableK0 = {K0};\nconstexpr int kDawsonDivXFrom = {DAW_DIVX_FROM};\n")
-    w(f"constexpr double kThinMax = {thin_r};\n\n")
+    w(f"constexpr int kTableN = {N};\nconstexpr int kTableK0 = {K0};\nconstexpr int kDawsonDivXFrom = {DAW_DIVX_FROM};\n\n")
     for name, rows in (("kErfcx", ex_rows), ("kDawson", dw_rows)):
         deg = len(rows[0]) - 1
         w(f"// Row k - kTableK0: coefficients c0..c{deg} in t = {N} y - k - 0.5, y = 4 / (4 + x).\n")
@@ -170,18 +496,19 @@ def main():
         for r in rows:
             w("    {" + ", ".join(repr(v) for v in r) + "},\n")
         w("};\n\n")
-    w("// Colour weights of a thin linear piece as a series in the optical depths a, b.\n")
-    w("inline void thinWeights(double a, double b, double* wf, double* wb) {\n")
-    w("  typedef double V __attribute__((vector_size(16)));\n")
-    w("  const V va = {a, a}, vb = {b, b};\n")
-    w(series_code(wf, wb, THIN_ORDER) + "\n")
-    w("}\n\n")
-    lo_f, lo_b = thin_series(LOW_ORDER)
-    lo_w = check_thin(lo_f, lo_b, LOW_ORDER, LOW_R)
-    if lo_w > 1e-9:
-        sys.exit(f"low-order thin series error {lo_w:g}")
-    w(f"// Order {LOW_ORDER} of the same series for the table integrator: relative error {lo_w:.2g}\n")
-    w(f"// for max(a, b) <= kThinLowMax.\n")
+    w("// Series tiers: s = a + b, t = b - a; zh = (wf + wb) / 2, dh = (wf - wb) / 2 (see the generator).\n")
+    w(f"constexpr int kSeriesTiers = {len(tiers)};\n")
+    w("constexpr double kSeriesTierMax[kSeriesTiers] = {" + ", ".join(repr(t.r) for t in tiers) + "};\n")
+    w(f"constexpr double kSeriesMax = {tiers[-1].r!r};\n")
+    w("// Measured worst relative error of wf, wb and zeta of each tier (in double, vs mpmath).\n")
+    w("constexpr double kSeriesTierError[kSeriesTiers] = {" +
+      ", ".join(f"{max(t.errors[1:]):.2g}" for t in tiers) + "};\n\n")
+    for k, t in enumerate(tiers):
+        w(f"// Tier {k}: max(a, b) <= {t.r!r}.\n")
+        w(t.code(f"seriesTier{k}") + "\n\n")
+    w(dispatch_code(tiers) + "\n\n")
+    w(f"// Order {LOW_ORDER} of the Taylor series of the weights in a, b, for the table integrator:\n")
+    w(f"// relative error {lo_w:.2g} for max(a, b) <= kThinLowMax.\n")
     w(f"constexpr double kThinLowMax = {LOW_R!r};\n")
     w("inline void thinWeightsLow(double a, double b, double* wf, double* wb) {\n")
     w("  typedef double V __attribute__((vector_size(16)));\n")

@@ -86,27 +86,9 @@ double TFTable::maxTau(double lo, double hi) const {
   return m * (1 + 1e-15);
 }
 
-void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta) {
+void thickSegmentWeights(double a, double b, double* wf, double* wb, double* zeta) {
   const double hi = a > b ? a : b;
-  if (hi <= special::kThinMax) {
-    if (hi == 0) {
-      *wf = 0, *wb = 0, *zeta = 1;
-      return;
-    }
-    if (a == b) {
-      // wf = sum (-1)^(k+1) a^k/(k+1)!, wb = sum (-1)^(k+1) k a^k/(k+1)!; 11 terms: < 1e-17 relative.
-      *wf = a * (1.0 / 2 - a * (1.0 / 6 - a * (1.0 / 24 - a * (1.0 / 120 - a * (1.0 / 720 - a * (1.0 / 5040 -
-            a * (1.0 / 40320 - a * (1.0 / 362880 - a * (1.0 / 3628800 - a * (1.0 / 39916800 - a / 479001600))))))))));
-      *wb = a * (1.0 / 2 - a * (2.0 / 6 - a * (3.0 / 24 - a * (4.0 / 120 - a * (5.0 / 720 - a * (6.0 / 5040 -
-            a * (7.0 / 40320 - a * (8.0 / 362880 - a * (9.0 / 3628800 - a * (10.0 / 39916800 - a * 11.0 / 479001600))))))))));
-    } else {
-      special::thinWeights(a, b, wf, wb);
-    }
-    // wf + wb = 1 - zeta exactly; this is as accurate as exp and costs nothing.
-    *zeta = 1.0 - (*wf + *wb);
-    return;
-  }
-  if (!(hi <= 1e200)) {
+  if (!(hi <= 1e200) || a != a) {
     // Opaque at the front (also for NaN): Psi < 1e-99, so wf = 1 and wb = 0 to that accuracy.
     *wf = 1, *wb = 0, *zeta = 0;
     return;
@@ -115,7 +97,7 @@ void linearSegmentWeights(double a, double b, double* wf, double* wb, double* ze
   const double z = std::exp(-m);
   double psi;
   if (a == b) {
-    psi = (1.0 - z) / a;  // a > kThinMax: no harmful cancellation
+    psi = (1.0 - z) / a;  // a > kSeriesMax: no harmful cancellation
   } else if (b > a) {
     // Psi = sqrt(pi) s [erfcx(a s) - zeta erfcx(b s)], s = 1/sqrt(2 (b - a)).
     // erfcx(b s) <= erfcx(a s), so the second term is negligible once zeta < 1e-17.

@@ -2,9 +2,13 @@
 // rendering contract. Front to back: C += T * C_seg, T *= transmittance.
 #pragma once
 
+#include "integrate/special.h"
 #include "zsweep/zsweep.h"
 
 namespace zsweep {
+
+// linearSegmentWeights past the series (max(a, b) > special::kSeriesMax, NaN, huge).
+void thickSegmentWeights(double a, double b, double* wf, double* wb, double* zeta);
 
 // The state carried along one ray.
 struct RayAccum {
@@ -46,7 +50,14 @@ void integrateTable(const TFTable& tf, double s0, double s1, double len, RayAccu
 
 // Colour weights of one linear piece: tau_f D = a, tau_b D = b (a, b >= 0).
 // C_seg = C_f * wf + C_b * wb, transmittance zeta = exp(-(a + b) / 2).
-void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta);
+// Relative error of wf, wb and zeta: a few 1e-16 for max(a, b) <= 1/8 (the series
+// tiers, special_tables.h states each one's), ~1e-13 at worst up to 1, ~3e-15 above.
+// a or b NaN or > 1e200: opaque at the front (wf = 1, wb = 0, zeta = 0).
+// Inline: the thin pieces, nearly all of a render, cost no call in the renderer.
+inline void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta) {
+  if (special::seriesWeights(a, b, wf, wb, zeta)) return;
+  thickSegmentWeights(a, b, wf, wb, zeta);
+}
 
 // The same weights from a table, bilinear in (log-like m, log-odds of a / (a + b)),
 // m = (a + b) / 2, with a short series for thin pieces; zeta = exp(-m) exactly.
