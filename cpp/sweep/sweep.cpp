@@ -78,7 +78,7 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   const double n = double(mesh.num_points), px = double(opt.width) * double(opt.height);
   double faces = 0;
   for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
-  const double per_vertex = sizeof(glm::dvec3) + 2 * sizeof(double) + 1 + 4 * sizeof(uint32_t);
+  const double per_vertex = sizeof(glm::dvec3) + 2 * sizeof(double) + 1 + sizeof(ScreenVertex) + 4 * sizeof(uint32_t);
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
@@ -94,6 +94,7 @@ void Sweep::releaseFrame() {
   sx_ = {};
   sy_ = {};
   simple_ = {};
+  sv_ = {};
   faces_ = {};
   tile_offsets_ = {};
   tile_faces_ = {};
@@ -121,6 +122,7 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   sx_.resize(n);
   sy_.resize(n);
   simple_.resize(n);
+  sv_.resize(n);
   const double lo_x = -kGuardBand, hi_x = width_ + kGuardBand;
   const double lo_y = -kGuardBand, hi_y = height_ + kGuardBand;
   const size_t nchunks = chunksFor(n, kMinVertexChunk, 1);
@@ -138,6 +140,12 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
       sx_[i] = px;
       sy_[i] = py;
       simple_[i] = ok;
+      // What projecting a face needs of a vertex, in one place (faces visit
+      // vertices in no useful memory order).
+      const double s = mesh.scalars[i];
+      ScreenVertex& u = sv_[i];
+      u.rv = {px, py, view.perspective ? 1.0 / q.z : q.z, view.perspective ? s / q.z : s};
+      u.simple = ok;
     }
   });
 }
@@ -278,18 +286,18 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
 
 int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const {
   const bool persp = view_->perspective;
-  *smin = 1e300;
-  *smax = -1e300;
-  for (int i = 0; i < 3; ++i) {
-    const double s = mesh_->scalars[t[i]];
-    *smin = std::min(*smin, s);
-    *smax = std::max(*smax, s);
+  {
+    const double s0 = mesh_->scalars[t[0]], s1 = mesh_->scalars[t[1]], s2 = mesh_->scalars[t[2]];
+    *smin = std::min({s0, s1, s2});
+    *smax = std::max({s0, s1, s2});
   }
-  if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
-    for (int i = 0; i < 3; ++i) {
-      const double z = vq_[t[i]].z, s = mesh_->scalars[t[i]];
-      out[0][i] = {sx_[t[i]], sy_[t[i]], persp ? 1.0 / z : z, persp ? s / z : s};
-    }
+  const ScreenVertex& u0 = sv_[t[0]];
+  const ScreenVertex& u1 = sv_[t[1]];
+  const ScreenVertex& u2 = sv_[t[2]];
+  if (u0.simple & u1.simple & u2.simple) {
+    out[0][0] = u0.rv;
+    out[0][1] = u1.rv;
+    out[0][2] = u2.rv;
     return 1;
   }
   // Clip planes c + n.q >= 0 in view space: the perspective near plane and a
@@ -941,7 +949,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   // What the frame keeps, plus the largest of the temporaries of its phases
   // (sort, face collection, binning, tile lists: never alive at once).
   const size_t kept_bytes = vq_.capacity() * sizeof(glm::dvec3) + (sx_.capacity() + sy_.capacity()) * sizeof(double) +
-                            simple_.capacity() +
+                            simple_.capacity() + sv_.capacity() * sizeof(ScreenVertex) +
                             (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
                             faces_.capacity() * sizeof(FaceRec) +
                             (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +

@@ -107,6 +107,11 @@ class Sweep {
   std::vector<glm::dvec3> vq_;  // view-space vertices
   std::vector<double> sx_, sy_;
   std::vector<uint8_t> simple_;  // vertex projects directly (in front, inside guard band)
+  struct ScreenVertex {
+    RasterVertex rv;  // screen position, depth-like and scalar-like attributes
+    uint32_t simple;  // as simple_
+  };
+  std::vector<ScreenVertex> sv_;
   std::vector<uint32_t> order_, rank_, prev_order_;
   std::vector<FaceRec> faces_;
   std::vector<uint32_t> tile_offsets_, tile_faces_;
