@@ -95,7 +95,7 @@ struct RenderOptions {
   double background[3] = {0, 0, 0};
   int initial_k = 16;       // list-length threshold K of the delayed compositing
   bool reuse_order = true;  // start the vertex sort from the previous frame's order
-  int threads = 1;          // image tiles rendered in parallel (1 = the calling thread only)
+  int threads = 1;          // threads of a frame (tiles, faces, binning; 1 = the calling thread only)
   // Leave out cells the transfer function makes invisible (tau = 0 over their
   // scalar range) and cells off screen; the image is bit-identical either way.
   bool skip_invisible = true;
