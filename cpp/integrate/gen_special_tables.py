@@ -36,10 +36,10 @@ DEG = {"erfcx": 6, "dawson": 8}
 BOUND = 4e-16    # max relative error accepted for each table
 # Series tiers (r, nd, nz): used for max(a, b) <= r (and above the previous r).
 SERIES_TIERS = [(2.0 ** -5.5, 6, 7), (2.0 ** -3, 8, 8), (1.0, 12, 12)]
-ZETA_FROM_WEIGHTS_MAX = 0.125  # zeta = 1 - (wf + wb) up to here (zeta ~ 1); 1 - 2 zh above
+THIN_TIER_MAX = 0.125  # tiers up to here: degree-1 terms from a and b, zeta = 1 - (wf + wb) (see Tier)
 SERIES_M = 34          # order of the exact series the tiers are fitted to (terms < 1e-33 at max(a, b) = 1)
 SERIES_METHOD_BOUND = [6e-17, 6e-17, 8e-17]   # max relative error of the fitted polynomials, per tier
-SERIES_BOUND = [4e-16, 4e-16, 6e-16]   # max relative error of wf, wb and zeta in double, per tier
+SERIES_BOUND = [4e-16, 4e-16, 5e-16]   # max relative error of wf, wb and zeta in double, per tier
 LOW_ORDER = 4    # the table integrator's short series, for max(a, b) <= LOW_R
 LOW_R = 2.0 ** -6
 
@@ -300,18 +300,20 @@ class Tier:
     """One tier's polynomials as the emitted code evaluates them.
     v[j]: coefficient pairs (d[i, 2j], d[i, 2j+1]), i = 0..nd-2j, of the vector V_j(s),
     evaluated as A(s^2) + s B(s^2) (even and odd i; Horner in s when of degree < 2);
-    (E, O) = sum_j (t^2)^j V_j(s). zv: pairs (z[2j], z[2j+1]) in u = s^2. The terms of
-    degree 1 (s / 4 - t / 12 = a / 3 + b / 6 in wf) are computed from a and b, so that the
-    rounding of s and t only touches the small rest."""
+    (E, O) = sum_j (t^2)^j V_j(s). zv: pairs (z[2j], z[2j+1]) in u = s^2, cz = zh - s / 4.
+    Thin tiers (r <= THIN_TIER_MAX): the terms of degree 1 (s / 4 - t / 12 = a / 3 + b / 6
+    in wf) are computed from a and b, so that the rounding of s and t only touches the
+    small rest; zeta = 1 - (wf + wb) (~1). Thicker: wf = s / 4 + (cz + dh) (s / 4 exact,
+    one rounding after the rest: the degree-1 terms no longer dominate), zeta = 1 - 2 zh."""
 
     def __init__(self, ex, r, nd, nz):
         self.r, self.nd, self.nz = r, nd, nz
         self.dcoef = {k: float(c) for k, c in fit_dh(ex, r, nd).items()}
         self.zcoef = {i: float(c) for i, c in fit_zh(ex, r, nz).items()}
-        # The terms of degree 1, s / 4 in zh and -t / 12 in dh, come from a and b directly
-        # (lin below): wf = a/3 + b/6 + ..., wb = a/6 + b/3 + ...; the vectors hold the rest.
+        # s / 4 in zh always, and -t / 12 in dh in thin tiers, are added apart (see above).
         assert self.zcoef[1] == 0.25 and self.dcoef[(0, 1)] == -1 / 12 and (1, 0) not in self.dcoef
-        d = lambda i, k: 0.0 if i + k <= 1 else self.dcoef.get((i, k), 0.0)
+        self.thin = r <= THIN_TIER_MAX
+        d = lambda i, k: 0.0 if i + k <= 1 and self.thin else self.dcoef.get((i, k), 0.0)
         z = lambda i: 0.0 if i <= 1 else self.zcoef.get(i, 0.0)
         self.v = [[(d(i, 2 * j), d(i, 2 * j + 1)) for i in range(nd - 2 * j + 1)] for j in range(nd // 2 + 1)]
         self.zv = [(z(2 * j), z(2 * j + 1)) for j in range(nz // 2 + 1)]
@@ -346,12 +348,13 @@ class Tier:
         dh = e0 + t * e1
         z0, z1 = horner(self.zv, u)
         cz = z0 + s * z1
-        third, sixth = 1 / 3, 1 / 6
-        wf = (a * third + b * sixth) + (cz + dh)
-        wb = (a * sixth + b * third) + (cz - dh)
-        if self.r <= ZETA_FROM_WEIGHTS_MAX:
+        if self.thin:
+            third, sixth = 1 / 3, 1 / 6
+            wf = (a * third + b * sixth) + (cz + dh)
+            wb = (a * sixth + b * third) + (cz - dh)
             return wf, wb, 1.0 - (wf + wb)
-        return wf, wb, (1.0 - 0.5 * s) - 2.0 * cz
+        q = 0.25 * s
+        return q + (cz + dh), q + (cz - dh), (1.0 - 0.5 * s) - 2.0 * cz
 
     def code(self, name):
         def pair(c):
@@ -363,7 +366,8 @@ class Tier:
                 e = f"{x} * ({e})" if c == (0.0, 0.0) else f"{pair(c)} + {x} * ({e})"
             return e
 
-        out = [f"inline void {name}(double a, double b, double s, double t, double* wf, double* wb, double* zeta) {{",
+        ab = "double a, double b" if self.thin else "double, double"
+        out = [f"inline void {name}({ab}, double s, double t, double* wf, double* wb, double* zeta) {{",
                "  typedef double V __attribute__((vector_size(16)));",
                "  const V vs = {s, s}, vu = vs * vs, vw = {t * t, t * t};"]
         for j, cs in enumerate(self.v):
@@ -376,14 +380,22 @@ class Tier:
             e = f"v{j} + vw * ({e})"
         out.append(f"  const V eo = {e};  // (E, O): dh = E + t O")
         out.append(f"  const V z = {horner(self.zv, 'vu')};  // zh - s / 4 = z0 + s z1")
-        out += ["  const double cz = z[0] + s * z[1], dh = eo[0] + t * eo[1];",
-                "  // The terms of degree 1 from a and b (no rounding of s and t in them), the rest added once.",
-                "  const V w = (V{a, a} * V{1.0 / 3, 1.0 / 6} + V{b, b} * V{1.0 / 6, 1.0 / 3}) + (V{cz, cz} + V{dh, -dh});",
-                "  *wf = w[0];",
-                "  *wb = w[1];",
-                "  *zeta = 1.0 - (w[0] + w[1]);" if self.r <= ZETA_FROM_WEIGHTS_MAX else
-                "  *zeta = (1.0 - 0.5 * s) - 2.0 * cz;  // 1 - 2 zh (1 - s / 2 is exact for s >= 1)",
-                "}"]
+        out.append("  const double cz = z[0] + s * z[1], dh = eo[0] + t * eo[1];")
+        if self.thin:
+            out += ["  // The terms of degree 1 from a and b (no rounding of s and t in them), the rest added once.",
+                    "  const V w = (V{a, a} * V{1.0 / 3, 1.0 / 6} + V{b, b} * V{1.0 / 6, 1.0 / 3}) + "
+                    "(V{cz, cz} + V{dh, -dh});",
+                    "  *wf = w[0];",
+                    "  *wb = w[1];",
+                    "  *zeta = 1.0 - (w[0] + w[1]);"]
+        else:
+            out += ["  // zh = s / 4 + cz (s / 4 exact); each weight rounds once after its smaller part.",
+                    "  const double q = 0.25 * s;",
+                    "  const V w = V{q, q} + (V{cz, cz} + V{dh, -dh});",
+                    "  *wf = w[0];",
+                    "  *wb = w[1];",
+                    "  *zeta = (1.0 - 0.5 * s) - 2.0 * cz;  // 1 - 2 zh (1 - s / 2 is exact for s >= 1)"]
+        out.append("}")
         return "\n".join(out)
 
 
@@ -500,7 +512,9 @@ def main():
     w(f"constexpr int kSeriesTiers = {len(tiers)};\n")
     w("constexpr double kSeriesTierMax[kSeriesTiers] = {" + ", ".join(repr(t.r) for t in tiers) + "};\n")
     w(f"constexpr double kSeriesMax = {tiers[-1].r!r};\n")
-    w("// Measured worst relative error of wf, wb and zeta of each tier (in double, vs mpmath).\n")
+    w("// Accepted (the tests' tolerance) and measured worst relative error of wf, wb and zeta\n")
+    w("// of each tier, in double against mpmath.\n")
+    w("constexpr double kSeriesTierBound[kSeriesTiers] = {" + ", ".join(f"{b!r}" for b in SERIES_BOUND) + "};\n")
     w("constexpr double kSeriesTierError[kSeriesTiers] = {" +
       ", ".join(f"{max(t.errors[1:]):.2g}" for t in tiers) + "};\n\n")
     for k, t in enumerate(tiers):

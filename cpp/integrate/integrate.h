@@ -50,9 +50,10 @@ void integrateTable(const TFTable& tf, double s0, double s1, double len, RayAccu
 
 // Colour weights of one linear piece: tau_f D = a, tau_b D = b (a, b >= 0).
 // C_seg = C_f * wf + C_b * wb, transmittance zeta = exp(-(a + b) / 2).
-// Relative error of wf, wb and zeta: a few 1e-16 for max(a, b) <= 1/8 (the series
-// tiers, special_tables.h states each one's), ~1e-13 at worst up to 1, ~3e-15 above.
-// a or b NaN or > 1e200: opaque at the front (wf = 1, wb = 0, zeta = 0).
+// Relative error of wf, wb and zeta: <= 4e-16 for max(a, b) <= 1/8 and 5e-16 up to 1
+// (polynomial tiers, special_tables.h), ~4e-15 beyond (erfcx / Dawson closed forms;
+// zeta: exp of the rounded (a + b) / 2). a or b NaN or > 1e200: opaque at the front
+// (wf = 1, wb = 0, zeta = 0).
 // Inline: the thin pieces, nearly all of a render, cost no call in the renderer.
 inline void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta) {
   if (special::seriesWeights(a, b, wf, wb, zeta)) return;

@@ -4,7 +4,7 @@
 // Series tiers of the colour weights (the fit alone / wf, wb, zeta in double):
 //   0: 0 < max(a, b) <= 0.0220971, dh degree 6, zh degree 7: 3.7e-17 / 3.1e-16, 3e-16, 6e-17
 //   1: 0.0220971 < max(a, b) <= 0.125, dh degree 8, zh degree 8: 4.1e-17 / 3.1e-16, 3.2e-16, 8.9e-17
-//   2: 0.125 < max(a, b) <= 1, dh degree 12, zh degree 12: 6.9e-17 / 4.3e-16, 5.1e-16, 3.1e-16
+//   2: 0.125 < max(a, b) <= 1, dh degree 12, zh degree 12: 6.9e-17 / 3.1e-16, 3.8e-16, 3.1e-16
 #pragma once
 
 namespace zsweep {
@@ -212,8 +212,10 @@ alignas(64) constexpr double kDawson[93][9] = {
 constexpr int kSeriesTiers = 3;
 constexpr double kSeriesTierMax[kSeriesTiers] = {0.02209708691207961, 0.125, 1.0};
 constexpr double kSeriesMax = 1.0;
-// Measured worst relative error of wf, wb and zeta of each tier (in double, vs mpmath).
-constexpr double kSeriesTierError[kSeriesTiers] = {3.1e-16, 3.2e-16, 5.1e-16};
+// Accepted (the tests' tolerance) and measured worst relative error of wf, wb and zeta
+// of each tier, in double against mpmath.
+constexpr double kSeriesTierBound[kSeriesTiers] = {4e-16, 4e-16, 5e-16};
+constexpr double kSeriesTierError[kSeriesTiers] = {3.1e-16, 3.2e-16, 3.8e-16};
 
 // Tier 0: max(a, b) <= 0.02209708691207961.
 inline void seriesTier0(double a, double b, double s, double t, double* wf, double* wb, double* zeta) {
@@ -253,10 +255,10 @@ inline void seriesTier1(double a, double b, double s, double t, double* wf, doub
 }
 
 // Tier 2: max(a, b) <= 1.0.
-inline void seriesTier2(double a, double b, double s, double t, double* wf, double* wb, double* zeta) {
+inline void seriesTier2(double, double, double s, double t, double* wf, double* wb, double* zeta) {
   typedef double V __attribute__((vector_size(16)));
   const V vs = {s, s}, vu = vs * vs, vw = {t * t, t * t};
-  const V v0 = (vu * (V{0.020833333333332996, -0.0031249999999998185} + vu * (V{0.0007812499999111835, -3.100198410530535e-05} + vu * (V{7.750494794056339e-06, -1.5070391686698405e-07} + vu * (V{3.7673352422206136e-08, -4.401500897388947e-10} + vu * (V{1.0895645579310276e-10, -8.13198995362727e-13} + vu * (V{1.3535784472611155e-13, 0.0}))))))) + vs * (V{0.0, 0.020833333333333332} + vu * (V{-0.005208333333324138, 0.000347222222219062} + vu * (V{-8.680555512238847e-05, 2.3251487305448424e-06} + vu * (V{-5.812849636792706e-07, 8.611421820347542e-09} + vu * (V{-2.150781966310848e-09, 2.02570131925154e-11} + vu * (V{-4.7067364983938275e-12, 2.2603463191290478e-14}))))));
+  const V v0 = (V{0.0, -0.08333333333333333} + vu * (V{0.020833333333332996, -0.0031249999999998185} + vu * (V{0.0007812499999111835, -3.100198410530535e-05} + vu * (V{7.750494794056339e-06, -1.5070391686698405e-07} + vu * (V{3.7673352422206136e-08, -4.401500897388947e-10} + vu * (V{1.0895645579310276e-10, -8.13198995362727e-13} + vu * (V{1.3535784472611155e-13, 0.0}))))))) + vs * (V{0.0, 0.020833333333333332} + vu * (V{-0.005208333333324138, 0.000347222222219062} + vu * (V{-8.680555512238847e-05, 2.3251487305448424e-06} + vu * (V{-5.812849636792706e-07, 8.611421820347542e-09} + vu * (V{-2.150781966310848e-09, 2.02570131925154e-11} + vu * (V{-4.7067364983938275e-12, 2.2603463191290478e-14}))))));
   const V v1 = (V{-0.004166666666665984, -0.00014880952380981805} + vu * (V{-0.00014880952353812468, -5.166997401237214e-06} + vu * (V{-1.2917450491560814e-06, -4.110149515547531e-08} + vu * (V{-5.471616576902325e-09, -1.584590999043241e-10} + vu * (V{-1.1511173276718685e-11, -4.0770951773779514e-13} + vu * (V{4.477379178203001e-14, 0.0})))))) + vs * (V{0.0010416666666427626, 3.720238095852161e-05} + vu * (V{1.5500990613656077e-05, 5.166999126595767e-07} + vu * (V{9.041481183141004e-08, 2.7405615177538796e-09} + vu * (V{2.875653786145192e-10, 8.235456456024983e-12} + vu * (V{-1.9749245693812063e-14, 1.7035890218060498e-14})))));
   const V v2 = (V{-4.133597846068902e-06, -9.394541112296426e-08} + vu * (V{-1.4091406461456278e-07, -3.161885454857387e-09} + vu * (V{-1.0328634837803985e-09, -2.3315034521675256e-11} + vu * (V{8.349823516559237e-12, -2.5799455499597203e-13} + vu * (V{4.787034422555453e-13, 0.0}))))) + vs * (V{1.0333988174111773e-06, 2.348640896450827e-08} + vu * (V{1.3688034009898282e-08, 3.016975339433945e-10} + vu * (V{4.6813170229868496e-11, 1.916993471911636e-12} + vu * (V{-3.58159605587615e-12, 2.9865894357423994e-14}))));
   const V v3 = (V{-1.8062953452162437e-09, -3.0125143465365374e-11} + vu * (V{-4.967321039129633e-11, -1.2429551726365164e-12} + vu * (V{1.4560214137924118e-11, -1.6085084957731134e-13} + vu * (V{1.1086432810767066e-12, 0.0})))) + vs * (V{4.48529244462229e-10, 7.626793905970777e-12} + vu * (V{-1.1723718428513572e-11, 3.767201872082892e-13} + vu * (V{-6.456556409706174e-12, 3.2076248329027283e-14})));
@@ -266,8 +268,9 @@ inline void seriesTier2(double a, double b, double s, double t, double* wf, doub
   const V eo = v0 + vw * (v1 + vw * (v2 + vw * (v3 + vw * (v4 + vw * (v5 + vw * (v6))))));  // (E, O): dh = E + t O
   const V z = vu * (V{-0.062499999999999646, 0.010416666666656612} + vu * (V{-0.0013020833332341652, 0.00013020833284333965} + vu * (V{-1.0850693031750505e-05, 7.750470309894265e-07} + vu * (V{-4.843751691850414e-08, 2.6886707075362223e-09} + vu * (V{-1.33236172135832e-10, 5.661405483112767e-12} + vu * (V{-1.6111806717971266e-13, 0.0}))))));  // zh - s / 4 = z0 + s z1
   const double cz = z[0] + s * z[1], dh = eo[0] + t * eo[1];
-  // The terms of degree 1 from a and b (no rounding of s and t in them), the rest added once.
-  const V w = (V{a, a} * V{1.0 / 3, 1.0 / 6} + V{b, b} * V{1.0 / 6, 1.0 / 3}) + (V{cz, cz} + V{dh, -dh});
+  // zh = s / 4 + cz (s / 4 exact); each weight rounds once after its smaller part.
+  const double q = 0.25 * s;
+  const V w = V{q, q} + (V{cz, cz} + V{dh, -dh});
   *wf = w[0];
   *wb = w[1];
   *zeta = (1.0 - 0.5 * s) - 2.0 * cz;  // 1 - 2 zh (1 - s / 2 is exact for s >= 1)

@@ -119,6 +119,26 @@ inline void refWeights(LD A, LD B, LD* wf, LD* wb) {
   *wf = acc[0], *wb = acc[1];
 }
 
+// The same weights by composite Gauss-Legendre over the piece itself, wf = int_0^1
+// (1 - x) tau(x) e^{-phi(x)} dx, wb = int_0^1 x tau(x) e^{-phi(x)} dx (positive
+// integrands, no cancellation): 5e-19 relative against mpmath for max(A, B) <= 50,
+// where the integrand is smooth on every panel (one panel per 2 units of depth).
+inline void refWeightsGL(LD A, LD B, LD* wf, LD* wb) {
+  const GaussLegendre& g = gl();
+  const int panels = 1 + static_cast<int>(std::ceil(std::max(A, B) / 2));
+  LD sf = 0, sb = 0;
+  for (int p = 0; p < panels; ++p) {
+    const LD h = 1.0L / panels, c = (p + 0.5L) * h;
+    for (int i = 0; i < GaussLegendre::kN; ++i) {
+      const LD x = c + h / 2 * g.x[i];
+      const LD e = g.w[i] * h / 2 * (A + (B - A) * x) * std::exp(-(A * x + (B - A) * x * x / 2));
+      sf += (1 - x) * e;
+      sb += x * e;
+    }
+  }
+  *wf = sf, *wb = sb;
+}
+
 // The contract's value at s: linear between points, constant beyond the ends,
 // the later point at a step.
 inline RefPoint refEval(const std::vector<RefPoint>& p, LD s) {
