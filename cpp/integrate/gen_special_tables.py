@@ -466,7 +466,7 @@ def series_tiers():
 def dispatch_code(tiers):
     out = ["// The colour weights of a linear piece (a, b >= 0) from the series tier for its",
            "// max(a, b); false (nothing written) if max(a, b) > kSeriesMax or a or b is NaN.",
-           "inline bool seriesWeights(double a, double b, double* wf, double* wb, double* zeta) {",
+           "__attribute__((always_inline)) inline bool seriesWeights(double a, double b, double* wf, double* wb, double* zeta) {",
            "  const double s = a + b, t = b - a;",
            "  const double h2 = s + __builtin_fabs(t);  // 2 max(a, b) to rounding; NaN if a or b is NaN",
            ]

@@ -278,7 +278,7 @@ inline void seriesTier2(double, double, double s, double t, double* wf, double* 
 
 // The colour weights of a linear piece (a, b >= 0) from the series tier for its
 // max(a, b); false (nothing written) if max(a, b) > kSeriesMax or a or b is NaN.
-inline bool seriesWeights(double a, double b, double* wf, double* wb, double* zeta) {
+__attribute__((always_inline)) inline bool seriesWeights(double a, double b, double* wf, double* wb, double* zeta) {
   const double s = a + b, t = b - a;
   const double h2 = s + __builtin_fabs(t);  // 2 max(a, b) to rounding; NaN if a or b is NaN
   if (h2 <= 0.04419417382415922) {
