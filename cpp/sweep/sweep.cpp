@@ -680,7 +680,7 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
   const uint32_t K = w.k;
   const int ox = w.ox, oy = w.oy, tw = w.w;
   // Counters stay in registers for the face and are added once.
-  uint64_t hist[4] = {0, 0, 0, 0}, n = 0;
+  uint64_t h0 = 0, h1 = 0, h2 = 0, n = 0;
   uint32_t longest = 0;
   int box[4];
   const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) ZSWEEP_INLINE {
@@ -689,14 +689,19 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
     s = std::min(smax, std::max(smin, s));
     const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
     const uint32_t depth = L.insert(p, z, float(s), flags);
-    ++hist[depth < 3 ? depth : 3];
+    h0 += depth == 0;
+    h1 += depth == 1;
+    h2 += depth == 2;
     ++n;
     longest = std::max(longest, L.count(p));
   }, box);
   if (!any) return;
   L.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
   RenderStats& st = w.stats;
-  for (int k = 0; k < 4; ++k) st.insertion_depth_histogram[k] += hist[k];
+  st.insertion_depth_histogram[0] += h0;
+  st.insertion_depth_histogram[1] += h1;
+  st.insertion_depth_histogram[2] += h2;
+  st.insertion_depth_histogram[3] += n - h0 - h1 - h2;
   st.intersections += n;
   st.max_list_length = std::max(st.max_list_length, longest);
   if (longest > K) w.k_trigger = true;
