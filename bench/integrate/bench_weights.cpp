@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     double res[2][2];
     for (int mode = 0; mode < 2; ++mode) {
       std::vector<double> t;
-      for (int r = 0; r < reps; ++r) {
+      for (int r = -3; r < reps; ++r) {  // 3 passes of warm-up (a JIT's tier-up under Node)
         const double t0 = nowNs();
         double s = 0, carry = 0;
         if (mode == 0) {
@@ -104,14 +104,21 @@ int main(int argc, char** argv) {
             s += z;
           }
         }
-        t.push_back((nowNs() - t0) / A.size());
+        if (r >= 0) t.push_back((nowNs() - t0) / A.size());
         sink += s;
       }
       std::sort(t.begin(), t.end());
       res[mode][0] = t.front(), res[mode][1] = t[t.size() / 2];
     }
-    std::printf("%-46s %10.2f / %-10.2f %10.2f / %-10.2f\n", name, res[0][0], res[0][1], res[1][0], res[1][1]);
+    if (name) std::printf("%-46s %10.2f / %-10.2f %10.2f / %-10.2f\n", name, res[0][0], res[0][1], res[1][0], res[1][1]);
   };
+  {
+    // Warm-up through the timing code itself (under Node the optimizing tier replaces
+    // the first-run code of a function only on its later calls), results not printed.
+    std::mt19937_64 rng(1);
+    for (size_t i = 0; i < n; ++i) kDists[4].gen(rng, &A[i], &B[i]);
+    for (int w = 0; w < 3; ++w) timeAll(nullptr);
+  }
   for (const Dist& d : kDists) {
     if (!filter.empty() && !std::strstr(d.name, filter.c_str())) continue;
     A.resize(n), B.resize(n);
