@@ -4,7 +4,7 @@ Dawson's integral, and the tiered series of the colour weights of a linear
 piece (seriesWeights, the exact integrator's path for max(a, b) <= SERIES_TIERS[-1]).
 
 Run: python3 cpp/integrate/gen_special_tables.py > cpp/integrate/special_tables.h
-(about a minute). Needs mpmath (only to generate; the C++ has no dependency).
+(about 80 s). Needs mpmath (only to generate; the C++ has no dependency).
 The script checks every table against mpmath in double-precision evaluation and
 fails if the relative error exceeds the bound stated in the header.
 
