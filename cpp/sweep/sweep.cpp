@@ -543,7 +543,7 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
     }
     const size_t ch = task - 1;
     const size_t k0 = WorkerPool::chunkBegin(nk, nchunks, ch), k1 = WorkerPool::chunkBegin(nk, nchunks, ch + 1);
-    SkipCounts& sc = counts[ch];
+    SkipCounts sc;  // here, not in counts: chunks on other threads write next to it
     markSkippedCells(k0, k1, skip_invisible, &sc);
     uint32_t* count = place.get() + ch * nv;
     std::fill(count, count + nv, 0u);
@@ -553,6 +553,7 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
         ++count[std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]})];
       });
     }
+    counts[ch] = sc;
   });
   for (const SkipCounts& sc : counts) {
     stats->cells_skipped_offscreen += sc.offscreen;
@@ -875,8 +876,14 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   // a shared counter, each with its own lists, and write disjoint pixels.
   const int ntiles = tiles_x_ * tiles_y_;
   const int nthreads = ntiles > 1 ? std::max(1, std::min(pool_.threads(), ntiles)) : 1;
-  std::vector<TileWorker> workers(static_cast<size_t>(nthreads));
-  std::vector<size_t> peak(static_cast<size_t>(nthreads), 0);
+  // Each worker's state on cache lines of its own: its lists and counters
+  // are written at every sample, and a neighbour's on the same line would
+  // bounce it between the cores.
+  struct alignas(128) Slot {
+    TileWorker w;
+    size_t peak = 0;  // largest list memory of a tile
+  };
+  std::vector<Slot> workers(static_cast<size_t>(nthreads));
   // With several threads, the busiest tiles (most faces) first, so that no
   // thread is left with a long tile at the end; tiles are independent and
   // their statistics sums and maxima, so the order changes nothing else.
@@ -890,10 +897,10 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   std::atomic<int> next{0};
   auto work = [&](int id) {
     if (id >= nthreads) return;
-    TileWorker& w = workers[size_t(id)];
+    TileWorker& w = workers[size_t(id)].w;
     for (int i; (i = next.fetch_add(1)) < ntiles;) {
       renderTile(w, tile_order[size_t(i)], opt);
-      peak[size_t(id)] = std::max(peak[size_t(id)], w.lists.bytes());
+      workers[size_t(id)].peak = std::max(workers[size_t(id)].peak, w.lists.bytes());
     }
   };
   tc = Clock::now();
@@ -905,14 +912,14 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   stats->threads_used = uint32_t(nthreads);
   size_t lists_peak = 0;
   for (int i = 0; i < nthreads; ++i) {
-    const RenderStats& ws = workers[size_t(i)].stats;
+    const RenderStats& ws = workers[size_t(i)].w.stats;
     stats->intersections += ws.intersections;
     stats->max_list_length = std::max(stats->max_list_length, ws.max_list_length);
     stats->threshold_doublings += ws.threshold_doublings;
     stats->final_k = std::max(stats->final_k, ws.final_k);
     stats->compositing_passes += ws.compositing_passes;
     for (int k = 0; k < 4; ++k) stats->insertion_depth_histogram[k] += ws.insertion_depth_histogram[k];
-    lists_peak += peak[size_t(i)];
+    lists_peak += workers[size_t(i)].peak;
   }
   // What the frame keeps, plus the largest of the temporaries of its phases
   // (sort, face collection, binning, tile lists: never alive at once).
