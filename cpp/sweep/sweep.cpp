@@ -116,9 +116,19 @@ constexpr size_t kMinVertexChunk = 16384, kMinCellChunk = 8192, kMinFaceChunk = 
 constexpr uint32_t kStage = 2048;
 }  // namespace
 
-void Sweep::transformVertices(const Mesh& mesh, const View& view) {
+void Sweep::viewVertices(const Mesh& mesh, const View& view) {
+  // View space first: the near plane and the eye's cell are found from it.
   const size_t n = mesh.num_points;
   vq_.resize(n);
+  const size_t nchunks = chunksFor(n, kMinVertexChunk, 1);
+  pool_.parallelFor(nchunks, [&](size_t ch) {
+    const size_t i1 = WorkerPool::chunkBegin(n, nchunks, ch + 1);
+    for (size_t i = WorkerPool::chunkBegin(n, nchunks, ch); i < i1; ++i) vq_[i] = view.toView(&mesh.points[3 * i]);
+  });
+}
+
+void Sweep::transformVertices(const Mesh& mesh, const View& view) {
+  const size_t n = mesh.num_points;
   sx_.resize(n);
   sy_.resize(n);
   simple_.resize(n);
@@ -129,8 +139,7 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   pool_.parallelFor(nchunks, [&](size_t ch) {
     const size_t i1 = WorkerPool::chunkBegin(n, nchunks, ch + 1);
     for (size_t i = WorkerPool::chunkBegin(n, nchunks, ch); i < i1; ++i) {
-      glm::dvec3 q = view.toView(&mesh.points[3 * i]);
-      vq_[i] = q;
+      const glm::dvec3 q = vq_[i];
       bool ok = !view.perspective || q.z >= zn_;
       double px = 0, py = 0;
       if (ok) {
@@ -252,7 +261,7 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
   const size_t n = mesh.num_points;
   const glm::dvec3 eye(0.0);
   double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < n; ++i) best = std::min(best, glm::length(view.toView(&mesh.points[3 * i])));
+  for (size_t i = 0; i < n; ++i) best = std::min(best, glm::length(vq_[i]));
   uint32_t tri[kMaxCellTriangles][3];
   for (size_t k = 0; k < mesh.kept.size(); ++k) {
     size_t c = mesh.kept[k];
@@ -260,7 +269,7 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
     const uint32_t* v = mesh.cellVertices(c);
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (int i = 0; i < cf.num_vertices; ++i) {
-      glm::dvec3 q = view.toView(&mesh.points[3 * size_t(v[i])]);
+      glm::dvec3 q = vq_[v[i]];
       lo = glm::min(lo, q);
       hi = glm::max(hi, q);
     }
@@ -269,9 +278,9 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
     int nt = cellTriangles(cf, v, tri);
     for (int t = 0; t < nt; ++t) {
       if (triangleCollapsed(tri[t])) continue;
-      best = std::min(best, pointTriangleDistance(eye, view.toView(&mesh.points[3 * size_t(tri[t][0])]),
-                                                  view.toView(&mesh.points[3 * size_t(tri[t][1])]),
-                                                  view.toView(&mesh.points[3 * size_t(tri[t][2])])));
+      best = std::min(best, pointTriangleDistance(eye, vq_[tri[t][0]],
+                                                  vq_[tri[t][1]],
+                                                  vq_[tri[t][2]]));
     }
   }
   const double diag = std::sqrt((mesh.bounds[1] - mesh.bounds[0]) * (mesh.bounds[1] - mesh.bounds[0]) +
@@ -885,6 +894,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   sort_tmp_bytes_ = collect_tmp_bytes_ = bin_tmp_bytes_ = 0;
 
   zn_ = 0;
+  viewVertices(mesh, view);
   if (view.perspective) setupPerspective(mesh, view);
   transformVertices(mesh, view);
   sortVertices(opt.reuse_order, stats);
@@ -988,7 +998,7 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
     const uint32_t* v = mesh.cellVertices(c);
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (int i = 0; i < cf.num_vertices; ++i) {
-      glm::dvec3 q = view.toView(&mesh.points[3 * size_t(v[i])]);
+      glm::dvec3 q = vq_[v[i]];
       lo = glm::min(lo, q);
       hi = glm::max(hi, q);
     }
@@ -997,7 +1007,7 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
     const int nt = cellTriangles(cf, v, tri);
     glm::dvec3 q[kMaxCellTriangles][3];
     for (int t = 0; t < nt; ++t)
-      for (int k = 0; k < 3; ++k) q[t][k] = view.toView(&mesh.points[3 * size_t(tri[t][k])]);
+      for (int k = 0; k < 3; ++k) q[t][k] = vq_[tri[t][k]];
     // Inside test: parity of crossings along one (slightly tilted) half-line.
     int crossings = 0;
     for (int t = 0; t < nt; ++t) {

@@ -66,6 +66,7 @@ class Sweep {
     int ox = 0, oy = 0, w = 0, h = 0;  // the tile's rectangle
   };
 
+  void viewVertices(const Mesh& mesh, const View& view);
   void transformVertices(const Mesh& mesh, const View& view);
   void sortVertices(bool reuse, RenderStats* stats);
   void setupPerspective(const Mesh& mesh, const View& view);
