@@ -28,8 +28,9 @@ namespace {
 using zsweep::Status;
 using zsweep::StatusCode;
 
-// Bump when the layout of an exported array (stats, load report, camera) changes.
-constexpr uint32_t kAbiVersion = 2;
+// Bump when the layout of an exported array (stats, load report, camera) or a
+// function's parameters change. 3: zs_set_options takes a memory budget.
+constexpr uint32_t kAbiVersion = 3;
 
 // zs_get_stats writes these f64 values, in this order:
 //  0 preprocess_ms   1 render_ms        2 sort_ms        3 order_reused (0/1)
@@ -245,7 +246,8 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_camera(Handle* h, const double* values) {
 EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t height,
                                             int32_t integrator, double bg_r, double bg_g,
                                             double bg_b, int32_t initial_k, int32_t reuse_order,
-                                            int32_t threads, int32_t skip_invisible) {
+                                            int32_t threads, int32_t skip_invisible,
+                                            double memory_budget_bytes) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
   if (integrator != 0 && integrator != 1 && integrator != 2)
     return fail(h, StatusCode::InvalidArgument, "integrator must be 0 (exact), 1 (paper) or 2 (table)");
@@ -262,6 +264,7 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t he
     // Without pthreads the core renders on the calling thread whatever this says.
     o.threads = threads < 1 ? threads : std::min(threads, zs_max_threads());
     o.skip_invisible = skip_invisible != 0;
+    o.memory_budget_bytes = memory_budget_bytes;
     return h->renderer.setOptions(o);
   });
 }

@@ -103,13 +103,15 @@ Status Renderer::render() {
   }
   if (I.options.memory_budget_bytes > 0) {
     const double need = Sweep::estimateFrameBytes(I.mesh, I.options) + double(I.mesh.memoryBytes());
-    if (need > I.options.memory_budget_bytes)
+    const double b = I.options.memory_budget_bytes;
+    const std::string budget = b >= 1048576 ? std::to_string(int64_t(b / 1048576)) + " MiB"
+                                            : std::to_string(int64_t(b)) + " bytes";
+    if (need > b)
       return Status::error(StatusCode::OutOfMemory,
                            "a " + std::to_string(I.options.width) + "x" + std::to_string(I.options.height) +
                                " render of this mesh needs about " + std::to_string(int64_t(need / 1048576)) +
-                               " MiB, more than the memory budget of " +
-                               std::to_string(int64_t(I.options.memory_budget_bytes / 1048576)) +
-                               " MiB; use a smaller image or a larger budget");
+                               " MiB, more than the memory budget of " + budget +
+                               "; use a smaller image or a larger budget");
   }
   {
     // A framebuffer beyond the address space (32-bit WASM) fails before any

@@ -81,3 +81,32 @@ test('memory that cannot grow any further is OUT_OF_MEMORY, and rendering goes o
     first.dispose();
   }
 }, 180_000);
+
+test('a frame over memoryBudgetBytes is refused before allocating, and nothing is lost', async () => {
+  const r = await scene();
+  try {
+    r.render();
+    const before = r.readPixels();
+    const memBefore = r.memoryBytes;
+    r.setOptions({ memoryBudgetBytes: 1024 });
+    expect(r.options.memoryBudgetBytes).toBe(1024);
+    const e = oomOf(() => r.render());
+    expect(e).toBeDefined();
+    expect(e!.message).toMatch(/needs about \d+ MiB, more than the memory budget of 1024 bytes/);
+    expect(r.memoryBytes).toBe(memBefore);
+    expect(r.readPixels()).toEqual(before);
+    // A budget the frame fits in, then none: the same image as before.
+    r.setOptions({ memoryBudgetBytes: 2 ** 30 });
+    r.render();
+    expect(r.readPixels()).toEqual(before);
+    r.setOptions({ memoryBudgetBytes: 0 });
+    r.render();
+    expect(r.readPixels()).toEqual(before);
+    for (const bad of [-1, Number.NaN, Infinity, '1e6']) {
+      expect(() => r.setOptions({ memoryBudgetBytes: bad as number })).toThrow(/memoryBudgetBytes/);
+    }
+    expect(r.options.memoryBudgetBytes).toBe(0);
+  } finally {
+    r.dispose();
+  }
+}, 120_000);

@@ -42,7 +42,7 @@ export interface ModuleOptions {
 }
 
 /** Layout versions this wrapper reads (cpp/bindings/wasm_api.cpp). */
-const ABI_VERSION = 2;
+const ABI_VERSION = 3;
 const STATS_FIELDS = 24;
 const LOAD_REPORT_FIELDS = 14;
 const CAMERA_FIELDS = 12;
@@ -523,6 +523,7 @@ export class ZSweepRenderer {
         o.reuseOrder ? 1 : 0,
         o.threads ?? 1,
         o.skipInvisible === false ? 0 : 1,
+        o.memoryBudgetBytes ?? 0,
       ),
     );
     this.#check(status);

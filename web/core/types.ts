@@ -52,6 +52,9 @@ export interface RenderOptions {
   threads?: number;
   /** Leave out invisible (tau = 0) and off-screen cells; the image is identical. Default true. */
   skipInvisible?: boolean;
+  /** Refuse (OUT_OF_MEMORY, nothing lost) a frame whose estimated memory, mesh included,
+   *  exceeds this many bytes; 0 (default): no budget but the 4 GB WebAssembly memory. */
+  memoryBudgetBytes?: number;
 }
 
 /** What the C++ core reports after setMesh. */

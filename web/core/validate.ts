@@ -195,7 +195,7 @@ export function mergeOptions(current: RenderOptions, partial: unknown): RenderOp
   const code = 'INVALID_ARGUMENT';
   if (!isRecord(partial)) throw new ZSweepError(code, `options must be an object, got ${describe(partial)}`);
   const out: RenderOptions = { ...current, background: [...current.background] };
-  const known = new Set(['width', 'height', 'integrator', 'background', 'initialK', 'reuseOrder', 'threads', 'skipInvisible']);
+  const known = new Set(['width', 'height', 'integrator', 'background', 'initialK', 'reuseOrder', 'threads', 'skipInvisible', 'memoryBudgetBytes']);
   for (const key of Object.keys(partial)) {
     if (!known.has(key)) throw new ZSweepError(code, `unknown render option "${key}"`);
   }
@@ -231,6 +231,13 @@ export function mergeOptions(current: RenderOptions, partial: unknown): RenderOp
       throw new ZSweepError(code, `option "skipInvisible" must be a boolean, got ${describe(partial.skipInvisible)}`);
     }
     out.skipInvisible = partial.skipInvisible;
+  }
+  if (partial.memoryBudgetBytes !== undefined) {
+    const v = partial.memoryBudgetBytes;
+    if (typeof v !== 'number' || !Number.isFinite(v) || v < 0) {
+      throw new ZSweepError(code, `option "memoryBudgetBytes" must be a finite number >= 0, got ${describe(v)}`);
+    }
+    out.memoryBudgetBytes = v;
   }
   return out;
 }

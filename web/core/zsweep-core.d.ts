@@ -49,6 +49,7 @@ export interface ZSweepWasmExports {
     reuseOrder: number,
     threads: number,
     skipInvisible: number,
+    memoryBudgetBytes: number,
   ): number;
   _zs_render(handle: number): number;
   _zs_rgba8(handle: number): number;
