@@ -31,6 +31,23 @@ constexpr int kMaxImageSize = 16384;
 // Bounding boxes narrower than this many samples are tested sample by sample.
 constexpr int kBoxTestWidth = 16;
 
+// std::nearbyint(v * kSubpixel): the snapping of every vertex the rasterizer
+// and the facing test use. Where nearbyint is a library call (x86-64 without
+// SSE4.1), the same in the default rounding mode: adding and taking away 2^52
+// rounds to an integer, ties to even; copysign keeps the sign of a zero;
+// larger magnitudes (and infinities, NaN) are integers already.
+inline double snapToSubpixel(double v) {
+  const double x = v * kSubpixel;
+#if defined(__SSE4_1__) || defined(__wasm__) || defined(__aarch64__)
+  return std::nearbyint(x);  // one instruction here
+#else
+  constexpr double k2p52 = 4503599627370496.0;
+  if (!(std::fabs(x) < k2p52)) return x;
+  const double r = x >= 0 ? (x + k2p52) - k2p52 : (x - k2p52) + k2p52;
+  return std::copysign(r, x);
+#endif
+}
+
 // A vertex in pixel units (x right, y down) with two attributes that are
 // affine in screen space (depth-like a1, scalar-like a2).
 struct RasterVertex {
@@ -89,8 +106,8 @@ inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
   using namespace raster_detail;
   double qx[3], qy[3];
   for (int i = 0; i < 3; ++i) {
-    qx[i] = std::nearbyint(v[i].x * kSubpixel);
-    qy[i] = std::nearbyint(v[i].y * kSubpixel);
+    qx[i] = snapToSubpixel(v[i].x);
+    qy[i] = snapToSubpixel(v[i].y);
   }
   const double half = kSubpixel / 2;
   if (!finite3(qx) || !finite3(qy)) return false;  // a vertex the view cannot place covers nothing
@@ -226,8 +243,8 @@ inline bool rasterTriangle(const RasterVertex v[3], int width, int height, Sink&
 inline void rasterBounds(const RasterVertex v[3], int* x0, int* y0, int* x1, int* y1) {
   double qx[3], qy[3];
   for (int i = 0; i < 3; ++i) {
-    qx[i] = std::nearbyint(v[i].x * kSubpixel);
-    qy[i] = std::nearbyint(v[i].y * kSubpixel);
+    qx[i] = snapToSubpixel(v[i].x);
+    qy[i] = snapToSubpixel(v[i].y);
   }
   using namespace raster_detail;
   if (!finite3(qx) || !finite3(qy)) {

@@ -78,7 +78,7 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   const double n = double(mesh.num_points), px = double(opt.width) * double(opt.height);
   double faces = 0;
   for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
-  const double per_vertex = sizeof(glm::dvec3) + 2 * sizeof(double) + 1 + sizeof(ScreenVertex) + 4 * sizeof(uint32_t);
+  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + 4 * sizeof(uint32_t);
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
@@ -91,9 +91,6 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
 
 void Sweep::releaseFrame() {
   vq_ = {};
-  sx_ = {};
-  sy_ = {};
-  simple_ = {};
   sv_ = {};
   faces_ = {};
   tile_offsets_ = {};
@@ -129,9 +126,6 @@ void Sweep::viewVertices(const Mesh& mesh, const View& view) {
 
 void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   const size_t n = mesh.num_points;
-  sx_.resize(n);
-  sy_.resize(n);
-  simple_.resize(n);
   sv_.resize(n);
   const double lo_x = -kGuardBand, hi_x = width_ + kGuardBand;
   const double lo_y = -kGuardBand, hi_y = height_ + kGuardBand;
@@ -146,11 +140,6 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
         view.toScreen(q, &px, &py);
         ok = px >= lo_x && px <= hi_x && py >= lo_y && py <= hi_y;
       }
-      sx_[i] = px;
-      sy_[i] = py;
-      simple_[i] = ok;
-      // What projecting a face needs of a vertex, in one place (faces visit
-      // vertices in no useful memory order).
       const double s = mesh.scalars[i];
       ScreenVertex& u = sv_[i];
       u.rv = {px, py, view.perspective ? 1.0 / q.z : q.z, view.perspective ? s / q.z : s};
@@ -405,9 +394,10 @@ void Sweep::markSkippedCells(size_t k0, size_t k1, bool skip_invisible, SkipCoun
     bool all_simple = true;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (int i = 0; i < n; ++i) {
-      all_simple &= simple_[v[i]] != 0;
-      x0 = std::min(x0, sx_[v[i]]); x1 = std::max(x1, sx_[v[i]]);
-      y0 = std::min(y0, sy_[v[i]]); y1 = std::max(y1, sy_[v[i]]);
+      const ScreenVertex& u = sv_[v[i]];
+      all_simple &= u.simple != 0;
+      x0 = std::min(x0, u.rv.x); x1 = std::max(x1, u.rv.x);
+      y0 = std::min(y0, u.rv.y); y1 = std::max(y1, u.rv.y);
     }
     // A margin of a pixel covers the snapping of vertices to 1/1024 pixel.
     if (all_simple && (x1 < -1 || y1 < -1 || x0 > width_ + 1 || y0 > height_ + 1)) {
@@ -427,26 +417,6 @@ void Sweep::markSkippedCells(size_t k0, size_t k1, bool skip_invisible, SkipCoun
     }
   }
 }
-
-namespace {
-
-// std::nearbyint(v * kSubpixel), the rasterizer's snapping; where that is a
-// library call (x86-64 without SSE4.1), in the default rounding mode: adding and taking away 2^52
-// rounds to an integer, ties to even, exactly as nearbyint does; copysign
-// keeps the sign of a zero; larger magnitudes (and infinities, NaN) are
-// integers already.
-inline double snap(double v) {
-  const double x = v * kSubpixel;
-#if defined(__SSE4_1__) || defined(__wasm__) || defined(__aarch64__)
-  return std::nearbyint(x);  // one instruction here
-#endif
-  constexpr double k2p52 = 4503599627370496.0;
-  if (!(std::fabs(x) < k2p52)) return x;
-  const double r = x >= 0 ? (x + k2p52) - k2p52 : (x - k2p52) + k2p52;
-  return std::copysign(r, x);
-}
-
-}  // namespace
 
 template <bool kFlags, class Emit>
 void Sweep::visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Emit&& emit) const {
@@ -479,10 +449,10 @@ void Sweep::visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Em
         // use their view-space normal (the view frame is left-handed, hence
         // the minus).
         double facing;
-        if (simple_[t[0]] && simple_[t[1]] && simple_[t[2]]) {
-          const double x0 = snap(sx_[t[0]]), y0 = snap(sy_[t[0]]);
-          const double x1 = snap(sx_[t[1]]), y1 = snap(sy_[t[1]]);
-          const double x2 = snap(sx_[t[2]]), y2 = snap(sy_[t[2]]);
+        if (sv_[t[0]].simple & sv_[t[1]].simple & sv_[t[2]].simple) {
+          const double x0 = snapToSubpixel(sv_[t[0]].rv.x), y0 = snapToSubpixel(sv_[t[0]].rv.y);
+          const double x1 = snapToSubpixel(sv_[t[1]].rv.x), y1 = snapToSubpixel(sv_[t[1]].rv.y);
+          const double x2 = snapToSubpixel(sv_[t[2]].rv.x), y2 = snapToSubpixel(sv_[t[2]].rv.y);
           facing = ((x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)) * outward;
         } else {
           const glm::dvec3& p0 = vq_[t[0]];
@@ -970,8 +940,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   }
   // What the frame keeps, plus the largest of the temporaries of its phases
   // (sort, face collection, binning, tile lists: never alive at once).
-  const size_t kept_bytes = vq_.capacity() * sizeof(glm::dvec3) + (sx_.capacity() + sy_.capacity()) * sizeof(double) +
-                            simple_.capacity() + sv_.capacity() * sizeof(ScreenVertex) +
+  const size_t kept_bytes = vq_.capacity() * sizeof(glm::dvec3) + sv_.capacity() * sizeof(ScreenVertex) +
                             (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
                             faces_.capacity() * sizeof(FaceRec) +
                             (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +

@@ -106,11 +106,11 @@ class Sweep {
   int width_ = 0, height_ = 0, tiles_x_ = 0, tiles_y_ = 0;
   double zn_ = 0;  // perspective near plane (view depth), chosen so no face is lost
   std::vector<glm::dvec3> vq_;  // view-space vertices
-  std::vector<double> sx_, sy_;
-  std::vector<uint8_t> simple_;  // vertex projects directly (in front, inside guard band)
+  // What projecting a face needs of a vertex, in one record (faces visit
+  // vertices in no useful memory order).
   struct ScreenVertex {
     RasterVertex rv;  // screen position, depth-like and scalar-like attributes
-    uint32_t simple;  // as simple_
+    uint32_t simple;  // projects directly: in front of the near plane, inside the guard band
   };
   std::vector<ScreenVertex> sv_;
   std::vector<uint32_t> order_, rank_, prev_order_;
