@@ -113,9 +113,13 @@ test('range controls set the scalar range the TF spans, and reset it to the data
   await min.press('Enter');
   await max.fill('0.9');
   await max.press('Enter');
-  await expect.poll(async () => (await page.evaluate(() => window.__zsweep.viewer.transferFunction!)).points[0][0]).toBe(0.5);
-  const pts = (await page.evaluate(() => window.__zsweep.viewer.transferFunction!)).points;
-  expect(pts[pts.length - 1][0]).toBe(0.9);
+  // Both edits reach the viewer asynchronously: wait for the pair, not for the first alone.
+  await expect
+    .poll(async () => {
+      const pts = (await page.evaluate(() => window.__zsweep.viewer.transferFunction!)).points;
+      return [pts[0][0], pts[pts.length - 1][0]];
+    })
+    .toEqual([0.5, 0.9]);
   // min >= max is refused and flagged; the model keeps its range.
   await min.fill('2');
   await min.press('Enter');
