@@ -1,6 +1,6 @@
 // Renders one benchmark scene natively and reports timings and memory as JSON.
 //
-//   zsweep_bench_native MESH.bin PARAMS.txt OUT.json [LAST.rgba]
+//   zsweep_bench_native MESH.bin PARAMS.txt OUT.json [LAST.rgba]   (also writes LAST.rgba.f32)
 //
 // MESH.bin (little-endian, written by bench/speed/lib/scene.mjs):
 //   char[8] "ZSMESH01"; u32 num_points, num_cells, connectivity_size;
@@ -179,6 +179,10 @@ int main(int argc, char** argv) {
     std::ofstream of(argv[4], std::ios::binary);
     of.write(reinterpret_cast<const char*>(r.rgba8()), std::streamsize(size_t(r.width()) * r.height() * 4));
     if (!of) return fail(std::string("cannot write ") + argv[4]);
+    // The float image beside it: a stricter check that a change to the core is exact.
+    std::ofstream ff(std::string(argv[4]) + ".f32", std::ios::binary);
+    ff.write(reinterpret_cast<const char*>(r.rgbaFloat()), std::streamsize(size_t(r.width()) * r.height() * 4 * sizeof(float)));
+    if (!ff) return fail(std::string("cannot write ") + argv[4] + ".f32");
   }
   std::string full_json = "null";
   if (fullsort) {
