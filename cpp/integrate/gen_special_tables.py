@@ -4,7 +4,7 @@ Dawson's integral, and the tiered series of the colour weights of a linear
 piece (seriesWeights, the exact integrator's path for max(a, b) <= SERIES_TIERS[-1]).
 
 Run: python3 cpp/integrate/gen_special_tables.py > cpp/integrate/special_tables.h
-(about 80 s). Needs mpmath (only to generate; the C++ has no dependency).
+(about 80 s). special_tables.cpp holds the one definition of its coefficient arrays. Needs mpmath (only to generate; the C++ has no dependency).
 The script checks every table against mpmath in double-precision evaluation and
 fails if the relative error exceeds the bound stated in the header.
 
@@ -356,9 +356,12 @@ class Tier:
         q = 0.25 * s
         return q + (cz + dh), q + (cz - dh), (1.0 - 0.5 * s) - 2.0 * cz
 
-    def code(self, name):
+    def code(self, name, table):
+        """The tier's function; its coefficient pairs go into `table` (a list of
+        pairs) and are read from the array `name`Coef, see main()."""
         def pair(c):
-            return f"V{{{c[0]!r}, {c[1]!r}}}"
+            table.append(c)
+            return f"c[{len(table) - 1}]"
 
         def horner(cs, x):
             e = pair(cs[-1])
@@ -368,7 +371,8 @@ class Tier:
 
         ab = "double a, double b" if self.thin else "double, double"
         out = [f"inline void {name}({ab}, double s, double t, double* wf, double* wb, double* zeta) {{",
-               "  typedef double V __attribute__((vector_size(16)));",
+               "  typedef V2 V;",
+               f"  const V* c = {name}Coef;",
                "  const V vs = {s, s}, vu = vs * vs, vw = {t * t, t * t};"]
         for j, cs in enumerate(self.v):
             if len(cs) < 3:
@@ -382,8 +386,10 @@ class Tier:
         out.append(f"  const V z = {horner(self.zv, 'vu')};  // zh - s / 4 = z0 + s z1")
         out.append("  const double cz = z[0] + s * z[1], dh = eo[0] + t * eo[1];")
         if self.thin:
+            third = pair((1 / 3, 1 / 6))
+            sixth = pair((1 / 6, 1 / 3))
             out += ["  // The terms of degree 1 from a and b (no rounding of s and t in them), the rest added once.",
-                    "  const V w = (V{a, a} * V{1.0 / 3, 1.0 / 6} + V{b, b} * V{1.0 / 6, 1.0 / 3}) + "
+                    f"  const V w = (V{{a, a}} * {third} + V{{b, b}} * {sixth}) + "
                     "(V{cz, cz} + V{dh, -dh});",
                     "  *wf = w[0];",
                     "  *wb = w[1];",
@@ -517,9 +523,23 @@ def main():
     w("constexpr double kSeriesTierBound[kSeriesTiers] = {" + ", ".join(f"{b!r}" for b in SERIES_BOUND) + "};\n")
     w("constexpr double kSeriesTierError[kSeriesTiers] = {" +
       ", ".join(f"{max(t.errors[1:]):.2g}" for t in tiers) + "};\n\n")
+    # The tiers' coefficients are arrays defined in one translation unit
+    # (special_tables.cpp defines ZSWEEP_SPECIAL_TABLES_DEFINE), so the compiler
+    # of the callers cannot see the values and reads them from memory: as
+    # literals, V8 materializes every constant with two or three instructions
+    # and keeps the lot in stack slots (measured: a fifth of a WASM frame).
+    w("typedef double V2 __attribute__((vector_size(16)));\n\n")
     for k, t in enumerate(tiers):
+        coef = []
+        fn = t.code(f"seriesTier{k}", coef)
         w(f"// Tier {k}: max(a, b) <= {t.r!r}.\n")
-        w(t.code(f"seriesTier{k}") + "\n\n")
+        w(f"extern const V2 seriesTier{k}Coef[{len(coef)}];\n")
+        w("#ifdef ZSWEEP_SPECIAL_TABLES_DEFINE\n")
+        w(f"alignas(16) const V2 seriesTier{k}Coef[{len(coef)}] = {{\n")
+        for c in coef:
+            w(f"    {{{c[0]!r}, {c[1]!r}}},\n")
+        w("};\n#endif\n")
+        w(fn + "\n\n")
     w(dispatch_code(tiers) + "\n\n")
     w(f"// Order {LOW_ORDER} of the Taylor series of the weights in a, b, for the table integrator:\n")
     w(f"// relative error {lo_w:.2g} for max(a, b) <= kThinLowMax.\n")

@@ -687,31 +687,182 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
   if (longest > K) w.k_trigger = true;
 }
 
+namespace {
+
+// The ray state of one pixel in locals while its list is walked (the compiler
+// cannot keep it in registers through stores to the pixel array).
+struct Ray {
+  RayAccum acc;
+  double last_z, last_s;
+  detail::Cursor last_tf;
+  bool has_last, inside;
+  uint32_t last_flags;
+  explicit Ray(const PixelState& px)
+      : last_z(px.last_z), last_s(px.last_s), last_tf(px.last_tf), has_last(px.has_last), inside(px.inside),
+        last_flags(px.last_flags) {
+    acc.r = px.r; acc.g = px.g; acc.b = px.b; acc.T = px.T;
+  }
+  void store(PixelState& px) const {
+    px.r = acc.r; px.g = acc.g; px.b = acc.b; px.T = acc.T;
+    px.last_z = last_z;
+    px.last_s = float(last_s);
+    px.last_tf = last_tf;
+    px.has_last = has_last;
+    px.inside = inside;
+    px.last_flags = uint8_t(last_flags);
+  }
+  // Whether the segment from the last intersection to nd is integrated, and
+  // its path-length ends t0 < t1 (only t1 > 0 counts: in front of the eye).
+  bool segment(const ListEntry& nd, double tscale, double* t0, double* t1) const {
+    if (!has_last || !inside || ((last_flags & kSkipAfter) && (nd.flags & kSkipBefore))) return false;
+    *t0 = last_z * tscale;
+    *t1 = nd.z * tscale;
+    return *t1 > 0 && *t1 > *t0;
+  }
+  void advance(const ListEntry& nd, const detail::Cursor& cur) {
+    inside ^= (nd.flags & kFlipsInside) != 0;
+    last_flags = nd.flags;
+    last_z = nd.z;
+    last_s = nd.s;
+    last_tf = cur;
+    has_last = true;
+  }
+};
+
+// Walks the n entries of a list up to depth zl with integrate(tf, c0, c1, s0,
+// s1, len, acc) per segment; returns how many it consumed.
+template <class Integrate>
+uint32_t walkSegments(const TFTable& tf, const TFLookup& lookup, Ray& ray, const ListEntry* e, uint32_t n,
+                      double tscale, double zl, Integrate integrate) {
+  uint32_t i = 0;
+  for (; i < n && e[i].z <= zl; ++i) {
+    const ListEntry nd = e[i];
+    const detail::Cursor cur = lookup.at(nd.s);
+    double t0, t1;
+    if (ray.segment(nd, tscale, &t0, &t1)) {
+      if (t0 < 0) {
+        // Only the part in front of the eye counts.
+        const double s0 = ray.last_s + (double(nd.s) - ray.last_s) * (-t0 / (t1 - t0));
+        integrate(tf, lookup.at(s0), cur, s0, nd.s, t1, ray.acc);
+      } else {
+        integrate(tf, ray.last_tf, cur, ray.last_s, nd.s, t1 - t0, ray.acc);
+      }
+    }
+    ray.advance(nd, cur);
+  }
+  return i;
+}
+
+// walkSegments for integrateBetween with weights W, the same result bit for
+// bit, in batches of segments: first every segment's kind, ends and colours,
+// then the weights of the pieces (independent of each other and of the ray,
+// so their long polynomial chains overlap instead of waiting on one another),
+// then the front-to-back accumulation in order.
+template <class W>
+uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const ListEntry* e, uint32_t n,
+                    double tscale, double zl, W weights) {
+  constexpr uint32_t kBatch = 16;
+  // A linear piece with no breakpoint inside: colour weights at optical
+  // depths a, b (at least one non-zero) and the end colours.
+  struct Piece {
+    double a, b, wf, wb, zeta;
+    double fr, fg, fb, kr, kg, kb;
+    uint32_t split;  // 0, or 1 + index into `splits`
+  };
+  // A segment for integrateBetween's general path.
+  struct Split {
+    detail::Cursor c0, c1;
+    double s0, s1, len;
+  };
+  Piece pc[kBatch];
+  Split sp[kBatch];
+  uint32_t i = 0;
+  while (i < n && e[i].z <= zl) {
+    uint32_t np = 0, ns = 0;
+    for (; i < n && e[i].z <= zl && np < kBatch; ++i) {
+      const ListEntry nd = e[i];
+      const detail::Cursor cur = lookup.at(nd.s);
+      double t0, t1;
+      if (ray.segment(nd, tscale, &t0, &t1)) {
+        if (t0 >= 0 && ray.last_tf.u == cur.u && !ray.last_tf.at_point && !cur.at_point) {
+          // integrateBetween's direct case (len > 0: t1 > t0, with gradual underflow).
+          const double len = t1 - t0;
+          const double a = ray.last_tf.v.t * len, b = cur.v.t * len;
+          if (!(a == 0 && b == 0)) {  // else invisible: zeta = 1, no colour
+            Piece& q = pc[np++];
+            q.a = a; q.b = b;
+            q.fr = ray.last_tf.v.r; q.fg = ray.last_tf.v.g; q.fb = ray.last_tf.v.b;
+            q.kr = cur.v.r; q.kg = cur.v.g; q.kb = cur.v.b;
+            q.split = 0;
+          }
+        } else {
+          Split& x = sp[ns];
+          if (t0 < 0) {
+            // Only the part in front of the eye counts.
+            x.s0 = ray.last_s + (double(nd.s) - ray.last_s) * (-t0 / (t1 - t0));
+            x.c0 = lookup.at(x.s0);
+            x.len = t1;
+          } else {
+            x.s0 = ray.last_s;
+            x.c0 = ray.last_tf;
+            x.len = t1 - t0;
+          }
+          x.c1 = cur;
+          x.s1 = nd.s;
+          pc[np++].split = ++ns;
+        }
+      }
+      ray.advance(nd, cur);
+    }
+    for (uint32_t k = 0; k < np; ++k)
+      if (!pc[k].split) weights(pc[k].a, pc[k].b, &pc[k].wf, &pc[k].wb, &pc[k].zeta);
+    RayAccum& acc = ray.acc;
+    for (uint32_t k = 0; k < np; ++k) {
+      const Piece& q = pc[k];
+      if (q.split) {
+        const Split& x = sp[q.split - 1];
+        detail::integrateBetween(tf, x.c0, x.c1, x.s0, x.s1, x.len, acc, weights);
+      } else if (acc.T != 0) {
+        acc.r += acc.T * (q.fr * q.wf + q.kr * q.wb);
+        acc.g += acc.T * (q.fg * q.wf + q.kg * q.wb);
+        acc.b += acc.T * (q.fb * q.wf + q.kb * q.wb);
+        acc.T *= q.zeta;
+      }
+    }
+  }
+  return i;
+}
+
+}  // namespace
+
 uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
+  const TFTable& tf = *tf_;
+  const TFLookup& lookup = tf_lookup_;
   switch (integrator_) {
     case Integrator::Paper:
-      return compositeWith(w, zlimit, final, [](const TFTable& tf, const detail::Cursor&, const detail::Cursor&,
-                                                double s0, double s1, double len, RayAccum& acc) {
-        integratePaper(tf, s0, s1, len, acc);
+      return compositeWith(w, zlimit, final, [&](Ray& ray, const ListEntry* e, uint32_t n, double tscale, double zl) {
+        return walkSegments(tf, lookup, ray, e, n, tscale, zl,
+                            [](const TFTable& t, const detail::Cursor&, const detail::Cursor&, double s0, double s1,
+                               double len, RayAccum& acc) { integratePaper(t, s0, s1, len, acc); });
       });
     case Integrator::PreintegratedTable:
-      return compositeWith(w, zlimit, final, [](const TFTable& tf, const detail::Cursor& c0, const detail::Cursor& c1,
-                                                double s0, double s1, double len, RayAccum& acc) {
-        detail::integrateBetween(tf, c0, c1, s0, s1, len, acc, tableSegmentWeights);
+      return compositeWith(w, zlimit, final, [&](Ray& ray, const ListEntry* e, uint32_t n, double tscale, double zl) {
+        return walkPieces(tf, lookup, ray, e, n, tscale, zl, tableSegmentWeights);
       });
     default:
-      return compositeWith(w, zlimit, final, [](const TFTable& tf, const detail::Cursor& c0, const detail::Cursor& c1,
-                                                double s0, double s1, double len, RayAccum& acc) {
-        detail::integrateBetween(tf, c0, c1, s0, s1, len, acc, linearSegmentWeights);
+      return compositeWith(w, zlimit, final, [&](Ray& ray, const ListEntry* e, uint32_t n, double tscale, double zl) {
+        return walkPieces(tf, lookup, ray, e, n, tscale, zl,
+                          [](double a, double b, double* wf, double* wb, double* zeta) ZSWEEP_INLINE {
+                            linearSegmentWeights(a, b, wf, wb, zeta);
+                          });
       });
   }
 }
 
-template <class Integrate>
-uint32_t Sweep::compositeWith(TileWorker& w, double zlimit, bool final, Integrate integrate) {
+template <class Walk>
+uint32_t Sweep::compositeWith(TileWorker& w, double zlimit, bool final, Walk walk) {
   ++w.stats.compositing_passes;
   PixelLists& L = w.lists;
-  const TFTable& tf = *tf_;
   const double zl = final ? std::numeric_limits<double>::max() : zlimit;
   uint32_t max_left = 0;
   const int bx0 = L.x0, bx1 = L.x1, by0 = L.y0, by1 = L.y1;
@@ -722,49 +873,10 @@ uint32_t Sweep::compositeWith(TileWorker& w, double zlimit, bool final, Integrat
       const double hz = L.headZ(p);
       if (hz == std::numeric_limits<double>::infinity()) continue;
       if (hz <= zl) {
-        // The ray's state in locals for the walk (the compiler cannot keep it
-        // in registers through stores to the pixel array), written back once.
         PixelState& px = L.pixel(p);
-        const double tscale = w.tscale[p];
-        RayAccum acc;
-        acc.r = px.r; acc.g = px.g; acc.b = px.b; acc.T = px.T;
-        double last_z = px.last_z, last_s = px.last_s;
-        detail::Cursor last_tf = px.last_tf;
-        bool has_last = px.has_last, inside = px.inside;
-        uint32_t last_flags = px.last_flags;
-        const ListEntry* e = L.entries(p);
-        const uint32_t n = L.count(p);
-        uint32_t i = 0;
-        for (; i < n && e[i].z <= zl; ++i) {
-          const ListEntry nd = e[i];
-          const detail::Cursor cur = tf_lookup_.at(nd.s);
-          if (has_last && inside && !((last_flags & kSkipAfter) && (nd.flags & kSkipBefore))) {
-            const double t0 = last_z * tscale, t1 = nd.z * tscale;
-            if (t1 > 0 && t1 > t0) {
-              if (t0 < 0) {
-                // Only the part in front of the eye counts.
-                const double s0 = last_s + (double(nd.s) - last_s) * (-t0 / (t1 - t0));
-                integrate(tf, tf_lookup_.at(s0), cur, s0, nd.s, t1, acc);
-              } else {
-                integrate(tf, last_tf, cur, last_s, nd.s, t1 - t0, acc);
-              }
-            }
-          }
-          inside ^= (nd.flags & kFlipsInside) != 0;
-          last_flags = nd.flags;
-          last_z = nd.z;
-          last_s = nd.s;
-          last_tf = cur;
-          has_last = true;
-        }
-        L.consume(p, i);
-        px.r = acc.r; px.g = acc.g; px.b = acc.b; px.T = acc.T;
-        px.last_z = last_z;
-        px.last_s = float(last_s);
-        px.last_tf = last_tf;
-        px.has_last = has_last;
-        px.inside = inside;
-        px.last_flags = uint8_t(last_flags);
+        Ray ray(px);
+        L.consume(p, walk(ray, L.entries(p), L.count(p), w.tscale[p], zl));
+        ray.store(px);
       }
       const uint32_t left = L.count(p);
       if (left > 0) {

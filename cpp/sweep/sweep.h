@@ -93,8 +93,10 @@ class Sweep {
   void renderTile(TileWorker& w, int tile, const RenderOptions& opt);
   void rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax);
   uint32_t composite(TileWorker& w, double zlimit, bool final);
-  template <class Integrate>
-  uint32_t compositeWith(TileWorker& w, double zlimit, bool final, Integrate integrate);
+  // Composites every list of the tile up to zlimit (all if final) with
+  // walk(ray, entries, count, tscale, zlimit) -> entries consumed.
+  template <class Walk>
+  uint32_t compositeWith(TileWorker& w, double zlimit, bool final, Walk walk);
   void writeTile(const TileWorker& w, const RenderOptions& opt);
 
   // Per frame.
