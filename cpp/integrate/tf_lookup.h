@@ -2,14 +2,16 @@
 // instead of a binary search over the transfer-function points, with the very
 // same result.
 //
-// bin(s) = int((s - lo) * scale) is monotone in s. If no point falls in the
+// bin(s) = round((s - lo) * scale) is monotone in s. If no point falls in the
 // bin of s, every point with a lower bin is < s and every point with a higher
 // bin is > s, so the number of points <= s is the count of points in lower
 // bins, and s is at no point. Bins holding a point, and scalars outside
-// [lo, hi] (or NaN), take the binary search.
+// [lo, hi] (or NaN), take the binary search. The value comes from one record
+// per interval (the ends and slopes detail::lerpValue reads from five arrays).
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "integrate/split.h"
@@ -25,6 +27,16 @@ class TFLookup {
     bins_.assign(1, kDirty);
     lo_ = scale_ = 0;
     if (n < 2 || !(tf.s_[n - 1] > tf.s_[0])) return;
+    // Interval u (between points u - 1 and u), as lerpValue evaluates it.
+    iv_.assign(n, Interval());
+    for (size_t u = 1; u < n; ++u) {
+      Interval& v = iv_[u];
+      const size_t j = u - 1;
+      v.s0 = tf.s_[j];
+      v.inv = tf.inv_ds_[u];
+      v.base = {tf.r_[j], tf.g_[j], tf.b_[j], tf.tau_[j]};
+      v.d = {tf.r_[u] - tf.r_[j], tf.g_[u] - tf.g_[j], tf.b_[u] - tf.b_[j], tf.tau_[u] - tf.tau_[j]};
+    }
     const double scale = kBins / (tf.s_[n - 1] - tf.s_[0]);
     if (!(scale > 0 && scale < 1e300)) return;
     lo_ = tf.s_[0];
@@ -42,13 +54,16 @@ class TFLookup {
 
   detail::Cursor at(double s) const {
     const double x = (s - lo_) * scale_;
-    if (x >= 0 && x < double(bins_.size())) {  // false for NaN
-      const uint32_t e = bins_[int(x)];
+    if (x >= 0 && x <= kBins) {  // false for NaN
+      const uint32_t e = bins_[roundSmall(x)];
       if (e != kDirty) {
+        // A clean bin lies strictly between two points: 0 < e < n.
+        const Interval& v = iv_[e];
+        const double w = (s - v.s0) * v.inv;
         detail::Cursor c;
         c.u = e;
         c.at_point = false;
-        c.v = detail::valueIn(*tf_, e, s);
+        c.v = {v.base.r + w * v.d.r, v.base.g + w * v.d.g, v.base.b + w * v.d.b, v.base.t + w * v.d.t};
         return c;
       }
     }
@@ -58,13 +73,26 @@ class TFLookup {
  private:
   static constexpr int kBins = 1024;
   static constexpr uint32_t kDirty = 0xffffffffu;
-  int binOf(double s) const {
+  struct Interval {
+    double s0 = 0, inv = 0;
+    detail::Value base{}, d{};
+  };
+  // round(x) for 0 <= x <= kBins by the 1.5 * 2^52 trick: an add and a move,
+  // where a conversion to int costs WASM (V8) a range check as well.
+  static uint32_t roundSmall(double x) {
+    const double y = x + 6755399441055744.0;
+    uint64_t bits;
+    std::memcpy(&bits, &y, sizeof bits);
+    return uint32_t(bits);
+  }
+  uint32_t binOf(double s) const {
     const double x = (s - lo_) * scale_;
-    return x < 0 ? 0 : x >= kBins ? kBins : int(x);
+    return x < 0 ? 0 : x > kBins ? kBins : roundSmall(x);
   }
   const TFTable* tf_ = nullptr;
   double lo_ = 0, scale_ = 0;
   std::vector<uint32_t> bins_;
+  std::vector<Interval> iv_;
 };
 
 }  // namespace zsweep
