@@ -144,6 +144,7 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
       ScreenVertex& u = sv_[i];
       u.rv = {px, py, view.perspective ? 1.0 / q.z : q.z, view.perspective ? s / q.z : s};
       u.simple = ok;
+      u.s = mesh.scalars[i];
     }
   });
 }
@@ -284,14 +285,11 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
 
 int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const {
   const bool persp = view_->perspective;
-  {
-    const double s0 = mesh_->scalars[t[0]], s1 = mesh_->scalars[t[1]], s2 = mesh_->scalars[t[2]];
-    *smin = std::min({s0, s1, s2});
-    *smax = std::max({s0, s1, s2});
-  }
   const ScreenVertex& u0 = sv_[t[0]];
   const ScreenVertex& u1 = sv_[t[1]];
   const ScreenVertex& u2 = sv_[t[2]];
+  *smin = std::min({double(u0.s), double(u1.s), double(u2.s)});
+  *smax = std::max({double(u0.s), double(u1.s), double(u2.s)});
   if (u0.simple & u1.simple & u2.simple) {
     out[0][0] = u0.rv;
     out[0][1] = u1.rv;
@@ -924,8 +922,14 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
       }
   RasterVertex tris[10][3];
   uint32_t epoch = 0;
-  for (uint32_t i = tile_offsets_[tile]; i < tile_offsets_[tile + 1]; ++i) {
-    const FaceRec& f = faces_[tile_faces_[i]];
+  const uint32_t i0 = tile_offsets_[tile], i1 = tile_offsets_[tile + 1];
+  // The tile's faces are scattered over faces_: the next record is loaded one
+  // face ahead, so its cache miss overlaps this face's work (WASM has no
+  // prefetch instruction).
+  FaceRec next = i0 < i1 ? faces_[tile_faces_[i0]] : FaceRec{};
+  for (uint32_t i = i0; i < i1; ++i) {
+    const FaceRec f = next;
+    if (i + 1 < i1) next = faces_[tile_faces_[i + 1]];
     const uint32_t e = f.epoch_flags >> 3;
     if (e != epoch || w.k_trigger) {
       // Every face of this tile before f is projected and every later one

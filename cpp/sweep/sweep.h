@@ -113,6 +113,7 @@ class Sweep {
   struct ScreenVertex {
     RasterVertex rv;  // screen position, depth-like and scalar-like attributes
     uint32_t simple;  // projects directly: in front of the near plane, inside the guard band
+    float s;          // the scalar (in what was padding: one record less to fetch per vertex)
   };
   std::vector<ScreenVertex> sv_;
   std::vector<uint32_t> order_, rank_, prev_order_;
