@@ -683,6 +683,7 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
   st.intersections += n;
   st.max_list_length = std::max(st.max_list_length, longest);
   if (longest > K) w.k_trigger = true;
+  w.pending = std::max(w.pending, longest);
 }
 
 namespace {
@@ -910,6 +911,7 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
   w.h = std::min(kTileSize, height_ - w.oy);
   w.k = uint32_t(opt.initial_k);
   w.k_trigger = false;
+  w.pending = 0;
   w.lists.reset(w.w, w.h);
   w.tscale.resize(size_t(w.w) * w.h);
   for (int iy = 0; iy < w.h; ++iy)
@@ -931,7 +933,9 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
     const FaceRec f = next;
     if (i + 1 < i1) next = faces_[tile_faces_[i + 1]];
     const uint32_t e = f.epoch_flags >> 3;
-    if (e != epoch || w.k_trigger) {
+    // At a z-target only when some list holds 3K/4 entries: a pass costs a
+    // scan of the box and each flushed ray's state, so fuller passes pay.
+    if (w.k_trigger || (e != epoch && w.pending >= w.k - w.k / 4)) {
       // Every face of this tile before f is projected and every later one
       // lies at depth >= f's first vertex: entries up to there are final.
       const double ze = std::min({vq_[f.v[0]].z, vq_[f.v[1]].z, vq_[f.v[2]].z});
@@ -944,8 +948,9 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
         }
         w.k_trigger = false;
       }
-      epoch = e;
+      w.pending = left;
     }
+    epoch = e;
     double smin, smax;
     const int nt = projectFace(f.v, tris, &smin, &smax);
     for (int k = 0; k < nt; ++k) rasterize(w, tris[k], f.epoch_flags & 7u, smin, smax);

@@ -63,6 +63,7 @@ class Sweep {
     RenderStats stats;
     uint32_t k = 16;
     bool k_trigger = false;
+    uint32_t pending = 0;  // longest list since the last compositing pass
     int ox = 0, oy = 0, w = 0, h = 0;  // the tile's rectangle
   };
 
