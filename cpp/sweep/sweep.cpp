@@ -78,7 +78,7 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   const double n = double(mesh.num_points), px = double(opt.width) * double(opt.height);
   double faces = 0;
   for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
-  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + 4 * sizeof(uint32_t);
+  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + sizeof(PixelBounds) + 4 * sizeof(uint32_t);
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
@@ -92,6 +92,7 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
 void Sweep::releaseFrame() {
   vq_ = {};
   sv_ = {};
+  pb_ = {};
   faces_ = {};
   tile_offsets_ = {};
   tile_faces_ = {};
@@ -127,6 +128,7 @@ void Sweep::viewVertices(const Mesh& mesh, const View& view) {
 void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   const size_t n = mesh.num_points;
   sv_.resize(n);
+  pb_.resize(n);
   const double lo_x = -kGuardBand, hi_x = width_ + kGuardBand;
   const double lo_y = -kGuardBand, hi_y = height_ + kGuardBand;
   const size_t nchunks = chunksFor(n, kMinVertexChunk, 1);
@@ -144,6 +146,17 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
       ScreenVertex& u = sv_[i];
       u.rv = {px, py, view.perspective ? 1.0 / q.z : q.z, view.perspective ? s / q.z : s};
       u.simple = ok;
+      PixelBounds& b = pb_[i];
+      if (!ok) {
+        b = {kNotSimple, 0, 0, 0};
+        continue;
+      }
+      using namespace raster_detail;
+      const double qx = snapToSubpixel(px), qy = snapToSubpixel(py);
+      b.x0 = int16_t(std::min(std::max(firstPixel(qx), 0), width_));
+      b.x1 = int16_t(std::max(std::min(lastPixel(qx), width_ - 1), -1));
+      b.y0 = int16_t(std::min(std::max(firstPixel(qy), 0), height_));
+      b.y1 = int16_t(std::max(std::min(lastPixel(qy), height_ - 1), -1));
     }
   });
 }
@@ -592,6 +605,35 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
   });
 }
 
+void Sweep::faceTiles(const uint32_t t[3], int16_t r[4]) const {
+  const PixelBounds &a = pb_[t[0]], &b = pb_[t[1]], &c = pb_[t[2]];
+  int x0 = std::min({a.x0, b.x0, c.x0}), y0, x1, y1;
+  if (x0 >= 0) {
+    // Simple: straight from the vertices.
+    x1 = std::max({a.x1, b.x1, c.x1});
+    y0 = std::min({a.y0, b.y0, c.y0});
+    y1 = std::max({a.y1, b.y1, c.y1});
+  } else {
+    RasterVertex tris[10][3];
+    double smin, smax;
+    const int nt = projectFace(t, tris, &smin, &smax);
+    x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+    for (int k = 0; k < nt; ++k) {
+      int a0, b0, a1, b1;
+      rasterBounds(tris[k], &a0, &b0, &a1, &b1);
+      x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
+    }
+    x0 = std::max(x0, 0); y0 = std::max(y0, 0);
+    x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
+  }
+  if (x0 > x1 || y0 > y1) {
+    r[0] = 1; r[1] = 1; r[2] = 0; r[3] = 0;
+    return;
+  }
+  r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
+  r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
+}
+
 void Sweep::binFaces() {
   // Bucket the faces by image tile, keeping sweep order within each tile, so
   // every tile runs its own sweep over a working set that fits in cache. In
@@ -607,26 +649,10 @@ void Sweep::binFaces() {
   pool_.parallelFor(nchunks, [&](size_t ch) {
     uint32_t* count = place.get() + ch * ntiles;
     std::fill(count, count + ntiles, 0u);
-    RasterVertex tris[10][3];
     const size_t f1 = WorkerPool::chunkBegin(nf, nchunks, ch + 1);
     for (size_t f = WorkerPool::chunkBegin(nf, nchunks, ch); f < f1; ++f) {
-      double smin, smax;
-      const int nt = projectFace(faces_[f].v, tris, &smin, &smax);
-      int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
-      for (int k = 0; k < nt; ++k) {
-        int a0, b0, a1, b1;
-        rasterBounds(tris[k], &a0, &b0, &a1, &b1);
-        x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
-      }
-      x0 = std::max(x0, 0); y0 = std::max(y0, 0);
-      x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
       int16_t* r = &range[4 * f];
-      if (x0 > x1 || y0 > y1) {
-        r[0] = 1; r[2] = 0; r[1] = 1; r[3] = 0;
-        continue;
-      }
-      r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
-      r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
+      faceTiles(faces_[f].v, r);
       for (int ty = r[1]; ty <= r[3]; ++ty)
         for (int tx = r[0]; tx <= r[2]; ++tx) ++count[size_t(ty) * tiles_x_ + tx];
     }
@@ -941,6 +967,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   // What the frame keeps, plus the largest of the temporaries of its phases
   // (sort, face collection, binning, tile lists: never alive at once).
   const size_t kept_bytes = vq_.capacity() * sizeof(glm::dvec3) + sv_.capacity() * sizeof(ScreenVertex) +
+                            pb_.capacity() * sizeof(PixelBounds) +
                             (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
                             faces_.capacity() * sizeof(FaceRec) +
                             (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +

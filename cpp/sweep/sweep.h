@@ -85,6 +85,8 @@ class Sweep {
   // epoch[r]: the z-targets reached up to event r (paper section 2).
   void computeEpochs(uint32_t* epoch) const;
   void binFaces();
+  // The tiles a face's clamped rasterBounds touch: r = {tx0, ty0, tx1, ty1}, empty if tx0 > tx1.
+  void faceTiles(const uint32_t t[3], int16_t r[4]) const;
   // Chunks for a phase over `items`: 1 with one thread, else up to
   // per_thread per thread and at least min_chunk items each.
   size_t chunksFor(size_t items, size_t min_chunk, size_t per_thread) const;
@@ -113,6 +115,15 @@ class Sweep {
     uint32_t simple;  // projects directly: in front of the near plane, inside the guard band
   };
   std::vector<ScreenVertex> sv_;
+  // Per simple vertex, firstPixel and lastPixel of its snapped position,
+  // clamped to the image (x0, y0 to [0, size], x1, y1 to [-1, size - 1]);
+  // x0 = kNotSimple otherwise. Both are monotonic, so the min and max over a
+  // simple face's vertices are its clamped rasterBounds.
+  struct PixelBounds {
+    int16_t x0, x1, y0, y1;
+  };
+  static constexpr int16_t kNotSimple = INT16_MIN;
+  std::vector<PixelBounds> pb_;
   std::vector<uint32_t> order_, rank_, prev_order_;
   std::vector<FaceRec> faces_;
   std::vector<uint32_t> tile_offsets_, tile_faces_;
