@@ -379,6 +379,7 @@ void Sweep::updateVisibility() {
   if (visibility_valid_) return;
   const Mesh& m = *mesh_;
   visible_.resize(m.numCells());
+  all_visible_ = true;
   for (size_t c = 0; c < m.numCells(); ++c) {
     const uint32_t* v = m.cellVertices(c);
     const int n = cellVertexCount(m.cell_types[c]);
@@ -387,7 +388,8 @@ void Sweep::updateVisibility() {
       lo = std::min(lo, m.scalars[v[i]]);
       hi = std::max(hi, m.scalars[v[i]]);
     }
-    visible_[c] = tf_->maxTau(lo, hi) > 0;
+    visible_[c] = (m.cell_flags[c] & 1) || tf_->maxTau(lo, hi) > 0;
+    all_visible_ &= visible_[c] != 0;
   }
   visibility_valid_ = true;
 }
@@ -418,11 +420,11 @@ void Sweep::markSkippedCells(size_t k0, size_t k1, bool skip_invisible, SkipCoun
       ++counts->offscreen;
       continue;
     }
-    if (!skip_invisible || visible_[c] || (m.cell_flags[c] & 1)) continue;
+    if (!skip_invisible || visible_[c]) continue;
     bool needed = false;
     for (uint32_t s = m.kept_slot_offset[k]; s < m.kept_slot_offset[k + 1] && !needed; ++s) {
       const uint32_t nb = m.kept_neighbors[s];
-      needed = nb != kNoCell && (visible_[nb] || (m.cell_flags[nb] & 1));
+      needed = nb != kNoCell && visible_[nb];
     }
     if (!needed) {
       cell_skip_[k] = 2;
@@ -438,23 +440,25 @@ void Sweep::visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Em
   const uint16_t mask = mesh.kept_boundary_mask[kc], owned = mesh.kept_owned_mask[kc];
   const uint8_t type = mesh.cell_types[c];
   uint32_t tri[kMaxCellTriangles][3];
-  const int n = cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
+  cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
   const double outward = kFlags && skip_invisible ? outwardSign(type) : 0.0;
-  for (int j = 0; j < n; ++j) {
-    if (!((owned >> j) & 1u)) continue;
+  const bool vis_c = skip_invisible && visible_[c];
+  for (uint32_t bits = owned; bits; bits &= bits - 1) {
+    const int j = __builtin_ctz(bits);
     const uint32_t* t = tri[j];
     uint32_t flags = (mask >> j) & 1u;
-    if (skip_invisible && !flags) {
+    // An interior face of a visible cell is kept and gets flags only from an
+    // invisible neighbour: counting it needs nothing of the neighbour.
+    if (skip_invisible && !flags && (kFlags || !vis_c)) {
       // Interior face: which of its two cells lies behind it along the
       // rays, and which in front?
       const uint32_t nb = mesh.kept_neighbors[mesh.kept_slot_offset[kc] + j];
-      const bool vis_c = visible_[c] || (mesh.cell_flags[c] & 1);
-      const bool vis_nb = nb != kNoCell && (visible_[nb] || (mesh.cell_flags[nb] & 1));
+      const bool vis_nb = nb != kNoCell && (all_visible_ || visible_[nb]);
       if (!vis_c && !vis_nb) {
         ++*skipped;
         continue;
       }
-      if (kFlags) {
+      if (kFlags && !(vis_c && vis_nb)) {
         // Facing from the winding of the snapped screen triangle, the very
         // coordinates the rasterizer tests samples with, so near edge-on
         // faces agree with the coverage; y points down on screen, which

@@ -129,7 +129,9 @@ class Sweep {
   std::vector<uint32_t> tile_offsets_, tile_faces_;
   std::vector<double> seed_z_;  // eye inside a cell: per pixel, the crossing behind the eye
   std::vector<float> seed_s_;
-  std::vector<uint8_t> visible_;  // per cell: tau > 0 somewhere on its scalar range
+  // Per cell: tau > 0 somewhere on its scalar range, or a boundary cell (never skipped).
+  std::vector<uint8_t> visible_;
+  bool all_visible_ = false;
   bool visibility_valid_ = false;
   std::vector<uint8_t> cell_skip_;  // per kept cell: 1 off screen, 2 invisible with invisible neighbours
   std::vector<uint8_t> rgba8_;
