@@ -16,8 +16,27 @@ struct CellFaces {
   int face[6][4];  // local vertex ids; VTK's tables, consistently oriented per type
 };
 
+// VTK's face tables (vtkTetra, vtkHexahedron, vtkWedge, vtkPyramid), in the
+// header so that loops over cells of a known type unroll.
+constexpr uint8_t kVtkTetra = 10;
+inline constexpr CellFaces kTetraFaces = {4, 4, {3, 3, 3, 3}, {{0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 2, 1}}};
+inline constexpr CellFaces kHexahedronFaces = {
+    8, 6, {4, 4, 4, 4, 4, 4}, {{0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 3, 2, 1}, {4, 5, 6, 7}}};
+inline constexpr CellFaces kWedgeFaces = {
+    6, 5, {3, 3, 4, 4, 4}, {{0, 1, 2}, {3, 5, 4}, {0, 3, 4, 1}, {1, 4, 5, 2}, {2, 5, 3, 0}}};
+inline constexpr CellFaces kPyramidFaces = {
+    5, 5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
+
 // Returns nullptr for an unknown VTK type id.
-const CellFaces* cellFaces(uint8_t vtk_type);
+inline const CellFaces* cellFaces(uint8_t vtk_type) {
+  switch (vtk_type) {
+    case kVtkTetra: return &kTetraFaces;
+    case 12: return &kHexahedronFaces;
+    case 13: return &kWedgeFaces;
+    case 14: return &kPyramidFaces;
+    default: return nullptr;
+  }
+}
 
 // Triangles of a cell with global vertex ids `v` (size num_vertices). A quad
 // is split along the diagonal holding its vertex of smallest global id, so the

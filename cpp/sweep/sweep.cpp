@@ -148,9 +148,11 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
       u.simple = ok;
       PixelBounds& b = pb_[i];
       if (!ok) {
-        b = {kNotSimple, 0, 0, 0};
+        b = {kNotSimple, 0, 0, 0, 0};
         continue;
       }
+      // A margin of a pixel covers the snapping of vertices to 1/1024 pixel.
+      b.outside = uint8_t((px < -1) | (py < -1) << 1 | (px > width_ + 1) << 2 | (py > height_ + 1) << 3);
       using namespace raster_detail;
       const double qx = snapToSubpixel(px), qy = snapToSubpixel(py);
       b.x0 = int16_t(std::min(std::max(firstPixel(qx), 0), width_));
@@ -405,17 +407,10 @@ void Sweep::markSkippedCells(size_t k0, size_t k1, bool skip_invisible, SkipCoun
     cell_skip_[k] = 0;
     const size_t c = m.kept[k];
     const uint32_t* v = m.cellVertices(c);
-    const int n = cellVertexCount(m.cell_types[c]);
-    bool all_simple = true;
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (int i = 0; i < n; ++i) {
-      const ScreenVertex& u = sv_[v[i]];
-      all_simple &= u.simple != 0;
-      x0 = std::min(x0, u.rv.x); x1 = std::max(x1, u.rv.x);
-      y0 = std::min(y0, u.rv.y); y1 = std::max(y1, u.rv.y);
-    }
-    // A margin of a pixel covers the snapping of vertices to 1/1024 pixel.
-    if (all_simple && (x1 < -1 || y1 < -1 || x0 > width_ + 1 || y0 > height_ + 1)) {
+    const int n = cellFaces(m.cell_types[c])->num_vertices;
+    uint8_t outside = pb_[v[0]].outside;
+    for (int i = 1; i < n; ++i) outside &= pb_[v[i]].outside;
+    if (outside) {
       cell_skip_[k] = 1;
       ++counts->offscreen;
       continue;
@@ -440,8 +435,11 @@ void Sweep::visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Em
   const uint16_t mask = mesh.kept_boundary_mask[kc], owned = mesh.kept_owned_mask[kc];
   const uint8_t type = mesh.cell_types[c];
   uint32_t tri[kMaxCellTriangles][3];
-  cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
-  const double outward = kFlags && skip_invisible ? outwardSign(type) : 0.0;
+  const uint32_t* v = mesh.cellVertices(c);
+  if (type == kVtkTetra)  // the common case, with its table known here
+    cellTriangles(kTetraFaces, v, tri);
+  else
+    cellTriangles(*cellFaces(type), v, tri);
   const bool vis_c = skip_invisible && visible_[c];
   for (uint32_t bits = owned; bits; bits &= bits - 1) {
     const int j = __builtin_ctz(bits);
@@ -465,6 +463,7 @@ void Sweep::visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Em
         // makes positive area mean the rays leave c. Faces that get clipped
         // use their view-space normal (the view frame is left-handed, hence
         // the minus).
+        const double outward = outwardSign(type);
         double facing;
         if (sv_[t[0]].simple & sv_[t[1]].simple & sv_[t[2]].simple) {
           const double x0 = snapToSubpixel(sv_[t[0]].rv.x), y0 = snapToSubpixel(sv_[t[0]].rv.y);
@@ -548,14 +547,19 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
     const size_t ch = task - 1;
     const size_t k0 = WorkerPool::chunkBegin(nk, nchunks, ch), k1 = WorkerPool::chunkBegin(nk, nchunks, ch + 1);
     SkipCounts sc;  // here, not in counts: chunks on other threads write next to it
-    markSkippedCells(k0, k1, skip_invisible, &sc);
     uint32_t* count = place.get() + ch * nv;
     std::fill(count, count + nv, 0u);
-    for (size_t kc = k0; kc < k1; ++kc) {
-      if (cell_skip_[kc]) continue;
-      visitCellFaces<false>(kc, skip_invisible, &sc.faces_invisible, [&](const uint32_t* t, uint32_t) {
-        ++count[std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]})];
-      });
+    // In blocks, so the second look at a cell finds it in cache.
+    constexpr size_t kBlock = 1024;
+    for (size_t b0 = k0; b0 < k1; b0 += kBlock) {
+      const size_t b1 = std::min(k1, b0 + kBlock);
+      markSkippedCells(b0, b1, skip_invisible, &sc);
+      for (size_t kc = b0; kc < b1; ++kc) {
+        if (cell_skip_[kc]) continue;
+        visitCellFaces<false>(kc, skip_invisible, &sc.faces_invisible, [&](const uint32_t* t, uint32_t) {
+          ++count[std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]})];
+        });
+      }
     }
     counts[ch] = sc;
   });

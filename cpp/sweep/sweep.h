@@ -118,9 +118,11 @@ class Sweep {
   // Per simple vertex, firstPixel and lastPixel of its snapped position,
   // clamped to the image (x0, y0 to [0, size], x1, y1 to [-1, size - 1]);
   // x0 = kNotSimple otherwise. Both are monotonic, so the min and max over a
-  // simple face's vertices are its clamped rasterBounds.
+  // simple face's vertices are its clamped rasterBounds. outside: bits for
+  // x < -1, y < -1, x > width + 1, y > height + 1 (0 if not simple).
   struct PixelBounds {
     int16_t x0, x1, y0, y1;
+    uint8_t outside;
   };
   static constexpr int16_t kNotSimple = INT16_MIN;
   std::vector<PixelBounds> pb_;
