@@ -78,7 +78,7 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   const double n = double(mesh.num_points), px = double(opt.width) * double(opt.height);
   double faces = 0;
   for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
-  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + sizeof(PixelBounds) + 4 * sizeof(uint32_t);
+  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + sizeof(PixelBounds) + 4 * sizeof(uint32_t) + 1;
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
@@ -93,6 +93,7 @@ void Sweep::releaseFrame() {
   vq_ = {};
   sv_ = {};
   pb_ = {};
+  side_ = {};
   faces_ = {};
   tile_offsets_ = {};
   tile_faces_ = {};
@@ -266,11 +267,13 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
   const glm::dvec3 eye(0.0);
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < n; ++i) best = std::min(best, glm::length(vq_[i]));
+  sideBits(glm::dvec3(-best), glm::dvec3(best));
   uint32_t tri[kMaxCellTriangles][3];
   for (size_t k = 0; k < mesh.kept.size(); ++k) {
     size_t c = mesh.kept[k];
     const CellFaces& cf = *cellFaces(mesh.cell_types[c]);
     const uint32_t* v = mesh.cellVertices(c);
+    if (cellSides(v, cf.num_vertices)) continue;  // beyond best along an axis: the test below fails
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (int i = 0; i < cf.num_vertices; ++i) {
       glm::dvec3 q = vq_[v[i]];
@@ -295,6 +298,22 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
   zn_ = 0.5 * best * cosmin;
   // An eye exactly on a face: a tiny plane still keeps depths finite.
   if (!(zn_ > 1e-12 * diag)) zn_ = 1e-12 * std::max(diag, 1e-300);
+}
+
+void Sweep::sideBits(const glm::dvec3& lo, const glm::dvec3& hi) {
+  const size_t n = vq_.size();
+  side_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3& q = vq_[i];
+    side_[i] = uint8_t((q.x > hi.x) | (q.y > hi.y) << 1 | (q.z > hi.z) << 2 | (q.x < lo.x) << 3 | (q.y < lo.y) << 4 |
+                       (q.z < lo.z) << 5);
+  }
+}
+
+uint8_t Sweep::cellSides(const uint32_t* v, int n) const {
+  uint8_t b = side_[v[0]];
+  for (int i = 1; i < n; ++i) b &= side_[v[i]];
+  return b;
 }
 
 int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const {
@@ -981,7 +1000,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
                             (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +
                             rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
                             seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float) +
-                            visible_.capacity() + cell_skip_.capacity();
+                            visible_.capacity() + cell_skip_.capacity() + side_.capacity();
   stats->peak_memory_bytes =
       kept_bytes + std::max({lists_peak, sort_tmp_bytes_, collect_tmp_bytes_, bin_tmp_bytes_});
 }
@@ -996,10 +1015,12 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
   // that leave through another cell at the eye then start from the eye's
   // scalar, and their crossings at the eye fall before the near plane.
   const glm::dvec3 probe(0.0, 0.0, zn_);
+  sideBits(probe, probe);
   uint32_t tri[kMaxCellTriangles][3];
   for (size_t c = 0; c < mesh.numCells(); ++c) {
     const CellFaces& cf = *cellFaces(mesh.cell_types[c]);
     const uint32_t* v = mesh.cellVertices(c);
+    if (cellSides(v, cf.num_vertices)) continue;  // the box test below would fail
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (int i = 0; i < cf.num_vertices; ++i) {
       glm::dvec3 q = vq_[v[i]];

@@ -71,6 +71,12 @@ class Sweep {
   void sortVertices(bool reuse, RenderStats* stats);
   void setupPerspective(const Mesh& mesh, const View& view);
   void seedEyeCell(const Mesh& mesh, const View& view);
+  // side_[i]: bit a if vertex i's view-space q[a] > hi[a], bit 3 + a if
+  // q[a] < lo[a]. cellSides: the bits all of a cell's vertices share, nonzero
+  // if the cell lies wholly beyond one of those planes (a box test from n
+  // bytes instead of the cell's view-space vertices).
+  void sideBits(const glm::dvec3& lo, const glm::dvec3& hi);
+  uint8_t cellSides(const uint32_t* v, int n) const;
   void updateVisibility();
   // Work left out by one chunk of kept cells.
   struct SkipCounts {
@@ -135,6 +141,7 @@ class Sweep {
   std::vector<uint8_t> visible_;
   bool all_visible_ = false;
   bool visibility_valid_ = false;
+  std::vector<uint8_t> side_;  // see sideBits
   std::vector<uint8_t> cell_skip_;  // per kept cell: 1 off screen, 2 invisible with invisible neighbours
   std::vector<uint8_t> rgba8_;
   std::vector<float> rgbaf_;
