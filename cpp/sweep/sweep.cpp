@@ -78,7 +78,7 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   const double n = double(mesh.num_points), px = double(opt.width) * double(opt.height);
   double faces = 0;
   for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
-  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + 4 * sizeof(uint32_t);
+  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + sizeof(PixelBounds) + 4 * sizeof(uint32_t) + 1;
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
@@ -92,6 +92,8 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
 void Sweep::releaseFrame() {
   vq_ = {};
   sv_ = {};
+  pb_ = {};
+  side_ = {};
   faces_ = {};
   tile_offsets_ = {};
   tile_faces_ = {};
@@ -127,6 +129,7 @@ void Sweep::viewVertices(const Mesh& mesh, const View& view) {
 void Sweep::transformVertices(const Mesh& mesh, const View& view) {
   const size_t n = mesh.num_points;
   sv_.resize(n);
+  pb_.resize(n);
   const double lo_x = -kGuardBand, hi_x = width_ + kGuardBand;
   const double lo_y = -kGuardBand, hi_y = height_ + kGuardBand;
   const size_t nchunks = chunksFor(n, kMinVertexChunk, 1);
@@ -145,6 +148,19 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
       u.rv = {px, py, view.perspective ? 1.0 / q.z : q.z, view.perspective ? s / q.z : s};
       u.simple = ok;
       u.s = mesh.scalars[i];
+      PixelBounds& b = pb_[i];
+      if (!ok) {
+        b = {kNotSimple, 0, 0, 0, 0};
+        continue;
+      }
+      // A margin of a pixel covers the snapping of vertices to 1/1024 pixel.
+      b.outside = uint8_t((px < -1) | (py < -1) << 1 | (px > width_ + 1) << 2 | (py > height_ + 1) << 3);
+      using namespace raster_detail;
+      const double qx = snapToSubpixel(px), qy = snapToSubpixel(py);
+      b.x0 = int16_t(std::min(std::max(firstPixel(qx), 0), width_));
+      b.x1 = int16_t(std::max(std::min(lastPixel(qx), width_ - 1), -1));
+      b.y0 = int16_t(std::min(std::max(firstPixel(qy), 0), height_));
+      b.y1 = int16_t(std::max(std::min(lastPixel(qy), height_ - 1), -1));
     }
   });
 }
@@ -252,11 +268,13 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
   const glm::dvec3 eye(0.0);
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < n; ++i) best = std::min(best, glm::length(vq_[i]));
+  sideBits(glm::dvec3(-best), glm::dvec3(best));
   uint32_t tri[kMaxCellTriangles][3];
   for (size_t k = 0; k < mesh.kept.size(); ++k) {
     size_t c = mesh.kept[k];
     const CellFaces& cf = *cellFaces(mesh.cell_types[c]);
     const uint32_t* v = mesh.cellVertices(c);
+    if (cellSides(v, cf.num_vertices)) continue;  // beyond best along an axis: the test below fails
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (int i = 0; i < cf.num_vertices; ++i) {
       glm::dvec3 q = vq_[v[i]];
@@ -281,6 +299,22 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
   zn_ = 0.5 * best * cosmin;
   // An eye exactly on a face: a tiny plane still keeps depths finite.
   if (!(zn_ > 1e-12 * diag)) zn_ = 1e-12 * std::max(diag, 1e-300);
+}
+
+void Sweep::sideBits(const glm::dvec3& lo, const glm::dvec3& hi) {
+  const size_t n = vq_.size();
+  side_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec3& q = vq_[i];
+    side_[i] = uint8_t((q.x > hi.x) | (q.y > hi.y) << 1 | (q.z > hi.z) << 2 | (q.x < lo.x) << 3 | (q.y < lo.y) << 4 |
+                       (q.z < lo.z) << 5);
+  }
+}
+
+uint8_t Sweep::cellSides(const uint32_t* v, int n) const {
+  uint8_t b = side_[v[0]];
+  for (int i = 1; i < n; ++i) b &= side_[v[i]];
+  return b;
 }
 
 int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const {
@@ -364,6 +398,7 @@ void Sweep::updateVisibility() {
   if (visibility_valid_) return;
   const Mesh& m = *mesh_;
   visible_.resize(m.numCells());
+  all_visible_ = true;
   for (size_t c = 0; c < m.numCells(); ++c) {
     const uint32_t* v = m.cellVertices(c);
     const int n = cellVertexCount(m.cell_types[c]);
@@ -372,7 +407,8 @@ void Sweep::updateVisibility() {
       lo = std::min(lo, m.scalars[v[i]]);
       hi = std::max(hi, m.scalars[v[i]]);
     }
-    visible_[c] = tf_->maxTau(lo, hi) > 0;
+    visible_[c] = (m.cell_flags[c] & 1) || tf_->maxTau(lo, hi) > 0;
+    all_visible_ &= visible_[c] != 0;
   }
   visibility_valid_ = true;
 }
@@ -388,26 +424,19 @@ void Sweep::markSkippedCells(size_t k0, size_t k1, bool skip_invisible, SkipCoun
     cell_skip_[k] = 0;
     const size_t c = m.kept[k];
     const uint32_t* v = m.cellVertices(c);
-    const int n = cellVertexCount(m.cell_types[c]);
-    bool all_simple = true;
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (int i = 0; i < n; ++i) {
-      const ScreenVertex& u = sv_[v[i]];
-      all_simple &= u.simple != 0;
-      x0 = std::min(x0, u.rv.x); x1 = std::max(x1, u.rv.x);
-      y0 = std::min(y0, u.rv.y); y1 = std::max(y1, u.rv.y);
-    }
-    // A margin of a pixel covers the snapping of vertices to 1/1024 pixel.
-    if (all_simple && (x1 < -1 || y1 < -1 || x0 > width_ + 1 || y0 > height_ + 1)) {
+    const int n = cellFaces(m.cell_types[c])->num_vertices;
+    uint8_t outside = pb_[v[0]].outside;
+    for (int i = 1; i < n; ++i) outside &= pb_[v[i]].outside;
+    if (outside) {
       cell_skip_[k] = 1;
       ++counts->offscreen;
       continue;
     }
-    if (!skip_invisible || visible_[c] || (m.cell_flags[c] & 1)) continue;
+    if (!skip_invisible || visible_[c]) continue;
     bool needed = false;
     for (uint32_t s = m.kept_slot_offset[k]; s < m.kept_slot_offset[k + 1] && !needed; ++s) {
       const uint32_t nb = m.kept_neighbors[s];
-      needed = nb != kNoCell && (visible_[nb] || (m.cell_flags[nb] & 1));
+      needed = nb != kNoCell && visible_[nb];
     }
     if (!needed) {
       cell_skip_[k] = 2;
@@ -423,29 +452,35 @@ void Sweep::visitCellFaces(size_t kc, bool skip_invisible, uint64_t* skipped, Em
   const uint16_t mask = mesh.kept_boundary_mask[kc], owned = mesh.kept_owned_mask[kc];
   const uint8_t type = mesh.cell_types[c];
   uint32_t tri[kMaxCellTriangles][3];
-  const int n = cellTriangles(*cellFaces(type), mesh.cellVertices(c), tri);
-  const double outward = kFlags && skip_invisible ? outwardSign(type) : 0.0;
-  for (int j = 0; j < n; ++j) {
-    if (!((owned >> j) & 1u)) continue;
+  const uint32_t* v = mesh.cellVertices(c);
+  if (type == kVtkTetra)  // the common case, with its table known here
+    cellTriangles(kTetraFaces, v, tri);
+  else
+    cellTriangles(*cellFaces(type), v, tri);
+  const bool vis_c = skip_invisible && visible_[c];
+  for (uint32_t bits = owned; bits; bits &= bits - 1) {
+    const int j = __builtin_ctz(bits);
     const uint32_t* t = tri[j];
     uint32_t flags = (mask >> j) & 1u;
-    if (skip_invisible && !flags) {
+    // An interior face of a visible cell is kept and gets flags only from an
+    // invisible neighbour: counting it needs nothing of the neighbour.
+    if (skip_invisible && !flags && (kFlags || !vis_c)) {
       // Interior face: which of its two cells lies behind it along the
       // rays, and which in front?
       const uint32_t nb = mesh.kept_neighbors[mesh.kept_slot_offset[kc] + j];
-      const bool vis_c = visible_[c] || (mesh.cell_flags[c] & 1);
-      const bool vis_nb = nb != kNoCell && (visible_[nb] || (mesh.cell_flags[nb] & 1));
+      const bool vis_nb = nb != kNoCell && (all_visible_ || visible_[nb]);
       if (!vis_c && !vis_nb) {
         ++*skipped;
         continue;
       }
-      if (kFlags) {
+      if (kFlags && !(vis_c && vis_nb)) {
         // Facing from the winding of the snapped screen triangle, the very
         // coordinates the rasterizer tests samples with, so near edge-on
         // faces agree with the coverage; y points down on screen, which
         // makes positive area mean the rays leave c. Faces that get clipped
         // use their view-space normal (the view frame is left-handed, hence
         // the minus).
+        const double outward = outwardSign(type);
         double facing;
         if (sv_[t[0]].simple & sv_[t[1]].simple & sv_[t[2]].simple) {
           const double x0 = snapToSubpixel(sv_[t[0]].rv.x), y0 = snapToSubpixel(sv_[t[0]].rv.y);
@@ -529,14 +564,19 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
     const size_t ch = task - 1;
     const size_t k0 = WorkerPool::chunkBegin(nk, nchunks, ch), k1 = WorkerPool::chunkBegin(nk, nchunks, ch + 1);
     SkipCounts sc;  // here, not in counts: chunks on other threads write next to it
-    markSkippedCells(k0, k1, skip_invisible, &sc);
     uint32_t* count = place.get() + ch * nv;
     std::fill(count, count + nv, 0u);
-    for (size_t kc = k0; kc < k1; ++kc) {
-      if (cell_skip_[kc]) continue;
-      visitCellFaces<false>(kc, skip_invisible, &sc.faces_invisible, [&](const uint32_t* t, uint32_t) {
-        ++count[std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]})];
-      });
+    // In blocks, so the second look at a cell finds it in cache.
+    constexpr size_t kBlock = 1024;
+    for (size_t b0 = k0; b0 < k1; b0 += kBlock) {
+      const size_t b1 = std::min(k1, b0 + kBlock);
+      markSkippedCells(b0, b1, skip_invisible, &sc);
+      for (size_t kc = b0; kc < b1; ++kc) {
+        if (cell_skip_[kc]) continue;
+        visitCellFaces<false>(kc, skip_invisible, &sc.faces_invisible, [&](const uint32_t* t, uint32_t) {
+          ++count[std::min({rank_[t[0]], rank_[t[1]], rank_[t[2]]})];
+        });
+      }
     }
     counts[ch] = sc;
   });
@@ -590,6 +630,35 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
   });
 }
 
+void Sweep::faceTiles(const uint32_t t[3], int16_t r[4]) const {
+  const PixelBounds &a = pb_[t[0]], &b = pb_[t[1]], &c = pb_[t[2]];
+  int x0 = std::min({a.x0, b.x0, c.x0}), y0, x1, y1;
+  if (x0 >= 0) {
+    // Simple: straight from the vertices.
+    x1 = std::max({a.x1, b.x1, c.x1});
+    y0 = std::min({a.y0, b.y0, c.y0});
+    y1 = std::max({a.y1, b.y1, c.y1});
+  } else {
+    RasterVertex tris[10][3];
+    double smin, smax;
+    const int nt = projectFace(t, tris, &smin, &smax);
+    x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+    for (int k = 0; k < nt; ++k) {
+      int a0, b0, a1, b1;
+      rasterBounds(tris[k], &a0, &b0, &a1, &b1);
+      x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
+    }
+    x0 = std::max(x0, 0); y0 = std::max(y0, 0);
+    x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
+  }
+  if (x0 > x1 || y0 > y1) {
+    r[0] = 1; r[1] = 1; r[2] = 0; r[3] = 0;
+    return;
+  }
+  r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
+  r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
+}
+
 void Sweep::binFaces() {
   // Bucket the faces by image tile, keeping sweep order within each tile, so
   // every tile runs its own sweep over a working set that fits in cache. In
@@ -605,26 +674,10 @@ void Sweep::binFaces() {
   pool_.parallelFor(nchunks, [&](size_t ch) {
     uint32_t* count = place.get() + ch * ntiles;
     std::fill(count, count + ntiles, 0u);
-    RasterVertex tris[10][3];
     const size_t f1 = WorkerPool::chunkBegin(nf, nchunks, ch + 1);
     for (size_t f = WorkerPool::chunkBegin(nf, nchunks, ch); f < f1; ++f) {
-      double smin, smax;
-      const int nt = projectFace(faces_[f].v, tris, &smin, &smax);
-      int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
-      for (int k = 0; k < nt; ++k) {
-        int a0, b0, a1, b1;
-        rasterBounds(tris[k], &a0, &b0, &a1, &b1);
-        x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
-      }
-      x0 = std::max(x0, 0); y0 = std::max(y0, 0);
-      x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
       int16_t* r = &range[4 * f];
-      if (x0 > x1 || y0 > y1) {
-        r[0] = 1; r[2] = 0; r[1] = 1; r[3] = 0;
-        continue;
-      }
-      r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
-      r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
+      faceTiles(faces_[f].v, r);
       for (int ty = r[1]; ty <= r[3]; ++ty)
         for (int tx = r[0]; tx <= r[2]; ++tx) ++count[size_t(ty) * tiles_x_ + tx];
     }
@@ -1062,12 +1115,13 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   // What the frame keeps, plus the largest of the temporaries of its phases
   // (sort, face collection, binning, tile lists: never alive at once).
   const size_t kept_bytes = vq_.capacity() * sizeof(glm::dvec3) + sv_.capacity() * sizeof(ScreenVertex) +
+                            pb_.capacity() * sizeof(PixelBounds) +
                             (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
                             faces_.capacity() * sizeof(FaceRec) +
                             (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +
                             rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
                             seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float) +
-                            visible_.capacity() + cell_skip_.capacity();
+                            visible_.capacity() + cell_skip_.capacity() + side_.capacity();
   stats->peak_memory_bytes =
       kept_bytes + std::max({lists_peak, sort_tmp_bytes_, collect_tmp_bytes_, bin_tmp_bytes_});
 }
@@ -1082,10 +1136,12 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
   // that leave through another cell at the eye then start from the eye's
   // scalar, and their crossings at the eye fall before the near plane.
   const glm::dvec3 probe(0.0, 0.0, zn_);
+  sideBits(probe, probe);
   uint32_t tri[kMaxCellTriangles][3];
   for (size_t c = 0; c < mesh.numCells(); ++c) {
     const CellFaces& cf = *cellFaces(mesh.cell_types[c]);
     const uint32_t* v = mesh.cellVertices(c);
+    if (cellSides(v, cf.num_vertices)) continue;  // the box test below would fail
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (int i = 0; i < cf.num_vertices; ++i) {
       glm::dvec3 q = vq_[v[i]];

@@ -72,6 +72,12 @@ class Sweep {
   void sortVertices(bool reuse, RenderStats* stats);
   void setupPerspective(const Mesh& mesh, const View& view);
   void seedEyeCell(const Mesh& mesh, const View& view);
+  // side_[i]: bit a if vertex i's view-space q[a] > hi[a], bit 3 + a if
+  // q[a] < lo[a]. cellSides: the bits all of a cell's vertices share, nonzero
+  // if the cell lies wholly beyond one of those planes (a box test from n
+  // bytes instead of the cell's view-space vertices).
+  void sideBits(const glm::dvec3& lo, const glm::dvec3& hi);
+  uint8_t cellSides(const uint32_t* v, int n) const;
   void updateVisibility();
   // Work left out by one chunk of kept cells.
   struct SkipCounts {
@@ -86,6 +92,8 @@ class Sweep {
   // epoch[r]: the z-targets reached up to event r (paper section 2).
   void computeEpochs(uint32_t* epoch) const;
   void binFaces();
+  // The tiles a face's clamped rasterBounds touch: r = {tx0, ty0, tx1, ty1}, empty if tx0 > tx1.
+  void faceTiles(const uint32_t t[3], int16_t r[4]) const;
   // Chunks for a phase over `items`: 1 with one thread, else up to
   // per_thread per thread and at least min_chunk items each.
   size_t chunksFor(size_t items, size_t min_chunk, size_t per_thread) const;
@@ -117,13 +125,27 @@ class Sweep {
     float s;          // the scalar (in what was padding: one record less to fetch per vertex)
   };
   std::vector<ScreenVertex> sv_;
+  // Per simple vertex, firstPixel and lastPixel of its snapped position,
+  // clamped to the image (x0, y0 to [0, size], x1, y1 to [-1, size - 1]);
+  // x0 = kNotSimple otherwise. Both are monotonic, so the min and max over a
+  // simple face's vertices are its clamped rasterBounds. outside: bits for
+  // x < -1, y < -1, x > width + 1, y > height + 1 (0 if not simple).
+  struct PixelBounds {
+    int16_t x0, x1, y0, y1;
+    uint8_t outside;
+  };
+  static constexpr int16_t kNotSimple = INT16_MIN;
+  std::vector<PixelBounds> pb_;
   std::vector<uint32_t> order_, rank_, prev_order_;
   std::vector<FaceRec> faces_;
   std::vector<uint32_t> tile_offsets_, tile_faces_;
   std::vector<double> seed_z_;  // eye inside a cell: per pixel, the crossing behind the eye
   std::vector<float> seed_s_;
-  std::vector<uint8_t> visible_;  // per cell: tau > 0 somewhere on its scalar range
+  // Per cell: tau > 0 somewhere on its scalar range, or a boundary cell (never skipped).
+  std::vector<uint8_t> visible_;
+  bool all_visible_ = false;
   bool visibility_valid_ = false;
+  std::vector<uint8_t> side_;  // see sideBits
   std::vector<uint8_t> cell_skip_;  // per kept cell: 1 off screen, 2 invisible with invisible neighbours
   std::vector<uint8_t> rgba8_;
   std::vector<float> rgbaf_;
