@@ -80,8 +80,8 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
   const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + sizeof(PixelBounds) + 4 * sizeof(uint32_t) + 1;
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
-  // entries per face.
-  const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(uint32_t);
+  // entries (copies of the record) per face.
+  const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(FaceRec);
   // Per worker: one tile's pixel states and list blocks for up to ~64 pending entries a pixel (x2: a grown block leaves its old one behind).
   const double tile_px = double(kTileSize) * kTileSize;
   const double per_worker = tile_px * (sizeof(PixelState) + sizeof(double) + 2 * 64 * sizeof(ListEntry) + 16);
@@ -700,7 +700,7 @@ void Sweep::binFaces() {
     for (size_t f = WorkerPool::chunkBegin(nf, nchunks, ch); f < f1; ++f) {
       const int16_t* r = &range[4 * f];
       for (int ty = r[1]; ty <= r[3]; ++ty)
-        for (int tx = r[0]; tx <= r[2]; ++tx) tile_faces_[next[size_t(ty) * tiles_x_ + tx]++] = uint32_t(f);
+        for (int tx = r[0]; tx <= r[2]; ++tx) tile_faces_[next[size_t(ty) * tiles_x_ + tx]++] = faces_[f];
     }
   });
 }
@@ -977,14 +977,8 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
       }
   RasterVertex tris[10][3];
   uint32_t epoch = 0;
-  const uint32_t i0 = tile_offsets_[tile], i1 = tile_offsets_[tile + 1];
-  // The tile's faces are scattered over faces_: the next record is loaded one
-  // face ahead, so its cache miss overlaps this face's work (WASM has no
-  // prefetch instruction).
-  FaceRec next = i0 < i1 ? faces_[tile_faces_[i0]] : FaceRec{};
-  for (uint32_t i = i0; i < i1; ++i) {
-    const FaceRec f = next;
-    if (i + 1 < i1) next = faces_[tile_faces_[i + 1]];
+  for (uint32_t i = tile_offsets_[tile]; i < tile_offsets_[tile + 1]; ++i) {
+    const FaceRec& f = tile_faces_[i];
     const uint32_t e = f.epoch_flags >> 3;
     // At a z-target only when some list holds 3K/4 entries: a pass costs a
     // scan of the box and each flushed ray's state, so fuller passes pay.
@@ -1056,7 +1050,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   if (detail::frame_digest_for_testing) {
     detail::frame_digest_for_testing->faces = hashBytes(faces_.data(), faces_.size() * sizeof(FaceRec));
     detail::frame_digest_for_testing->tiles =
-        hashBytes(tile_faces_.data(), tile_faces_.size() * sizeof(uint32_t),
+        hashBytes(tile_faces_.data(), tile_faces_.size() * sizeof(FaceRec),
                   hashBytes(tile_offsets_.data(), tile_offsets_.size() * sizeof(uint32_t)));
   }
 
@@ -1118,7 +1112,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
                             pb_.capacity() * sizeof(PixelBounds) +
                             (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
                             faces_.capacity() * sizeof(FaceRec) +
-                            (tile_offsets_.capacity() + tile_faces_.capacity()) * sizeof(uint32_t) +
+                            tile_offsets_.capacity() * sizeof(uint32_t) + tile_faces_.capacity() * sizeof(FaceRec) +
                             rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
                             seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float) +
                             visible_.capacity() + cell_skip_.capacity() + side_.capacity();

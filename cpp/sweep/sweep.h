@@ -138,7 +138,10 @@ class Sweep {
   std::vector<PixelBounds> pb_;
   std::vector<uint32_t> order_, rank_, prev_order_;
   std::vector<FaceRec> faces_;
-  std::vector<uint32_t> tile_offsets_, tile_faces_;
+  // Per tile, its faces in sweep order: copies of the records, so a tile
+  // reads them in a stream (indices into faces_ cost a cache miss a face).
+  std::vector<uint32_t> tile_offsets_;
+  std::vector<FaceRec> tile_faces_;
   std::vector<double> seed_z_;  // eye inside a cell: per pixel, the crossing behind the eye
   std::vector<float> seed_s_;
   // Per cell: tau > 0 somewhere on its scalar range, or a boundary cell (never skipped).
