@@ -55,7 +55,7 @@ const DEFAULT_OPTIONS: RenderOptions = {
   height: 512,
   integrator: 'exact',
   background: [0, 0, 0],
-  initialK: 16,
+  initialK: 32,
   reuseOrder: true,
   threads: 1,
   skipInvisible: true,

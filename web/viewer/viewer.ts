@@ -158,7 +158,7 @@ export class Viewer extends EventTarget {
     const coreOptions: CoreOptions = {
       integrator: options.integrator ?? 'exact',
       background: options.background ?? [0, 0, 0],
-      initialK: options.initialK ?? 16,
+      initialK: options.initialK ?? 32,
       reuseOrder: options.reuseOrder ?? true,
       threads: options.threads ?? 0,
     };

@@ -93,7 +93,7 @@ struct RenderOptions {
   int height = 512;
   Integrator integrator = Integrator::Exact;
   double background[3] = {0, 0, 0};
-  int initial_k = 16;       // list-length threshold K of the delayed compositing
+  int initial_k = 32;       // list-length threshold K of the delayed compositing (32 measured best: fewer passes, lists still in cache)
   bool reuse_order = true;  // start the vertex sort from the previous frame's order
   int threads = 1;          // threads of a frame (tiles, faces, binning; 1 = the calling thread only)
   // Leave out cells the transfer function makes invisible (tau = 0 over their
