@@ -705,8 +705,8 @@ void Sweep::binFaces() {
   });
 }
 
+template <bool kPersp>
 void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax) {
-  const bool persp = view_->perspective;
   PixelLists& L = w.lists;
   const uint32_t K = w.k;
   const int ox = w.ox, oy = w.oy, tw = w.w;
@@ -715,8 +715,8 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
   uint32_t longest = 0;
   int box[4];
   const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) ZSWEEP_INLINE {
-    const double z = persp ? 1.0 / a1 : a1;
-    double s = persp ? a2 * z : a2;
+    const double z = kPersp ? 1.0 / a1 : a1;
+    double s = kPersp ? a2 * z : a2;
     s = std::min(smax, std::max(smin, s));
     const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
     const uint32_t depth = L.insert(p, z, float(s), flags);
@@ -957,24 +957,8 @@ void Sweep::writeTile(const TileWorker& w, const RenderOptions& opt) {
     }
 }
 
-void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
-  w.ox = (tile % tiles_x_) * kTileSize;
-  w.oy = (tile / tiles_x_) * kTileSize;
-  w.w = std::min(kTileSize, width_ - w.ox);
-  w.h = std::min(kTileSize, height_ - w.oy);
-  w.k = uint32_t(opt.initial_k);
-  w.k_trigger = false;
-  w.pending = 0;
-  w.lists.reset(w.w, w.h);
-  w.tscale.resize(size_t(w.w) * w.h);
-  for (int iy = 0; iy < w.h; ++iy)
-    for (int ix = 0; ix < w.w; ++ix) w.tscale[size_t(iy) * w.w + ix] = view_->depthToPath(ix + w.ox, iy + w.oy);
-  if (!seed_z_.empty())
-    for (int iy = 0; iy < w.h; ++iy)
-      for (int ix = 0; ix < w.w; ++ix) {
-        const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
-        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside);
-      }
+template <bool kPersp>
+void Sweep::sweepTileFaces(TileWorker& w, int tile) {
   RasterVertex tris[10][3];
   uint32_t epoch = 0;
   for (uint32_t i = tile_offsets_[tile]; i < tile_offsets_[tile + 1]; ++i) {
@@ -1000,8 +984,32 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
     epoch = e;
     double smin, smax;
     const int nt = projectFace(f.v, tris, &smin, &smax);
-    for (int k = 0; k < nt; ++k) rasterize(w, tris[k], f.epoch_flags & 7u, smin, smax);
+    for (int k = 0; k < nt; ++k) rasterize<kPersp>(w, tris[k], f.epoch_flags & 7u, smin, smax);
   }
+}
+
+void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
+  w.ox = (tile % tiles_x_) * kTileSize;
+  w.oy = (tile / tiles_x_) * kTileSize;
+  w.w = std::min(kTileSize, width_ - w.ox);
+  w.h = std::min(kTileSize, height_ - w.oy);
+  w.k = uint32_t(opt.initial_k);
+  w.k_trigger = false;
+  w.pending = 0;
+  w.lists.reset(w.w, w.h);
+  w.tscale.resize(size_t(w.w) * w.h);
+  for (int iy = 0; iy < w.h; ++iy)
+    for (int ix = 0; ix < w.w; ++ix) w.tscale[size_t(iy) * w.w + ix] = view_->depthToPath(ix + w.ox, iy + w.oy);
+  if (!seed_z_.empty())
+    for (int iy = 0; iy < w.h; ++iy)
+      for (int ix = 0; ix < w.w; ++ix) {
+        const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
+        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside);
+      }
+  if (view_->perspective)
+    sweepTileFaces<true>(w, tile);
+  else
+    sweepTileFaces<false>(w, tile);
   composite(w, 0, true);
   w.stats.final_k = std::max(w.stats.final_k, w.k);
   writeTile(w, opt);

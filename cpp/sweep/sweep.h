@@ -100,6 +100,12 @@ class Sweep {
   // Screen triangles of a face after near-plane and guard-band clipping.
   int projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const;
   void renderTile(TileWorker& w, int tile, const RenderOptions& opt);
+  // The tile's faces in sweep order, and one face's pixels: on the projection
+  // as a template argument, so the per-pixel code has no select on it (V8
+  // turned the select of 1/a1 into a branch and a second division).
+  template <bool kPersp>
+  void sweepTileFaces(TileWorker& w, int tile);
+  template <bool kPersp>
   void rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax);
   uint32_t composite(TileWorker& w, double zlimit, bool final);
   // Composites every list of the tile up to zlimit (all if final) with
