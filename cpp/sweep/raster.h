@@ -93,58 +93,49 @@ inline int lastPixel(double q) { return int(std::floor(std::min(1e9, std::max(-1
 inline bool finite3(const double a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 }  // namespace raster_detail
 
-// Calls sink(ix, iy, a1, a2) for every pixel whose centre the triangle covers.
+// Calls sink(ix, iy, a1, a2) for every pixel whose centre the triangle covers
+// within the inclusive rectangle [ix0, ix1] x [iy0, iy1], which must be
+// non-empty and the intersection of rasterBounds (so the snapped vertices are
+// finite) with a rectangle of the image: callers that know the bounds from
+// per-vertex data need not snap and round the box per face.
 // Attributes are interpolated with the unsnapped vertex positions and clamped
 // to the vertices' range (an edge-on sliver may cover a sample its exact plane
 // would extrapolate wildly at).
-// Only pixels in the inclusive rectangle [rx0, rx1] x [ry0, ry1] are visited.
-// Returns false if the triangle covers no pixel of it; *box (if given) gets
-// the rectangle of rows and columns scanned, which holds every covered pixel.
+// Returns false if the triangle's snapped area is zero (it covers nothing).
 template <class Sink>
-inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink,
-                           int box[4] = nullptr) {
+inline bool rasterTriangleInBox(const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2, int ix0,
+                                int iy0, int ix1, int iy1, Sink&& sink) {
   using namespace raster_detail;
+  const RasterVertex* v[3] = {&v0, &v1, &v2};
   double qx[3], qy[3];
   for (int i = 0; i < 3; ++i) {
-    qx[i] = snapToSubpixel(v[i].x);
-    qy[i] = snapToSubpixel(v[i].y);
+    qx[i] = snapToSubpixel(v[i]->x);
+    qy[i] = snapToSubpixel(v[i]->y);
   }
   const double half = kSubpixel / 2;
-  if (!finite3(qx) || !finite3(qy)) return false;  // a vertex the view cannot place covers nothing
-  double minx = std::min({qx[0], qx[1], qx[2]}), maxx = std::max({qx[0], qx[1], qx[2]});
-  double miny = std::min({qy[0], qy[1], qy[2]}), maxy = std::max({qy[0], qy[1], qy[2]});
-  int ix0 = std::max(rx0, firstPixel(minx));
-  int ix1 = std::min(rx1, lastPixel(maxx));
-  int iy0 = std::max(ry0, firstPixel(miny));
-  int iy1 = std::min(ry1, lastPixel(maxy));
-  if (ix0 > ix1 || iy0 > iy1) return false;
-
   const double sx0 = ix0 * kSubpixel + half, sy0 = iy0 * kSubpixel + half;
   bool degenerate = false;
   Edge e[3] = {makeEdge(qx[1], qy[1], qx[2], qy[2], qx[0], qy[0], sx0, sy0, &degenerate),
                makeEdge(qx[2], qy[2], qx[0], qy[0], qx[1], qy[1], sx0, sy0, &degenerate),
                makeEdge(qx[0], qy[0], qx[1], qy[1], qx[2], qy[2], sx0, sy0, &degenerate)};
   if (degenerate) return false;  // zero snapped area: no generic ray crosses it
-  if (box) {
-    box[0] = ix0; box[1] = iy0; box[2] = ix1; box[3] = iy1;
-  }
 
   // Attribute planes from the unsnapped positions.
-  const double x10 = v[1].x - v[0].x, y10 = v[1].y - v[0].y;
-  const double x20 = v[2].x - v[0].x, y20 = v[2].y - v[0].y;
+  const double x10 = v1.x - v0.x, y10 = v1.y - v0.y;
+  const double x20 = v2.x - v0.x, y20 = v2.y - v0.y;
   const double det = x10 * y20 - x20 * y10;
   double g1x = 0, g1y = 0, g2x = 0, g2y = 0;
   if (det != 0 && std::isfinite(1.0 / det)) {
     const double inv = 1.0 / det;
-    const double d1a = v[1].a1 - v[0].a1, d1b = v[2].a1 - v[0].a1;
-    const double d2a = v[1].a2 - v[0].a2, d2b = v[2].a2 - v[0].a2;
+    const double d1a = v1.a1 - v0.a1, d1b = v2.a1 - v0.a1;
+    const double d2a = v1.a2 - v0.a2, d2b = v2.a2 - v0.a2;
     g1x = (d1a * y20 - d1b * y10) * inv;
     g1y = (d1b * x10 - d1a * x20) * inv;
     g2x = (d2a * y20 - d2b * y10) * inv;
     g2y = (d2b * x10 - d2a * x20) * inv;
   }
-  const double lo1 = std::min({v[0].a1, v[1].a1, v[2].a1}), hi1 = std::max({v[0].a1, v[1].a1, v[2].a1});
-  const double lo2 = std::min({v[0].a2, v[1].a2, v[2].a2}), hi2 = std::max({v[0].a2, v[1].a2, v[2].a2});
+  const double lo1 = std::min({v0.a1, v1.a1, v2.a1}), hi1 = std::max({v0.a1, v1.a1, v2.a1});
+  const double lo2 = std::min({v0.a2, v1.a2, v2.a2}), hi2 = std::max({v0.a2, v1.a2, v2.a2});
 
   // Per row, the span where all three edge functions pass, found by exact
   // evaluation (the values are integers), so slivers cost their area, not
@@ -152,9 +143,9 @@ inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
   const int nx = ix1 - ix0;
   // Inlined by force: clang (WASM) otherwise calls it once per pixel.
   auto emit = [&](int ix, int iy) ZSWEEP_INLINE {
-    const double cx = ix + 0.5 - v[0].x, cy = iy + 0.5 - v[0].y;
-    double a1 = v[0].a1 + g1x * cx + g1y * cy;
-    double a2 = v[0].a2 + g2x * cx + g2y * cy;
+    const double cx = ix + 0.5 - v0.x, cy = iy + 0.5 - v0.y;
+    double a1 = v0.a1 + g1x * cx + g1y * cy;
+    double a2 = v0.a2 + g2x * cx + g2y * cy;
     a1 = std::min(hi1, std::max(lo1, a1));
     a2 = std::min(hi2, std::max(lo2, a2));
     sink(ix, iy, a1, a2);
@@ -234,11 +225,6 @@ inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, i
   return true;
 }
 
-template <class Sink>
-inline bool rasterTriangle(const RasterVertex v[3], int width, int height, Sink&& sink) {
-  return rasterTriangle(v, 0, 0, width - 1, height - 1, static_cast<Sink&&>(sink));
-}
-
 // Pixel rectangle a triangle may cover (inclusive; empty if x1 < x0).
 inline void rasterBounds(const RasterVertex v[3], int* x0, int* y0, int* x1, int* y1) {
   double qx[3], qy[3];
@@ -256,6 +242,30 @@ inline void rasterBounds(const RasterVertex v[3], int* x0, int* y0, int* x1, int
   *x1 = lastPixel(std::max({qx[0], qx[1], qx[2]}));
   *y0 = firstPixel(std::min({qy[0], qy[1], qy[2]}));
   *y1 = lastPixel(std::max({qy[0], qy[1], qy[2]}));
+}
+
+// rasterTriangleInBox over the pixels of the inclusive rectangle
+// [rx0, rx1] x [ry0, ry1]. Returns false if the triangle covers no pixel of
+// it; *box (if given) gets the rectangle of rows and columns scanned, which
+// holds every covered pixel.
+template <class Sink>
+inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink,
+                           int box[4] = nullptr) {
+  int x0, y0, x1, y1;
+  rasterBounds(v, &x0, &y0, &x1, &y1);
+  x0 = std::max(x0, rx0); y0 = std::max(y0, ry0);
+  x1 = std::min(x1, rx1); y1 = std::min(y1, ry1);
+  if (x0 > x1 || y0 > y1) return false;
+  if (!rasterTriangleInBox(v[0], v[1], v[2], x0, y0, x1, y1, static_cast<Sink&&>(sink))) return false;
+  if (box) {
+    box[0] = x0; box[1] = y0; box[2] = x1; box[3] = y1;
+  }
+  return true;
+}
+
+template <class Sink>
+inline bool rasterTriangle(const RasterVertex v[3], int width, int height, Sink&& sink) {
+  return rasterTriangle(v, 0, 0, width - 1, height - 1, static_cast<Sink&&>(sink));
 }
 
 }  // namespace zsweep

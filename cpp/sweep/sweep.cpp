@@ -706,15 +706,18 @@ void Sweep::binFaces() {
 }
 
 template <bool kPersp>
-void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax) {
+void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2,
+                      const int bounds[4], uint32_t flags, double smin, double smax) {
   PixelLists& L = w.lists;
   const uint32_t K = w.k;
   const int ox = w.ox, oy = w.oy, tw = w.w;
+  const int box[4] = {std::max(bounds[0], ox), std::max(bounds[1], oy), std::min(bounds[2], ox + w.w - 1),
+                      std::min(bounds[3], oy + w.h - 1)};
+  if (box[0] > box[2] || box[1] > box[3]) return;
   // Counters stay in registers for the face and are added once.
   uint64_t h0 = 0, h1 = 0, h2 = 0, n = 0;
   uint32_t longest = 0;
-  int box[4];
-  const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) ZSWEEP_INLINE {
+  const bool any = rasterTriangleInBox(v0, v1, v2, box[0], box[1], box[2], box[3], [&](int ix, int iy, double a1, double a2) ZSWEEP_INLINE {
     const double z = kPersp ? 1.0 / a1 : a1;
     double s = kPersp ? a2 * z : a2;
     s = std::min(smax, std::max(smin, s));
@@ -725,7 +728,7 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, d
     h2 += depth == 2;
     ++n;
     longest = std::max(longest, L.count(p));
-  }, box);
+  });
   if (!any) return;
   L.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
   RenderStats& st = w.stats;
@@ -982,9 +985,25 @@ void Sweep::sweepTileFaces(TileWorker& w, int tile) {
       w.pending = left;
     }
     epoch = e;
-    double smin, smax;
-    const int nt = projectFace(f.v, tris, &smin, &smax);
-    for (int k = 0; k < nt; ++k) rasterize<kPersp>(w, tris[k], f.epoch_flags & 7u, smin, smax);
+    const PixelBounds &a = pb_[f.v[0]], &b = pb_[f.v[1]], &c = pb_[f.v[2]];
+    int bounds[4] = {std::min({a.x0, b.x0, c.x0}), 0, 0, 0};
+    if (bounds[0] >= 0) {
+      // Simple: the bounds straight from the vertices (pb_ holds their
+      // rasterBounds clamped to the image, which the tile rectangle narrows).
+      bounds[1] = std::min({a.y0, b.y0, c.y0});
+      bounds[2] = std::max({a.x1, b.x1, c.x1});
+      bounds[3] = std::max({a.y1, b.y1, c.y1});
+      const ScreenVertex &u0 = sv_[f.v[0]], &u1 = sv_[f.v[1]], &u2 = sv_[f.v[2]];
+      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, f.epoch_flags & 7u, std::min({u0.s, u1.s, u2.s}),
+                        std::max({u0.s, u1.s, u2.s}));
+    } else {
+      double smin, smax;
+      const int nt = projectFace(f.v, tris, &smin, &smax);
+      for (int k = 0; k < nt; ++k) {
+        rasterBounds(tris[k], &bounds[0], &bounds[1], &bounds[2], &bounds[3]);
+        rasterize<kPersp>(w, tris[k][0], tris[k][1], tris[k][2], bounds, f.epoch_flags & 7u, smin, smax);
+      }
+    }
   }
 }
 

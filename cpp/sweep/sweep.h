@@ -105,8 +105,10 @@ class Sweep {
   // turned the select of 1/a1 into a branch and a second division).
   template <bool kPersp>
   void sweepTileFaces(TileWorker& w, int tile);
+  // bounds: the triangle's rasterBounds, maybe clamped to the image.
   template <bool kPersp>
-  void rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax);
+  void rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2,
+                 const int bounds[4], uint32_t flags, double smin, double smax);
   uint32_t composite(TileWorker& w, double zlimit, bool final);
   // Composites every list of the tile up to zlimit (all if final) with
   // walk(ray, entries, count, tscale, zlimit) -> entries consumed.
