@@ -103,7 +103,7 @@ inline bool finite3(const double a[3]) { return std::isfinite(a[0]) && std::isfi
 // would extrapolate wildly at).
 // Returns false if the triangle's snapped area is zero (it covers nothing).
 template <class Sink>
-inline bool rasterTriangleInBox(const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2, int ix0,
+ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2, int ix0,
                                 int iy0, int ix1, int iy1, Sink&& sink) {
   using namespace raster_detail;
   const RasterVertex* v[3] = {&v0, &v1, &v2};

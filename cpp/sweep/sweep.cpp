@@ -708,38 +708,44 @@ void Sweep::binFaces() {
 template <bool kPersp>
 void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2,
                       const int bounds[4], uint32_t flags, double smin, double smax) {
-  PixelLists& L = w.lists;
-  const uint32_t K = w.k;
-  const int ox = w.ox, oy = w.oy, tw = w.w;
+  const int ox = w.ox, oy = w.oy;
   const int box[4] = {std::max(bounds[0], ox), std::max(bounds[1], oy), std::min(bounds[2], ox + w.w - 1),
                       std::min(bounds[3], oy + w.h - 1)};
   if (box[0] > box[2] || box[1] > box[3]) return;
-  // Counters stay in registers for the face and are added once.
-  uint64_t h0 = 0, h1 = 0, h2 = 0, n = 0;
-  uint32_t longest = 0;
-  const bool any = rasterTriangleInBox(v0, v1, v2, box[0], box[1], box[2], box[3], [&](int ix, int iy, double a1, double a2) ZSWEEP_INLINE {
-    const double z = kPersp ? 1.0 / a1 : a1;
-    double s = kPersp ? a2 * z : a2;
-    s = std::min(smax, std::max(smin, s));
-    const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
-    const uint32_t depth = L.insert(p, z, float(s), flags);
-    h0 += depth == 0;
-    h1 += depth == 1;
-    h2 += depth == 2;
-    ++n;
-    longest = std::max(longest, L.count(p));
-  });
-  if (!any) return;
-  L.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
+  // The sink holds its inputs and counters by value: a lambda capturing them
+  // by reference left them behind pointers in memory (clang, WASM), loaded
+  // and stored at every pixel. The counters are added once per face.
+  struct Sink {
+    PixelLists& L;
+    double smin, smax;
+    int ox, oy;
+    uint32_t tw, flags;
+    uint64_t h0, h1, h2, n;
+    uint32_t longest;
+    ZSWEEP_INLINE void operator()(int ix, int iy, double a1, double a2) {
+      const double z = kPersp ? 1.0 / a1 : a1;
+      double s = kPersp ? a2 * z : a2;
+      s = std::min(smax, std::max(smin, s));
+      const uint32_t p = uint32_t(iy - oy) * tw + uint32_t(ix - ox);
+      const uint32_t depth = L.insert(p, z, float(s), flags);
+      h0 += depth == 0;
+      h1 += depth == 1;
+      h2 += depth == 2;
+      ++n;
+      longest = std::max(longest, L.count(p));
+    }
+  } sink{w.lists, smin, smax, ox, oy, uint32_t(w.w), flags, 0, 0, 0, 0, 0};
+  if (!rasterTriangleInBox(v0, v1, v2, box[0], box[1], box[2], box[3], sink)) return;
+  w.lists.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
   RenderStats& st = w.stats;
-  st.insertion_depth_histogram[0] += h0;
-  st.insertion_depth_histogram[1] += h1;
-  st.insertion_depth_histogram[2] += h2;
-  st.insertion_depth_histogram[3] += n - h0 - h1 - h2;
-  st.intersections += n;
-  st.max_list_length = std::max(st.max_list_length, longest);
-  if (longest > K) w.k_trigger = true;
-  w.pending = std::max(w.pending, longest);
+  st.insertion_depth_histogram[0] += sink.h0;
+  st.insertion_depth_histogram[1] += sink.h1;
+  st.insertion_depth_histogram[2] += sink.h2;
+  st.insertion_depth_histogram[3] += sink.n - sink.h0 - sink.h1 - sink.h2;
+  st.intersections += sink.n;
+  st.max_list_length = std::max(st.max_list_length, sink.longest);
+  if (sink.longest > w.k) w.k_trigger = true;
+  w.pending = std::max(w.pending, sink.longest);
 }
 
 namespace {
