@@ -714,13 +714,16 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex&
   if (box[0] > box[2] || box[1] > box[3]) return;
   // The sink holds its inputs and counters by value: a lambda capturing them
   // by reference left them behind pointers in memory (clang, WASM), loaded
-  // and stored at every pixel. The counters are added once per face.
+  // and stored at every pixel. The counters are added once per face: the
+  // insertion depths 0, 1, 2 and 3+ in 16-bit fields of one word (a
+  // tile-sized face fits; clang made SIMD shuffles of separate counters).
+  static_assert(kTileSize * kTileSize < 65536, "depth counts overflow their fields");
   struct Sink {
     PixelLists& L;
     double smin, smax;
     int ox, oy;
     uint32_t tw, flags;
-    uint64_t h0, h1, h2, n;
+    uint64_t hist;
     uint32_t longest;
     ZSWEEP_INLINE void operator()(int ix, int iy, double a1, double a2) {
       const double z = kPersp ? 1.0 / a1 : a1;
@@ -728,21 +731,20 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex&
       s = std::min(smax, std::max(smin, s));
       const uint32_t p = uint32_t(iy - oy) * tw + uint32_t(ix - ox);
       const uint32_t depth = L.insert(p, z, float(s), flags);
-      h0 += depth == 0;
-      h1 += depth == 1;
-      h2 += depth == 2;
-      ++n;
+      hist += uint64_t(1) << (16 * std::min(depth, 3u));
       longest = std::max(longest, L.count(p));
     }
-  } sink{w.lists, smin, smax, ox, oy, uint32_t(w.w), flags, 0, 0, 0, 0, 0};
+  } sink{w.lists, smin, smax, ox, oy, uint32_t(w.w), flags, 0, 0};
   if (!rasterTriangleInBox(v0, v1, v2, box[0], box[1], box[2], box[3], sink)) return;
   w.lists.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
   RenderStats& st = w.stats;
-  st.insertion_depth_histogram[0] += sink.h0;
-  st.insertion_depth_histogram[1] += sink.h1;
-  st.insertion_depth_histogram[2] += sink.h2;
-  st.insertion_depth_histogram[3] += sink.n - sink.h0 - sink.h1 - sink.h2;
-  st.intersections += sink.n;
+  uint64_t n = 0;
+  for (int d = 0; d < 4; ++d) {
+    const uint64_t c = (sink.hist >> (16 * d)) & 0xffff;
+    st.insertion_depth_histogram[d] += c;
+    n += c;
+  }
+  st.intersections += n;
   st.max_list_length = std::max(st.max_list_length, sink.longest);
   if (sink.longest > w.k) w.k_trigger = true;
   w.pending = std::max(w.pending, sink.longest);
