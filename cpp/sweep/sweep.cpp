@@ -705,38 +705,49 @@ void Sweep::binFaces() {
   });
 }
 
-void Sweep::rasterize(TileWorker& w, const RasterVertex rv[3], uint32_t flags, double smin, double smax) {
-  const bool persp = view_->perspective;
-  PixelLists& L = w.lists;
-  const uint32_t K = w.k;
-  const int ox = w.ox, oy = w.oy, tw = w.w;
-  // Counters stay in registers for the face and are added once.
-  uint64_t h0 = 0, h1 = 0, h2 = 0, n = 0;
-  uint32_t longest = 0;
-  int box[4];
-  const bool any = rasterTriangle(rv, ox, oy, ox + w.w - 1, oy + w.h - 1, [&](int ix, int iy, double a1, double a2) ZSWEEP_INLINE {
-    const double z = persp ? 1.0 / a1 : a1;
-    double s = persp ? a2 * z : a2;
-    s = std::min(smax, std::max(smin, s));
-    const uint32_t p = uint32_t(iy - oy) * uint32_t(tw) + uint32_t(ix - ox);
-    const uint32_t depth = L.insert(p, z, float(s), flags);
-    h0 += depth == 0;
-    h1 += depth == 1;
-    h2 += depth == 2;
-    ++n;
-    longest = std::max(longest, L.count(p));
-  }, box);
-  if (!any) return;
-  L.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
+template <bool kPersp>
+void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2,
+                      const int bounds[4], uint32_t flags, double smin, double smax) {
+  const int ox = w.ox, oy = w.oy;
+  const int box[4] = {std::max(bounds[0], ox), std::max(bounds[1], oy), std::min(bounds[2], ox + w.w - 1),
+                      std::min(bounds[3], oy + w.h - 1)};
+  if (box[0] > box[2] || box[1] > box[3]) return;
+  // The sink holds its inputs and counters by value: a lambda capturing them
+  // by reference left them behind pointers in memory (clang, WASM), loaded
+  // and stored at every pixel. The counters are added once per face: the
+  // insertion depths 0, 1, 2 and 3+ in 16-bit fields of one word (a
+  // tile-sized face fits; clang made SIMD shuffles of separate counters).
+  static_assert(kTileSize * kTileSize < 65536, "depth counts overflow their fields");
+  struct Sink {
+    PixelLists& L;
+    double smin, smax;
+    int ox, oy;
+    uint32_t tw, flags;
+    uint64_t hist;
+    uint32_t longest;
+    ZSWEEP_INLINE void operator()(int ix, int iy, double a1, double a2) {
+      const double z = kPersp ? 1.0 / a1 : a1;
+      double s = kPersp ? a2 * z : a2;
+      s = std::min(smax, std::max(smin, s));
+      const uint32_t p = uint32_t(iy - oy) * tw + uint32_t(ix - ox);
+      const uint32_t depth = L.insert(p, z, float(s), flags);
+      hist += uint64_t(1) << (16 * std::min(depth, 3u));
+      longest = std::max(longest, L.count(p));
+    }
+  } sink{w.lists, smin, smax, ox, oy, uint32_t(w.w), flags, 0, 0};
+  if (!rasterTriangleInBox(v0, v1, v2, box[0], box[1], box[2], box[3], sink)) return;
+  w.lists.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
   RenderStats& st = w.stats;
-  st.insertion_depth_histogram[0] += h0;
-  st.insertion_depth_histogram[1] += h1;
-  st.insertion_depth_histogram[2] += h2;
-  st.insertion_depth_histogram[3] += n - h0 - h1 - h2;
+  uint64_t n = 0;
+  for (int d = 0; d < 4; ++d) {
+    const uint64_t c = (sink.hist >> (16 * d)) & 0xffff;
+    st.insertion_depth_histogram[d] += c;
+    n += c;
+  }
   st.intersections += n;
-  st.max_list_length = std::max(st.max_list_length, longest);
-  if (longest > K) w.k_trigger = true;
-  w.pending = std::max(w.pending, longest);
+  st.max_list_length = std::max(st.max_list_length, sink.longest);
+  if (sink.longest > w.k) w.k_trigger = true;
+  w.pending = std::max(w.pending, sink.longest);
 }
 
 namespace {
@@ -957,24 +968,8 @@ void Sweep::writeTile(const TileWorker& w, const RenderOptions& opt) {
     }
 }
 
-void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
-  w.ox = (tile % tiles_x_) * kTileSize;
-  w.oy = (tile / tiles_x_) * kTileSize;
-  w.w = std::min(kTileSize, width_ - w.ox);
-  w.h = std::min(kTileSize, height_ - w.oy);
-  w.k = uint32_t(opt.initial_k);
-  w.k_trigger = false;
-  w.pending = 0;
-  w.lists.reset(w.w, w.h);
-  w.tscale.resize(size_t(w.w) * w.h);
-  for (int iy = 0; iy < w.h; ++iy)
-    for (int ix = 0; ix < w.w; ++ix) w.tscale[size_t(iy) * w.w + ix] = view_->depthToPath(ix + w.ox, iy + w.oy);
-  if (!seed_z_.empty())
-    for (int iy = 0; iy < w.h; ++iy)
-      for (int ix = 0; ix < w.w; ++ix) {
-        const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
-        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside);
-      }
+template <bool kPersp>
+void Sweep::sweepTileFaces(TileWorker& w, int tile) {
   RasterVertex tris[10][3];
   uint32_t epoch = 0;
   for (uint32_t i = tile_offsets_[tile]; i < tile_offsets_[tile + 1]; ++i) {
@@ -998,10 +993,50 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
       w.pending = left;
     }
     epoch = e;
-    double smin, smax;
-    const int nt = projectFace(f.v, tris, &smin, &smax);
-    for (int k = 0; k < nt; ++k) rasterize(w, tris[k], f.epoch_flags & 7u, smin, smax);
+    const PixelBounds &a = pb_[f.v[0]], &b = pb_[f.v[1]], &c = pb_[f.v[2]];
+    int bounds[4] = {std::min({a.x0, b.x0, c.x0}), 0, 0, 0};
+    if (bounds[0] >= 0) {
+      // Simple: the bounds straight from the vertices (pb_ holds their
+      // rasterBounds clamped to the image, which the tile rectangle narrows).
+      bounds[1] = std::min({a.y0, b.y0, c.y0});
+      bounds[2] = std::max({a.x1, b.x1, c.x1});
+      bounds[3] = std::max({a.y1, b.y1, c.y1});
+      const ScreenVertex &u0 = sv_[f.v[0]], &u1 = sv_[f.v[1]], &u2 = sv_[f.v[2]];
+      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, f.epoch_flags & 7u, std::min({u0.s, u1.s, u2.s}),
+                        std::max({u0.s, u1.s, u2.s}));
+    } else {
+      double smin, smax;
+      const int nt = projectFace(f.v, tris, &smin, &smax);
+      for (int k = 0; k < nt; ++k) {
+        rasterBounds(tris[k], &bounds[0], &bounds[1], &bounds[2], &bounds[3]);
+        rasterize<kPersp>(w, tris[k][0], tris[k][1], tris[k][2], bounds, f.epoch_flags & 7u, smin, smax);
+      }
+    }
   }
+}
+
+void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
+  w.ox = (tile % tiles_x_) * kTileSize;
+  w.oy = (tile / tiles_x_) * kTileSize;
+  w.w = std::min(kTileSize, width_ - w.ox);
+  w.h = std::min(kTileSize, height_ - w.oy);
+  w.k = uint32_t(opt.initial_k);
+  w.k_trigger = false;
+  w.pending = 0;
+  w.lists.reset(w.w, w.h);
+  w.tscale.resize(size_t(w.w) * w.h);
+  for (int iy = 0; iy < w.h; ++iy)
+    for (int ix = 0; ix < w.w; ++ix) w.tscale[size_t(iy) * w.w + ix] = view_->depthToPath(ix + w.ox, iy + w.oy);
+  if (!seed_z_.empty())
+    for (int iy = 0; iy < w.h; ++iy)
+      for (int ix = 0; ix < w.w; ++ix) {
+        const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
+        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside);
+      }
+  if (view_->perspective)
+    sweepTileFaces<true>(w, tile);
+  else
+    sweepTileFaces<false>(w, tile);
   composite(w, 0, true);
   w.stats.final_k = std::max(w.stats.final_k, w.k);
   writeTile(w, opt);
