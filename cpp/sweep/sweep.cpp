@@ -718,6 +718,8 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex&
   // insertion depths 0, 1, 2 and 3+ in 16-bit fields of one word (a
   // tile-sized face fits; clang made SIMD shuffles of separate counters).
   static_assert(kTileSize * kTileSize < 65536, "depth counts overflow their fields");
+  // Each sample is inserted when the next one has been computed: its
+  // insertion's compares no longer wait on the division for its depth.
   struct Sink {
     PixelLists& L;
     double smin, smax;
@@ -725,17 +727,29 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex&
     uint32_t tw, flags;
     uint64_t hist;
     uint32_t longest;
+    bool held;
+    double hz;
+    float hs;
+    uint32_t hp;
     ZSWEEP_INLINE void operator()(int ix, int iy, double a1, double a2) {
       const double z = kPersp ? 1.0 / a1 : a1;
       double s = kPersp ? a2 * z : a2;
       s = std::min(smax, std::max(smin, s));
       const uint32_t p = uint32_t(iy - oy) * tw + uint32_t(ix - ox);
-      const uint32_t depth = L.insert(p, z, float(s), flags);
-      hist += uint64_t(1) << (16 * std::min(depth, 3u));
-      longest = std::max(longest, L.count(p));
+      if (held) insert();
+      hz = z;
+      hs = float(s);
+      hp = p;
+      held = true;
     }
-  } sink{w.lists, smin, smax, ox, oy, uint32_t(w.w), flags, 0, 0};
+    ZSWEEP_INLINE void insert() {
+      const uint32_t depth = L.insert(hp, hz, hs, flags);
+      hist += uint64_t(1) << (16 * std::min(depth, 3u));
+      longest = std::max(longest, L.count(hp));
+    }
+  } sink{w.lists, smin, smax, ox, oy, uint32_t(w.w), flags, 0, 0, false, 0, 0, 0};
   if (!rasterTriangleInBox(v0, v1, v2, box[0], box[1], box[2], box[3], sink)) return;
+  if (sink.held) sink.insert();
   w.lists.expandBox(box[0] - ox, box[1] - oy, box[2] - ox, box[3] - oy);
   RenderStats& st = w.stats;
   uint64_t n = 0;
