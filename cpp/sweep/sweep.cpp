@@ -1179,6 +1179,17 @@ void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {
   // that leave through another cell at the eye then start from the eye's
   // scalar, and their crossings at the eye fall before the near plane.
   const glm::dvec3 probe(0.0, 0.0, zn_);
+  // A probe clearly outside the mesh's bounding box is in no cell (the
+  // margin dwarfs the rounding of the view transform): no search.
+  {
+    const glm::dvec3 w = view.eye + view.forward * zn_;
+    const double* b = mesh.bounds;
+    const double margin = 1e-6 * (std::fabs(b[1] - b[0]) + std::fabs(b[3] - b[2]) + std::fabs(b[5] - b[4]) +
+                                  std::fabs(w.x) + std::fabs(w.y) + std::fabs(w.z));
+    if (w.x < b[0] - margin || w.x > b[1] + margin || w.y < b[2] - margin || w.y > b[3] + margin ||
+        w.z < b[4] - margin || w.z > b[5] + margin)
+      return;
+  }
   sideBits(probe, probe);
   uint32_t tri[kMaxCellTriangles][3];
   for (size_t c = 0; c < mesh.numCells(); ++c) {
