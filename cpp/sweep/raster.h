@@ -12,6 +12,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#if defined(__wasm_simd128__)
+#include <wasm_simd128.h>
+#elif defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #if defined(__GNUC__) || defined(__clang__)
 #define ZSWEEP_INLINE __attribute__((always_inline))
@@ -90,6 +96,25 @@ inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, doub
 // (however far off screen after a degenerate camera) overflows an int.
 inline int firstPixel(double q) { return int(std::ceil(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
 inline int lastPixel(double q) { return int(std::floor(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
+typedef int32_t I4 __attribute__((vector_size(16)));
+// An integer-valued double below 2^31 in magnitude as int32, by the
+// 1.5 * 2^52 trick (the low bits of the sum, two's complement).
+inline int32_t exactInt32(double v) {
+  const double y = v + 6755399441055744.0;
+  uint64_t bits;
+  std::memcpy(&bits, &y, sizeof bits);
+  return int32_t(uint32_t(bits));
+}
+// Bit c set where lane c is all ones (the lanes of a vector compare).
+inline uint32_t bitmask4(I4 v) {
+#if defined(__wasm_simd128__)
+  return uint32_t(wasm_i32x4_bitmask(v128_t(v)));
+#elif defined(__SSE2__)
+  return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(__m128i(v))));
+#else
+  return uint32_t(v[0] & 1) | uint32_t(v[1] & 1) << 1 | uint32_t(v[2] & 1) << 2 | uint32_t(v[3] & 1) << 3;
+#endif
+}
 inline bool finite3(const double a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 }  // namespace raster_detail
 
@@ -156,18 +181,47 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
     // 64-bit mask with fixed-length, branch-free loops, then one emit per set
     // bit. Which samples a triangle covers is what branches would mispredict
     // on. The edge values are integers below 2^53, exact in any order.
-    double cx[3][8];
-    for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 8; ++c) cx[k][c] = e[k].e0 + c * e[k].dx;
-    const double t0 = e[0].th, t1 = e[1].th, t2 = e[2].th;
     const uint64_t cols = (uint64_t(2) << nx) - 1;
     uint64_t m = 0;
-    for (int r = 0; r <= ny; ++r) {
-      const double r0 = r * e[0].dy, r1 = r * e[1].dy, r2 = r * e[2].dy;
-      uint64_t row = 0;
-      for (int c = 0; c < 8; ++c)
-        row |= uint64_t((cx[0][c] + r0 > t0) & (cx[1][c] + r1 > t1) & (cx[2][c] + r2 > t2)) << c;
-      m |= (row & cols) << (8 * r);
+    bool fits = true;  // every edge value of the box below 2^30: int32 lanes are exact
+    for (int k = 0; k < 3; ++k)
+      fits &= std::fabs(e[k].e0) + 8 * (std::fabs(e[k].dx) + std::fabs(e[k].dy)) < 1073741824.0;
+    if (fits) {
+      // A triangle about the size of its box (not clipped from a larger one):
+      // four samples per integer compare; E > th is E > -1 or E > 0.
+      // Named vectors, not arrays: clang keeps arrays of them in memory. Three
+      // conversions an edge, the lanes in integers (a WASM conversion of a
+      // double costs V8 a range check).
+      const I4 c4 = {0, 1, 2, 3};
+      auto lanes = [&](const Edge& g, I4* lo, I4* hi, I4* d, I4* t) ZSWEEP_INLINE {
+        const int32_t e0 = exactInt32(g.e0), dx = exactInt32(g.dx);
+        *lo = c4 * dx + e0;
+        *hi = *lo + 4 * dx;
+        *d = I4{} + exactInt32(g.dy);
+        *t = I4{} + (g.th < 0 ? -1 : 0);
+      };
+      I4 l0, l1, l2, h0, h1, h2, d0, d1, d2, t0, t1, t2;
+      lanes(e[0], &l0, &h0, &d0, &t0);
+      lanes(e[1], &l1, &h1, &d1, &t1);
+      lanes(e[2], &l2, &h2, &d2, &t2);
+      for (int r = 0; r <= ny; ++r) {
+        const uint64_t row = bitmask4((l0 > t0) & (l1 > t1) & (l2 > t2)) | bitmask4((h0 > t0) & (h1 > t1) & (h2 > t2)) << 4;
+        m |= (row & cols) << (8 * r);
+        l0 += d0; l1 += d1; l2 += d2;
+        h0 += d0; h1 += d1; h2 += d2;
+      }
+    } else {
+      double cx[3][8];
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 8; ++c) cx[k][c] = e[k].e0 + c * e[k].dx;
+      const double t0 = e[0].th, t1 = e[1].th, t2 = e[2].th;
+      for (int r = 0; r <= ny; ++r) {
+        const double r0 = r * e[0].dy, r1 = r * e[1].dy, r2 = r * e[2].dy;
+        uint64_t row = 0;
+        for (int c = 0; c < 8; ++c)
+          row |= uint64_t((cx[0][c] + r0 > t0) & (cx[1][c] + r1 > t1) & (cx[2][c] + r2 > t2)) << c;
+        m |= (row & cols) << (8 * r);
+      }
     }
     for (; m; m &= m - 1) {
       const int b = __builtin_ctzll(m);

@@ -119,3 +119,78 @@ TEST(Raster, DegenerateTriangleCoversNothing) {
   rasterTriangle(v, 16, 16, [&](int, int, double, double) { ++n; });
   EXPECT_EQ(n, 0);
 }
+
+namespace {
+
+// The coverage rule evaluated sample by sample in int64 on the snapped
+// vertices: inside iff every edge, taken from its lexicographically smaller
+// end, has E > 0 on the triangle's side, or E == 0 where the perturbation
+// (eps^2, eps) of the sample points inside. Degenerate (zero snapped area):
+// nothing.
+bool coveredByRule(const int64_t qx[3], const int64_t qy[3], int ix, int iy) {
+  const int64_t sx = int64_t(ix) * 1024 + 512, sy = int64_t(iy) * 1024 + 512;
+  for (int k = 0; k < 3; ++k) {
+    int64_t ax = qx[(k + 1) % 3], ay = qy[(k + 1) % 3], bx = qx[(k + 2) % 3], by = qy[(k + 2) % 3];
+    if (bx < ax || (bx == ax && by < ay)) {
+      std::swap(ax, bx);
+      std::swap(ay, by);
+    }
+    const int64_t ex = bx - ax, ey = by - ay;
+    const int64_t side = ex * (qy[k] - ay) - ey * (qx[k] - ax);
+    if (side == 0) return false;
+    const int64_t E = (side > 0 ? 1 : -1) * (ex * (sy - ay) - ey * (sx - ax));
+    if (E < 0) return false;
+    // dE = ex * eps - ey * eps^2: the sign of ex, or of -ey when ex == 0.
+    const int64_t pert = (side > 0 ? 1 : -1) * (ex != 0 ? ex : -ey);
+    if (E == 0 && pert < 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// Every size class of the rasterizer (8x8 masks in integer and double lanes,
+// row masks, span search), unclipped and clipped to a rectangle, gives
+// exactly the samples of the rule; vertices on the sample lattice and on
+// shared axis-aligned lines make the ties common.
+TEST(Raster, SameSamplesAsTheRuleInEverySizeClass) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0, 1);
+  int tested = 0, covered = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const double size = std::pow(2.0, -2 + 8 * U(rng));  // 1/4 px to 64 px
+    const double cx = 40 + 20 * U(rng), cy = 40 + 20 * U(rng);
+    RasterVertex v[3];
+    for (auto& p : v) {
+      p.x = cx + size * (U(rng) - 0.5);
+      p.y = cy + size * (U(rng) - 0.5);
+      if (rng() % 3 == 0) p.x = std::floor(p.x) + 0.5;  // on a column of sample centres
+      if (rng() % 3 == 0) p.y = std::floor(p.y) + 0.5;
+      p.a1 = p.a2 = 0;
+    }
+    if (rng() % 4 == 0) v[1].x = v[0].x;  // an axis-aligned edge
+    const bool clip = rng() % 2 == 0;
+    const int rx0 = clip ? int(cx) - 3 : 0, ry0 = clip ? int(cy) - 2 : 0;
+    const int rx1 = clip ? int(cx) + 2 : 127, ry1 = clip ? int(cy) + 4 : 127;
+    int64_t qx[3], qy[3];
+    for (int i = 0; i < 3; ++i) {
+      qx[i] = int64_t(std::nearbyint(v[i].x * 1024));
+      qy[i] = int64_t(std::nearbyint(v[i].y * 1024));
+    }
+    std::vector<char> got(128 * 128, 0);
+    rasterTriangle(v, rx0, ry0, rx1, ry1, [&](int ix, int iy, double, double) {
+      ASSERT_TRUE(ix >= rx0 && ix <= rx1 && iy >= ry0 && iy <= ry1);
+      ASSERT_EQ(got[iy * 128 + ix], 0) << "sample emitted twice";
+      got[iy * 128 + ix] = 1;
+    });
+    for (int iy = ry0; iy <= ry1; ++iy)
+      for (int ix = rx0; ix <= rx1; ++ix) {
+        const bool want = coveredByRule(qx, qy, ix, iy);
+        covered += want;
+        ASSERT_EQ(bool(got[iy * 128 + ix]), want) << "triangle " << t << " sample " << ix << "," << iy;
+      }
+    ++tested;
+  }
+  EXPECT_EQ(tested, 20000);
+  EXPECT_GT(covered, 100000);  // the cases do cover samples
+}
