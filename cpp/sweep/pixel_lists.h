@@ -91,8 +91,9 @@ class PixelLists {
            arena_.capacity() * sizeof(ListEntry) + head_z_.capacity() * sizeof(double);
   }
 
-  // Inserts from the tail; returns how many places before the tail it landed.
-  uint32_t insert(uint32_t p, double z, float s, uint32_t flags) {
+  // Inserts from the tail; returns how many places before the tail it landed
+  // (*count: the list's length after).
+  uint32_t insert(uint32_t p, double z, float s, uint32_t flags, uint32_t* count) {
     Slot& sl = slots_[p];
     if (sl.start + sl.count == sl.cap) makeRoom(sl);
     ListEntry* e = arena_.data() + sl.off + sl.start;
@@ -103,7 +104,7 @@ class PixelLists {
     }
     e[i] = {z, s, flags};
     const uint32_t depth = sl.count - i;
-    ++sl.count;
+    *count = ++sl.count;
     if (i == 0) head_z_[p] = z;
     return depth;
   }
@@ -113,7 +114,8 @@ class PixelLists {
     uint32_t off = 0, cap = 0, start = 0, count = 0;
   };
 
-  void makeRoom(Slot& sl) {
+  // Out of line: once per block, and inlined it crowds the insertion loop.
+  __attribute__((noinline)) void makeRoom(Slot& sl) {
     if (sl.start > 0 && sl.count <= sl.cap / 2) {
       // Mostly consumed: slide the window back to the block's front.
       std::memmove(arena_.data() + sl.off, arena_.data() + sl.off + sl.start, sl.count * sizeof(ListEntry));

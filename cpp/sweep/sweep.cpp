@@ -743,9 +743,10 @@ void Sweep::rasterize(TileWorker& w, const RasterVertex& v0, const RasterVertex&
       held = true;
     }
     ZSWEEP_INLINE void insert() {
-      const uint32_t depth = L.insert(hp, hz, hs, flags);
+      uint32_t count;
+      const uint32_t depth = L.insert(hp, hz, hs, flags, &count);
       hist += uint64_t(1) << (16 * std::min(depth, 3u));
-      longest = std::max(longest, L.count(hp));
+      longest = std::max(longest, count);
     }
   } sink{w.lists, smin, smax, ox, oy, uint32_t(w.w), flags, 0, 0, false, 0, 0, 0};
   if (!rasterTriangleInBox(v0, v1, v2, box[0], box[1], box[2], box[3], sink)) return;
@@ -1045,7 +1046,8 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
     for (int iy = 0; iy < w.h; ++iy)
       for (int ix = 0; ix < w.w; ++ix) {
         const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
-        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside);
+        uint32_t count;
+        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside, &count);
       }
   if (view_->perspective)
     sweepTileFaces<true>(w, tile);

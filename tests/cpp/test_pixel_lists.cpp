@@ -33,7 +33,9 @@ TEST(PixelLists, MatchesSortedModelThroughGrowthAndCompaction) {
         auto it = std::upper_bound(m.begin(), m.end(), z, [](double a, const ListEntry& e) { return a < e.z; });
         const uint32_t expect_depth = uint32_t(m.end() - it);
         m.insert(it, {z, float(p), flags});
-        EXPECT_EQ(L.insert(p, z, float(p), flags), expect_depth);
+        uint32_t count;
+        EXPECT_EQ(L.insert(p, z, float(p), flags, &count), expect_depth);
+        EXPECT_EQ(count, uint32_t(m.size()));
       } else {
         const uint32_t n = L.count(p) ? rng() % (L.count(p) + 1) : 0;
         model[p].erase(model[p].begin(), model[p].begin() + n);
@@ -55,7 +57,9 @@ TEST(PixelLists, OnlyCoveredPixelsTakeBlocks) {
   PixelLists L;
   L.reset(32, 32);
   const size_t empty = L.bytes();
-  L.insert(5, 1.0, 0.f, 0);
+  uint32_t count;
+  L.insert(5, 1.0, 0.f, 0, &count);
+  EXPECT_EQ(count, 1u);
   EXPECT_GT(L.bytes(), empty);
   EXPECT_LE(L.bytes(), empty + 2 * PixelLists::kFirstBlock * sizeof(ListEntry) + 64);
 }
