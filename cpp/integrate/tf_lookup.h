@@ -25,6 +25,7 @@ class TFLookup {
     const size_t n = tf.s_.size();
     // Without usable bins: one dirty bin that every finite s maps to.
     bins_.assign(1, kDirty);
+    iv_.clear();  // no intervals for interval() without usable bins
     lo_ = scale_ = 0;
     if (n < 2 || !(tf.s_[n - 1] > tf.s_[0])) return;
     // Interval u (between points u - 1 and u), as lerpValue evaluates it.
@@ -52,20 +53,28 @@ class TFLookup {
     }
   }
 
+  // The interval u strictly holding s (0 < u < n, s at no point), or 0: a
+  // face whose vertices share one such interval has every intersection in it.
+  uint32_t interval(double s) const {
+    const detail::Cursor c = at(s);
+    return !c.at_point && c.u > 0 && c.u < iv_.size() && c.u < 65536 ? uint32_t(c.u) : 0;
+  }
+  // at(s) for s strictly inside interval u (from interval()): the same cursor.
+  detail::Cursor inInterval(uint32_t u, double s) const {
+    const Interval& v = iv_[u];
+    const double w = (s - v.s0) * v.inv;
+    detail::Cursor c;
+    c.u = u;
+    c.at_point = false;
+    c.v = {v.base.r + w * v.d.r, v.base.g + w * v.d.g, v.base.b + w * v.d.b, v.base.t + w * v.d.t};
+    return c;
+  }
+
   detail::Cursor at(double s) const {
     const double x = (s - lo_) * scale_;
     if (x >= 0 && x <= kBins) {  // false for NaN
       const uint32_t e = bins_[roundSmall(x)];
-      if (e != kDirty) {
-        // A clean bin lies strictly between two points: 0 < e < n.
-        const Interval& v = iv_[e];
-        const double w = (s - v.s0) * v.inv;
-        detail::Cursor c;
-        c.u = e;
-        c.at_point = false;
-        c.v = {v.base.r + w * v.d.r, v.base.g + w * v.d.g, v.base.b + w * v.d.b, v.base.t + w * v.d.t};
-        return c;
-      }
+      if (e != kDirty) return inInterval(e, s);  // a clean bin lies strictly between two points: 0 < e < n
     }
     return detail::cursorAt(*tf_, s);
   }

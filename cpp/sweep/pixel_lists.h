@@ -27,11 +27,14 @@ namespace zsweep {
 // front of it is invisible. A segment is left out only when both its ends say
 // so, which also holds when warped cells make crossings come out of order.
 constexpr uint32_t kFlipsInside = 1, kSkipAfter = 2, kSkipBefore = 4;
+// Bits from here up: the transfer-function interval holding the entry's
+// scalar when its face lies in one (TFLookup::interval), else 0.
+constexpr uint32_t kTFIntervalShift = 8;
 
 struct ListEntry {
   double z;        // view depth (orders the list)
   float s;         // scalar at the intersection
-  uint32_t flags;  // kFlipsInside | kSkipAfter | kSkipBefore
+  uint32_t flags;  // kFlipsInside | kSkipAfter | kSkipBefore | interval << kTFIntervalShift
 };
 
 // The ray so far: accumulated colour and transmittance (in double between

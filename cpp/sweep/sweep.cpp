@@ -148,6 +148,7 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
       u.rv = {px, py, view.perspective ? 1.0 / q.z : q.z, view.perspective ? s / q.z : s};
       u.simple = ok;
       u.s = mesh.scalars[i];
+      u.tfu = uint16_t(tf_lookup_.interval(u.s));
       PixelBounds& b = pb_[i];
       if (!ok) {
         b = {kNotSimple, 0, 0, 0, 0};
@@ -859,7 +860,8 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
     uint32_t np = 0, ns = 0;
     for (; i < n && e[i].z <= zl && np < kBatch; ++i) {
       const ListEntry nd = e[i];
-      const detail::Cursor cur = lookup.at(nd.s);
+      const uint32_t tu = nd.flags >> kTFIntervalShift;
+      const detail::Cursor cur = tu ? lookup.inInterval(tu, nd.s) : lookup.at(nd.s);
       double t0, t1;
       if (ray.segment(nd, tscale, &t0, &t1)) {
         if (t0 >= 0 && ray.last_tf.u == cur.u && !ray.last_tf.at_point && !cur.at_point) {
@@ -1017,8 +1019,11 @@ void Sweep::sweepTileFaces(TileWorker& w, int tile) {
       bounds[2] = std::max({a.x1, b.x1, c.x1});
       bounds[3] = std::max({a.y1, b.y1, c.y1});
       const ScreenVertex &u0 = sv_[f.v[0]], &u1 = sv_[f.v[1]], &u2 = sv_[f.v[2]];
-      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, f.epoch_flags & 7u, std::min({u0.s, u1.s, u2.s}),
-                        std::max({u0.s, u1.s, u2.s}));
+      // Vertices in one interval: every intersection is (s is clamped to
+      // their range), and its entry says which (kTFIntervalShift).
+      const uint32_t tfu = u0.tfu == u1.tfu && u0.tfu == u2.tfu ? u0.tfu : 0u;
+      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, (f.epoch_flags & 7u) | tfu << kTFIntervalShift,
+                        std::min({u0.s, u1.s, u2.s}), std::max({u0.s, u1.s, u2.s}));
     } else {
       double smin, smax;
       const int nt = projectFace(f.v, tris, &smin, &smax);

@@ -129,7 +129,8 @@ class Sweep {
   // vertices in no useful memory order).
   struct ScreenVertex {
     RasterVertex rv;  // screen position, depth-like and scalar-like attributes
-    uint32_t simple;  // projects directly: in front of the near plane, inside the guard band
+    uint16_t simple;  // projects directly: in front of the near plane, inside the guard band
+    uint16_t tfu;     // the transfer-function interval strictly holding s, 0 if none (TFLookup::interval)
     float s;          // the scalar (in what was padding: one record less to fetch per vertex)
   };
   std::vector<ScreenVertex> sv_;

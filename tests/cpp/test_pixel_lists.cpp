@@ -72,6 +72,36 @@ void expectSameCursor(const TFTable& tf, const TFLookup& lk, double s) {
   const double va[4] = {a.v.r, a.v.g, a.v.b, a.v.t}, vb[4] = {b.v.r, b.v.g, b.v.b, b.v.t};
   for (int k = 0; k < 4; ++k)
     if (!(std::isnan(va[k]) && std::isnan(vb[k]))) ASSERT_EQ(va[k], vb[k]) << "s = " << s << " channel " << k;
+  // A scalar strictly inside an interval: that interval, and the same cursor from it.
+  const uint32_t u = lk.interval(s);
+  if (u == 0) {
+    ASSERT_TRUE(a.at_point || a.u == 0 || a.u == tf.size()) << "s = " << s;
+    return;
+  }
+  ASSERT_EQ(u, a.u) << "s = " << s;
+  ASSERT_FALSE(a.at_point);
+  const detail::Cursor c = lk.inInterval(u, s);
+  const double vc[4] = {c.v.r, c.v.g, c.v.b, c.v.t};
+  for (int k = 0; k < 4; ++k) ASSERT_EQ(va[k], vc[k]) << "s = " << s << " channel " << k;
+}
+
+// A lookup rebuilt for a transfer function without two distinct points keeps
+// nothing of the previous one's intervals.
+TEST(TFLookup, RebuiltForOnePointForgetsIntervals) {
+  TransferFunction many, one;
+  for (int i = 0; i < 5; ++i) many.points.push_back({double(i), 0.1 * i, 0.2, 0.3, 1.0 + i});
+  one.points.push_back({2.0, 0.5, 0.5, 0.5, 1.0});
+  TFTable a, b;
+  ASSERT_TRUE(TFTable::build(many, &a).ok());
+  ASSERT_TRUE(TFTable::build(one, &b).ok());
+  TFLookup lk;
+  lk.build(a);
+  EXPECT_EQ(lk.interval(1.5), 2u);
+  lk.build(b);
+  for (double s : {-1.0, 1.5, 2.0, 2.5, 7.0}) {
+    EXPECT_EQ(lk.interval(s), 0u) << s;
+    expectSameCursor(b, lk, s);
+  }
 }
 
 TEST(TFLookup, SameCursorAsBinarySearch) {
