@@ -840,7 +840,7 @@ uint32_t walkSegments(const TFTable& tf, const TFLookup& lookup, Ray& ray, const
 template <class W>
 uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const ListEntry* e, uint32_t n,
                     double tscale, double zl, W weights) {
-  constexpr uint32_t kBatch = 16;
+  constexpr uint32_t kBatch = 32;
   // A linear piece with no breakpoint inside: colour weights at optical
   // depths a, b (at least one non-zero) and the end colours.
   struct Piece {
