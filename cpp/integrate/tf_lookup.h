@@ -11,9 +11,9 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
+#include "integrate/round_int.h"
 #include "integrate/split.h"
 
 namespace zsweep {
@@ -73,7 +73,7 @@ class TFLookup {
   detail::Cursor at(double s) const {
     const double x = (s - lo_) * scale_;
     if (x >= 0 && x <= kBins) {  // false for NaN
-      const uint32_t e = bins_[roundSmall(x)];
+      const uint32_t e = bins_[nearestInt32(x)];
       if (e != kDirty) return inInterval(e, s);  // a clean bin lies strictly between two points: 0 < e < n
     }
     return detail::cursorAt(*tf_, s);
@@ -86,17 +86,9 @@ class TFLookup {
     double s0 = 0, inv = 0;
     detail::Value base{}, d{};
   };
-  // round(x) for 0 <= x <= kBins by the 1.5 * 2^52 trick: an add and a move,
-  // where a conversion to int costs WASM (V8) a range check as well.
-  static uint32_t roundSmall(double x) {
-    const double y = x + 6755399441055744.0;
-    uint64_t bits;
-    std::memcpy(&bits, &y, sizeof bits);
-    return uint32_t(bits);
-  }
   uint32_t binOf(double s) const {
     const double x = (s - lo_) * scale_;
-    return x < 0 ? 0 : x > kBins ? kBins : roundSmall(x);
+    return x < 0 ? 0 : x > kBins ? kBins : uint32_t(nearestInt32(x));
   }
   const TFTable* tf_ = nullptr;
   double lo_ = 0, scale_ = 0;

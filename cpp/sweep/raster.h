@@ -12,12 +12,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #if defined(__wasm_simd128__)
 #include <wasm_simd128.h>
 #elif defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+
+#include "integrate/round_int.h"
 
 #if defined(__GNUC__) || defined(__clang__)
 #define ZSWEEP_INLINE __attribute__((always_inline))
@@ -97,14 +98,6 @@ inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, doub
 inline int firstPixel(double q) { return int(std::ceil(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
 inline int lastPixel(double q) { return int(std::floor(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
 typedef int32_t I4 __attribute__((vector_size(16)));
-// An integer-valued double below 2^31 in magnitude as int32, by the
-// 1.5 * 2^52 trick (the low bits of the sum, two's complement).
-inline int32_t exactInt32(double v) {
-  const double y = v + 6755399441055744.0;
-  uint64_t bits;
-  std::memcpy(&bits, &y, sizeof bits);
-  return int32_t(uint32_t(bits));
-}
 // Bit c set where lane c is all ones (the lanes of a vector compare).
 inline uint32_t bitmask4(I4 v) {
 #if defined(__wasm_simd128__)
@@ -194,10 +187,10 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
       // double costs V8 a range check).
       const I4 c4 = {0, 1, 2, 3};
       auto lanes = [&](const Edge& g, I4* lo, I4* hi, I4* d, I4* t) ZSWEEP_INLINE {
-        const int32_t e0 = exactInt32(g.e0), dx = exactInt32(g.dx);
+        const int32_t e0 = nearestInt32(g.e0), dx = nearestInt32(g.dx);
         *lo = c4 * dx + e0;
         *hi = *lo + 4 * dx;
-        *d = I4{} + exactInt32(g.dy);
+        *d = I4{} + nearestInt32(g.dy);
         *t = I4{} + (g.th < 0 ? -1 : 0);
       };
       I4 l0, l1, l2, h0, h1, h2, d0, d1, d2, t0, t1, t2;
@@ -299,22 +292,15 @@ inline void rasterBounds(const RasterVertex v[3], int* x0, int* y0, int* x1, int
 }
 
 // rasterTriangleInBox over the pixels of the inclusive rectangle
-// [rx0, rx1] x [ry0, ry1]. Returns false if the triangle covers no pixel of
-// it; *box (if given) gets the rectangle of rows and columns scanned, which
-// holds every covered pixel.
+// [rx0, rx1] x [ry0, ry1]. Returns false if the triangle covers no pixel of it.
 template <class Sink>
-inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink,
-                           int box[4] = nullptr) {
+inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink) {
   int x0, y0, x1, y1;
   rasterBounds(v, &x0, &y0, &x1, &y1);
   x0 = std::max(x0, rx0); y0 = std::max(y0, ry0);
   x1 = std::min(x1, rx1); y1 = std::min(y1, ry1);
   if (x0 > x1 || y0 > y1) return false;
-  if (!rasterTriangleInBox(v[0], v[1], v[2], x0, y0, x1, y1, static_cast<Sink&&>(sink))) return false;
-  if (box) {
-    box[0] = x0; box[1] = y0; box[2] = x1; box[3] = y1;
-  }
-  return true;
+  return rasterTriangleInBox(v[0], v[1], v[2], x0, y0, x1, y1, static_cast<Sink&&>(sink));
 }
 
 template <class Sink>

@@ -78,7 +78,8 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   const double n = double(mesh.num_points), px = double(opt.width) * double(opt.height);
   double faces = 0;
   for (uint16_t m : mesh.kept_owned_mask) faces += __builtin_popcount(m);
-  const double per_vertex = sizeof(glm::dvec3) + sizeof(ScreenVertex) + sizeof(PixelBounds) + 4 * sizeof(uint32_t) + 1;
+  const double per_vertex =
+      sizeof(glm::dvec3) + sizeof(ScreenVertex) + sizeof(PixelBounds) + 4 * sizeof(uint32_t) + 1 + sizeof(uint16_t);
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries (copies of the record) per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(FaceRec);
@@ -147,8 +148,8 @@ void Sweep::transformVertices(const Mesh& mesh, const View& view) {
       ScreenVertex& u = sv_[i];
       u.rv = {px, py, view.perspective ? 1.0 / q.z : q.z, view.perspective ? s / q.z : s};
       u.simple = ok;
-      u.s = mesh.scalars[i];
-      u.tfu = uint16_t(tf_lookup_.interval(u.s));
+      u.s = float(s);
+      u.tfu = vertex_tfu_[i];
       PixelBounds& b = pb_[i];
       if (!ok) {
         b = {kNotSimple, 0, 0, 0, 0};
@@ -393,6 +394,16 @@ int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin,
   return k;
 }
 
+void Sweep::updateTFIntervals() {
+  // The mesh and the transfer function alone decide them: a camera move
+  // reuses them.
+  if (tf_intervals_valid_) return;
+  const Mesh& m = *mesh_;
+  vertex_tfu_.resize(m.num_points);
+  for (size_t i = 0; i < m.num_points; ++i) vertex_tfu_[i] = uint16_t(tf_lookup_.interval(m.scalars[i]));
+  tf_intervals_valid_ = true;
+}
+
 void Sweep::updateVisibility() {
   // Depends on the mesh and the transfer function only, so a camera move
   // reuses it.
@@ -631,14 +642,21 @@ void Sweep::collectFaces(bool skip_invisible, RenderStats* stats) {
   });
 }
 
+bool Sweep::simpleBounds(const uint32_t t[3], int b[4]) const {
+  const PixelBounds &u = pb_[t[0]], &v = pb_[t[1]], &w = pb_[t[2]];
+  b[0] = std::min({u.x0, v.x0, w.x0});
+  if (b[0] < 0) return false;  // a vertex is not simple (kNotSimple)
+  b[1] = std::min({u.y0, v.y0, w.y0});
+  b[2] = std::max({u.x1, v.x1, w.x1});
+  b[3] = std::max({u.y1, v.y1, w.y1});
+  return true;
+}
+
 void Sweep::faceTiles(const uint32_t t[3], int16_t r[4]) const {
-  const PixelBounds &a = pb_[t[0]], &b = pb_[t[1]], &c = pb_[t[2]];
-  int x0 = std::min({a.x0, b.x0, c.x0}), y0, x1, y1;
-  if (x0 >= 0) {
-    // Simple: straight from the vertices.
-    x1 = std::max({a.x1, b.x1, c.x1});
-    y0 = std::min({a.y0, b.y0, c.y0});
-    y1 = std::max({a.y1, b.y1, c.y1});
+  int b[4];
+  int x0, y0, x1, y1;
+  if (simpleBounds(t, b)) {
+    x0 = b[0]; y0 = b[1]; x1 = b[2]; y1 = b[3];
   } else {
     RasterVertex tris[10][3];
     double smin, smax;
@@ -1010,14 +1028,8 @@ void Sweep::sweepTileFaces(TileWorker& w, int tile) {
       w.pending = left;
     }
     epoch = e;
-    const PixelBounds &a = pb_[f.v[0]], &b = pb_[f.v[1]], &c = pb_[f.v[2]];
-    int bounds[4] = {std::min({a.x0, b.x0, c.x0}), 0, 0, 0};
-    if (bounds[0] >= 0) {
-      // Simple: the bounds straight from the vertices (pb_ holds their
-      // rasterBounds clamped to the image, which the tile rectangle narrows).
-      bounds[1] = std::min({a.y0, b.y0, c.y0});
-      bounds[2] = std::max({a.x1, b.x1, c.x1});
-      bounds[3] = std::max({a.y1, b.y1, c.y1});
+    int bounds[4];
+    if (simpleBounds(f.v, bounds)) {
       const ScreenVertex &u0 = sv_[f.v[0]], &u1 = sv_[f.v[1]], &u2 = sv_[f.v[2]];
       // Vertices in one interval: every intersection is (s is clamped to
       // their range), and its entry says which (kTFIntervalShift).
@@ -1090,6 +1102,7 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   zn_ = 0;
   viewVertices(mesh, view);
   if (view.perspective) setupPerspective(mesh, view);
+  updateTFIntervals();
   transformVertices(mesh, view);
   sortVertices(opt.reuse_order, stats);
   seed_z_.clear();
@@ -1171,7 +1184,8 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
                             tile_offsets_.capacity() * sizeof(uint32_t) + tile_faces_.capacity() * sizeof(FaceRec) +
                             rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
                             seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float) +
-                            visible_.capacity() + cell_skip_.capacity() + side_.capacity();
+                            visible_.capacity() + cell_skip_.capacity() + side_.capacity() +
+                            vertex_tfu_.capacity() * sizeof(uint16_t);
   stats->peak_memory_bytes =
       kept_bytes + std::max({lists_peak, sort_tmp_bytes_, collect_tmp_bytes_, bin_tmp_bytes_});
 }

@@ -33,9 +33,9 @@ class Sweep {
 
   void meshChanged() {
     prev_order_.clear();
-    visibility_valid_ = false;
+    visibility_valid_ = tf_intervals_valid_ = false;
   }
-  void transferFunctionChanged() { visibility_valid_ = false; }
+  void transferFunctionChanged() { visibility_valid_ = tf_intervals_valid_ = false; }
   void render(const Mesh& mesh, const TFTable& tf, const View& view, const RenderOptions& opt, RenderStats* stats);
   void releaseFrame();
   // Upper estimate of the bytes one frame allocates (mesh excluded).
@@ -61,7 +61,7 @@ class Sweep {
     PixelLists lists;
     std::vector<double> tscale;  // path length per unit depth, per pixel of the tile
     RenderStats stats;
-    uint32_t k = 16;
+    uint32_t k = 0;  // the threshold K, from initial_k at each tile's start
     bool k_trigger = false;
     uint32_t pending = 0;  // longest list since the last compositing pass
     int ox = 0, oy = 0, w = 0, h = 0;  // the tile's rectangle
@@ -79,6 +79,8 @@ class Sweep {
   void sideBits(const glm::dvec3& lo, const glm::dvec3& hi);
   uint8_t cellSides(const uint32_t* v, int n) const;
   void updateVisibility();
+  // vertex_tfu_: each vertex's TFLookup::interval, kept until the mesh or the TF changes.
+  void updateTFIntervals();
   // Work left out by one chunk of kept cells.
   struct SkipCounts {
     uint64_t offscreen = 0, invisible = 0, faces_invisible = 0;
@@ -92,6 +94,9 @@ class Sweep {
   // epoch[r]: the z-targets reached up to event r (paper section 2).
   void computeEpochs(uint32_t* epoch) const;
   void binFaces();
+  // A simple face's rasterBounds clamped to the image, from its vertices'
+  // pb_ (b = {x0, y0, x1, y1}); false if a vertex is not simple.
+  bool simpleBounds(const uint32_t t[3], int b[4]) const;
   // The tiles a face's clamped rasterBounds touch: r = {tx0, ty0, tx1, ty1}, empty if tx0 > tx1.
   void faceTiles(const uint32_t t[3], int16_t r[4]) const;
   // Chunks for a phase over `items`: 1 with one thread, else up to
@@ -157,6 +162,8 @@ class Sweep {
   std::vector<uint8_t> visible_;
   bool all_visible_ = false;
   bool visibility_valid_ = false;
+  std::vector<uint16_t> vertex_tfu_;
+  bool tf_intervals_valid_ = false;
   std::vector<uint8_t> side_;  // see sideBits
   std::vector<uint8_t> cell_skip_;  // per kept cell: 1 off screen, 2 invisible with invisible neighbours
   std::vector<uint8_t> rgba8_;

@@ -145,3 +145,51 @@ TEST(Sweep, MemoryBudgetRefusesWithTheEstimateAndKeepsTheImage) {
   ASSERT_TRUE(r.setOptions(o).ok());
   EXPECT_TRUE(r.render().ok());
 }
+
+// What the renderer keeps between frames for the mesh and the TF (visibility,
+// the vertices' TF intervals) follows a new TF and a new mesh: the frame after
+// each change is the one a fresh renderer gives.
+TEST(Sweep, ChangingTheTFOrTheMeshGivesAFreshRenderersImage) {
+  const zstest::Mesh m1 = zstest::tetCube(6), m2 = zstest::delaunayMesh(300, 5);
+  TransferFunction t1, t2;
+  t1.points = {{0.2, 1, 0, 0, 0.5}, {0.9, 0, 1, 0, 2.0}};
+  t2.points = {{0.1, 0, 0, 1, 1.0}, {0.5, 1, 1, 0, 0.0}, {0.5, 1, 0, 1, 3.0}, {1.5, 0, 1, 1, 1.0}};
+  RenderOptions o;
+  o.width = o.height = 48;
+  Camera cam;
+  cam.eye[0] = 9; cam.eye[1] = 7; cam.eye[2] = -8;
+  cam.target[0] = 2; cam.target[1] = 2; cam.target[2] = 2;
+  cam.projection = Projection::Perspective;
+  cam.fovy = 40;
+  auto fresh = [&](const zstest::Mesh& m, const TransferFunction& tf) {
+    Renderer f;
+    EXPECT_TRUE(f.setMesh(m.input()).ok());
+    EXPECT_TRUE(f.setTransferFunction(tf).ok());
+    EXPECT_TRUE(f.setOptions(o).ok());
+    EXPECT_TRUE(f.setCamera(cam).ok());
+    EXPECT_TRUE(f.render().ok());
+    return std::vector<float>(f.rgbaFloat(), f.rgbaFloat() + 48 * 48 * 4);
+  };
+  Renderer r;
+  ASSERT_TRUE(r.setMesh(m1.input()).ok());
+  ASSERT_TRUE(r.setTransferFunction(t1).ok());
+  ASSERT_TRUE(r.setOptions(o).ok());
+  ASSERT_TRUE(r.setCamera(cam).ok());
+  ASSERT_TRUE(r.render().ok());
+  const std::vector<float> first(r.rgbaFloat(), r.rgbaFloat() + 48 * 48 * 4);
+  ASSERT_TRUE(r.setTransferFunction(t2).ok());
+  ASSERT_TRUE(r.render().ok());
+  const std::vector<float> want2 = fresh(m1, t2);
+  int lit = 0, changed = 0;
+  for (size_t i = 0; i < want2.size(); ++i) {
+    ASSERT_EQ(r.rgbaFloat()[i], want2[i]) << "after the TF change, value " << i;
+    lit += i % 4 == 3 && want2[i] > 0.01f;
+    changed += first[i] != want2[i];
+  }
+  EXPECT_GT(lit, 100);     // the view shows the mesh
+  EXPECT_GT(changed, 100);  // and the new TF changes it
+  ASSERT_TRUE(r.setMesh(m2.input()).ok());
+  ASSERT_TRUE(r.render().ok());
+  const std::vector<float> want3 = fresh(m2, t2);
+  for (size_t i = 0; i < want3.size(); ++i) ASSERT_EQ(r.rgbaFloat()[i], want3[i]) << "after the mesh change, value " << i;
+}
