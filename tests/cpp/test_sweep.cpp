@@ -161,21 +161,20 @@ TEST(Sweep, ChangingTheTFOrTheMeshGivesAFreshRenderersImage) {
   cam.target[0] = 2; cam.target[1] = 2; cam.target[2] = 2;
   cam.projection = Projection::Perspective;
   cam.fovy = 40;
-  auto fresh = [&](const zstest::Mesh& m, const TransferFunction& tf) {
-    Renderer f;
+  auto prepare = [&](Renderer& f, const zstest::Mesh& m, const TransferFunction& tf) {
     EXPECT_TRUE(f.setMesh(m.input()).ok());
     EXPECT_TRUE(f.setTransferFunction(tf).ok());
     EXPECT_TRUE(f.setOptions(o).ok());
     EXPECT_TRUE(f.setCamera(cam).ok());
     EXPECT_TRUE(f.render().ok());
+  };
+  auto fresh = [&](const zstest::Mesh& m, const TransferFunction& tf) {
+    Renderer f;
+    prepare(f, m, tf);
     return std::vector<float>(f.rgbaFloat(), f.rgbaFloat() + 48 * 48 * 4);
   };
   Renderer r;
-  ASSERT_TRUE(r.setMesh(m1.input()).ok());
-  ASSERT_TRUE(r.setTransferFunction(t1).ok());
-  ASSERT_TRUE(r.setOptions(o).ok());
-  ASSERT_TRUE(r.setCamera(cam).ok());
-  ASSERT_TRUE(r.render().ok());
+  prepare(r, m1, t1);
   const std::vector<float> first(r.rgbaFloat(), r.rgbaFloat() + 48 * 48 * 4);
   ASSERT_TRUE(r.setTransferFunction(t2).ok());
   ASSERT_TRUE(r.render().ok());
