@@ -108,6 +108,27 @@ inline uint32_t bitmask4(I4 v) {
   return uint32_t(v[0] & 1) | uint32_t(v[1] & 1) << 1 | uint32_t(v[2] & 1) << 2 | uint32_t(v[3] & 1) << 3;
 #endif
 }
+typedef double D2 __attribute__((vector_size(16)));
+// std::min(hi, x) and std::max(lo, x) in both lanes, NaN and all: one
+// instruction each (V8 compiles a scalar clamp to compares and branches).
+inline D2 clampMin(D2 hi, D2 x) {
+#if defined(__wasm_simd128__)
+  return __builtin_wasm_pmin_f64x2(hi, x);  // x < hi ? x : hi
+#elif defined(__SSE2__)
+  return D2(_mm_min_pd(__m128d(x), __m128d(hi)));
+#else
+  return D2{std::min(hi[0], x[0]), std::min(hi[1], x[1])};
+#endif
+}
+inline D2 clampMax(D2 lo, D2 x) {
+#if defined(__wasm_simd128__)
+  return __builtin_wasm_pmax_f64x2(lo, x);  // lo < x ? x : lo
+#elif defined(__SSE2__)
+  return D2(_mm_max_pd(__m128d(x), __m128d(lo)));
+#else
+  return D2{std::max(lo[0], x[0]), std::max(lo[1], x[1])};
+#endif
+}
 inline bool finite3(const double a[3]) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 }  // namespace raster_detail
 
@@ -152,8 +173,10 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
     g2x = (d2a * y20 - d2b * y10) * inv;
     g2y = (d2b * x10 - d2a * x20) * inv;
   }
-  const double lo1 = std::min({v0.a1, v1.a1, v2.a1}), hi1 = std::max({v0.a1, v1.a1, v2.a1});
-  const double lo2 = std::min({v0.a2, v1.a2, v2.a2}), hi2 = std::max({v0.a2, v1.a2, v2.a2});
+  // Both attributes in the lanes of one vector, each lane the scalar operations' result.
+  const D2 base = {v0.a1, v0.a2}, gx = {g1x, g2x}, gy = {g1y, g2y};
+  const D2 lo = {std::min({v0.a1, v1.a1, v2.a1}), std::min({v0.a2, v1.a2, v2.a2})};
+  const D2 hi = {std::max({v0.a1, v1.a1, v2.a1}), std::max({v0.a2, v1.a2, v2.a2})};
 
   // Per row, the span where all three edge functions pass, found by exact
   // evaluation (the values are integers), so slivers cost their area, not
@@ -162,11 +185,8 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
   // Inlined by force: clang (WASM) otherwise calls it once per pixel.
   auto emit = [&](int ix, int iy) ZSWEEP_INLINE {
     const double cx = ix + 0.5 - v0.x, cy = iy + 0.5 - v0.y;
-    double a1 = v0.a1 + g1x * cx + g1y * cy;
-    double a2 = v0.a2 + g2x * cx + g2y * cy;
-    a1 = std::min(hi1, std::max(lo1, a1));
-    a2 = std::min(hi2, std::max(lo2, a2));
-    sink(ix, iy, a1, a2);
+    const D2 a = clampMin(hi, clampMax(lo, base + gx * cx + gy * cy));
+    sink(ix, iy, a[0], a[1]);
   };
   const int ny = iy1 - iy0;
   if (nx < 8 && ny < 8) {
