@@ -73,23 +73,27 @@ struct Edge {
 
 inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, double ry, double sx0, double sy0,
                      bool* degenerate) {
-  // Canonical direction: from the lexicographically smaller endpoint.
-  if (bx < ax || (bx == ax && by < ay)) {
-    std::swap(ax, bx);
-    std::swap(ay, by);
-  }
+  // The edge in the canonical direction (from the lexicographically smaller
+  // endpoint) with E > 0 on the triangle's side, the perturbation (eps^2, eps)
+  // breaking ties. Without the swap to that direction: E is an exact integer
+  // from either endpoint, so flipping the direction only negates E and the
+  // side's sign takes that back; the direction only shows in the tie rule.
+  // No data-dependent branches: V8 compiles each select of a double to one,
+  // and the edges' orientations are what a branch would mispredict on.
   const double ex = bx - ax, ey = by - ay;
   auto E = [&](double px, double py) { return ex * (py - ay) - ey * (px - ax); };
   const double side = E(rx, ry);  // the triangle's side of this edge
-  if (side == 0) *degenerate = true;
-  const double sgn = side > 0 ? 1.0 : -1.0;
-  // Perturbation (eps^2, eps) changes E by ex*eps - ey*eps^2.
-  const double pert = ex > 0 ? 1.0 : -1.0;  // ex == 0 implies ey > 0 here
+  *degenerate |= side == 0;
+  const double sgn = std::copysign(1.0, side);
+  // The perturbation changes canonical E by ex*eps - ey*eps^2: its sign is
+  // that of ex, or of -ey where ex == 0, taken in the canonical direction;
+  // times the side's sign in it, the direction cancels (ex, ey not both 0 here).
+  const double key = ex + double(ex == 0) * -ey;
   Edge e;
   e.e0 = sgn * E(sx0, sy0);
   e.dx = sgn * (-ey) * kSubpixel;
   e.dy = sgn * ex * kSubpixel;
-  e.th = sgn * pert > 0 ? -0.5 : 0.5;
+  e.th = std::copysign(0.5, -(key * side));  // -1/2 where the tie counts as inside
   return e;
 }
 
@@ -175,8 +179,8 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
   }
   // Both attributes in the lanes of one vector, each lane the scalar operations' result.
   const D2 base = {v0.a1, v0.a2}, gx = {g1x, g2x}, gy = {g1y, g2y};
-  const D2 lo = {std::min({v0.a1, v1.a1, v2.a1}), std::min({v0.a2, v1.a2, v2.a2})};
-  const D2 hi = {std::max({v0.a1, v1.a1, v2.a1}), std::max({v0.a2, v1.a2, v2.a2})};
+  const D2 w0 = {v0.a1, v0.a2}, w1 = {v1.a1, v1.a2}, w2 = {v2.a1, v2.a2};
+  const D2 lo = clampMin(clampMin(w0, w1), w2), hi = clampMax(clampMax(w0, w1), w2);
 
   // Per row, the span where all three edge functions pass, found by exact
   // evaluation (the values are integers), so slivers cost their area, not
