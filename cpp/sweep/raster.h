@@ -215,7 +215,7 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
         *lo = c4 * dx + e0;
         *hi = *lo + 4 * dx;
         *d = I4{} + nearestInt32(g.dy);
-        *t = I4{} + (g.th < 0 ? -1 : 0);
+        *t = I4{} - int32_t(g.th < 0);  // -1 or 0, without a select
       };
       I4 l0, l1, l2, h0, h1, h2, d0, d1, d2, t0, t1, t2;
       lanes(e[0], &l0, &h0, &d0, &t0);

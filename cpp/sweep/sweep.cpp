@@ -1034,8 +1034,10 @@ void Sweep::sweepTileFaces(TileWorker& w, int tile) {
       // Vertices in one interval: every intersection is (s is clamped to
       // their range), and its entry says which (kTFIntervalShift).
       const uint32_t tfu = u0.tfu == u1.tfu && u0.tfu == u2.tfu ? u0.tfu : 0u;
-      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, (f.epoch_flags & 7u) | tfu << kTFIntervalShift,
-                        std::min({u0.s, u1.s, u2.s}), std::max({u0.s, u1.s, u2.s}));
+      // The scalar's range as (min, -max) by pmin: no branch on which vertex holds it.
+      using raster_detail::D2;
+      const D2 r = raster_detail::clampMin(raster_detail::clampMin(D2{u0.s, -u0.s}, D2{u1.s, -u1.s}), D2{u2.s, -u2.s});
+      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, (f.epoch_flags & 7u) | tfu << kTFIntervalShift, r[0], -r[1]);
     } else {
       double smin, smax;
       const int nt = projectFace(f.v, tris, &smin, &smax);
