@@ -29,6 +29,11 @@ const FRAMES = Number(opt('--frames', 5));
 // VTK's ZSweep takes ~21 s a frame on 1M tets: --vtk-zsweep-frames N gives it fewer
 // frames (its last view then differs from the reference's, and its error is n/a).
 const VTK_ZSWEEP_FRAMES = Number(opt('--vtk-zsweep-frames', 3));
+// zsweep's rows run this many rounds, each round every configuration (native 1/2/4,
+// Node, Chromium 1/2/4) once in turn, so a burst of load on this kind of shared VM
+// falls on one round of every row rather than on one row; a row's median is over the
+// later frames of all its rounds, its first frame the first round's.
+const REPEAT = Number(opt('--repeat', 3));
 // No new VTK frame is started after this many seconds of rendering (render.py --time-limit).
 const VTK_TIME_LIMIT_S = Number(opt('--vtk-time-limit', 900));
 const NATIVE = process.env.ZSWEEP_BENCH_NATIVE ?? path.join(ROOT, 'build/bench-speed/zsweep_bench_native');
@@ -141,12 +146,26 @@ async function runNative(scene, meshBin, size, threads) {
   const img = path.join(BENCH_CACHE, `${scene.spec.name}-native-t${threads}.rgba`);
   await exec(NATIVE, [meshBin, params, out, img], { timeout: 1800_000 });
   const r = JSON.parse(readFileSync(out, 'utf8'));
-  return { ...summarize(r.frames, r.setMeshMs), peakMB: r.renderPhasePeakKb / 1024, fullSortMs: r.fullSort?.sortMs, rgb: rgbOfRgba(new Uint8Array(readFileSync(img))) };
+  return { ...summarize(r.frames, r.setMeshMs), frames: r.frames, peakMB: r.renderPhasePeakKb / 1024, fullSortMs: r.fullSort?.sortMs, rgb: rgbOfRgba(new Uint8Array(readFileSync(img))) };
+}
+
+/** One row from the rounds of a configuration: the first round's first frame and one-off
+ *  figures, the median over the later frames of every round, the last round's image. */
+function mergeRounds(rs) {
+  const frames = [rs[0].frames[0], ...rs.flatMap((r) => r.frames.slice(1))];
+  const row = { ...rs.at(-1), ...summarize(frames, rs[0].setMeshMs), firstS: rs[0].firstS, fullSortMs: rs[0].fullSortMs };
+  row.peakMB = Math.max(...rs.map((r) => r.peakMB));
+  if (rs[0].maxRssMB !== undefined) row.maxRssMB = Math.max(...rs.map((r) => r.maxRssMB));
+  row.rounds = rs.length;
+  row.roundMediansS = rs.map((r) => +r.medianS.toFixed(4));
+  delete row.frames;
+  return row;
 }
 
 function wasmRow(r) {
   return {
     ...summarize(r.frames, r.setMeshMs),
+    frames: r.frames,
     peakMB: r.memoryBytes / 2 ** 20,
     build: r.build,
     fullSortMs: r.fullSort?.sortMs,
@@ -206,15 +225,22 @@ async function main() {
       rows.push(row);
       log(`  ${renderer} x${threads}: first ${fmt(row.firstS)} s, median ${fmt(row.medianS)} s, ${fmt(row.peakMB, 0)} MB, err ${row.error ? `${row.error.max}/${fmt(row.error.mean, 3)}` : 'n/a'}`);
     };
-    for (const t of [1, 2, 4]) add('zsweep native', t, await runNative(scene, meshBin, size, t));
-    add('zsweep WASM Node', 1, await runNode(scene, meshBin, size, 1, 'single'));
-    if (browser) {
-      for (const [build, t] of [['single', 1], ['pthreads', 2], ['pthreads', 4]]) {
-        const r = await browser.run({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, threads: t, build, fullSort: true });
-        if (r.build !== build || r.frames[0].threadsUsed !== t) throw new Error(`Chromium ran ${r.build} x${r.frames[0].threadsUsed}, asked ${build} x${t}`);
-        add(`zsweep WASM Chromium (${build === 'single' ? 'single-thread' : 'pthread'} module)`, t, wasmRow(r));
-      }
-    }
+    const configs = [
+      ...[1, 2, 4].map((t) => ({ renderer: 'zsweep native', threads: t, run: () => runNative(scene, meshBin, size, t) })),
+      { renderer: 'zsweep WASM Node', threads: 1, run: () => runNode(scene, meshBin, size, 1, 'single') },
+      ...(browser ? [['single', 1], ['pthreads', 2], ['pthreads', 4]] : []).map(([build, t]) => ({
+        renderer: `zsweep WASM Chromium (${build === 'single' ? 'single-thread' : 'pthread'} module)`,
+        threads: t,
+        run: async () => {
+          const r = await browser.run({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, threads: t, build, fullSort: true });
+          if (r.build !== build || r.frames[0].threadsUsed !== t) throw new Error(`Chromium ran ${r.build} x${r.frames[0].threadsUsed}, asked ${build} x${t}`);
+          return wasmRow(r);
+        },
+      })),
+    ];
+    const rounds = configs.map(() => []);
+    for (let k = 0; k < REPEAT; k++) for (let c = 0; c < configs.length; c++) rounds[c].push(await configs[c].run());
+    configs.forEach((c, i) => add(c.renderer, c.threads, mergeRounds(rounds[i])));
     if (useVtk) {
       for (const [mapper, threads] of [['zsweep', null], ['raycast', 2], ['projected', null]]) {
         const frames = mapper === 'zsweep' ? VTK_ZSWEEP_FRAMES : FRAMES;
@@ -272,7 +298,7 @@ function report(info, rows, notes) {
   L.push(`# Speed benchmark, ${info.finishedAt ?? new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC`, '');
   L.push(`Machine: ${info.cpu}, ${info.cores} cores, ${info.memoryGiB} GiB, ${info.os}; Node ${info.node}; ${info.emscripten}; ${info.gcc}${info.chromium ? `; Chromium ${info.chromium}` : ''}.`);
   L.push(`Load average (1/5/15 min) at the start ${info.loadAvgStart.join(' / ')}, at the end ${info.loadAvgEnd.join(' / ')}; the run took ${info.minutes} min.`);
-  L.push('', `Every row: ${info.size.join('x')}, exact integrator (VTK: its default, vtkUnstructuredGridPreIntegration), the same mesh, transfer function and camera path: frame 1, then ${info.rotateDeg} degrees of azimuth before each later frame; ${FRAMES} frames (VTK's ZSweep: ${VTK_ZSWEEP_FRAMES}, none started after ${VTK_TIME_LIMIT_S} s). First frame includes the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up); median over frames 2..N, wall clock.`, '');
+  L.push('', `Every row: ${info.size.join('x')}, exact integrator (VTK: its default, vtkUnstructuredGridPreIntegration), the same mesh, transfer function and camera path: frame 1, then ${info.rotateDeg} degrees of azimuth before each later frame; ${FRAMES} frames (VTK's ZSweep: ${VTK_ZSWEEP_FRAMES}, none started after ${VTK_TIME_LIMIT_S} s). First frame includes the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up); median over frames 2..N, wall clock; zsweep's rows: ${REPEAT} rounds, each round every zsweep row once in turn, the median over frames 2..N of all rounds (the medians of the single rounds are in the .json, roundMediansS).`, '');
   L.push('| scene | renderer | threads | first frame s | median frame s | peak MB | error vs reference (max / mean, 8-bit) | median / VTK ZSweep |');
   L.push('|---|---|---|---|---|---|---|---|');
   for (const r of rows) {
@@ -288,7 +314,7 @@ function report(info, rows, notes) {
   L.push('| scene | renderer | full sort ms (same view, no previous order) | re-sort ms (median of frames 2..N) | frames reusing the order |');
   L.push('|---|---|---|---|---|');
   for (const r of rows.filter((q) => q.fullSortMs !== undefined && q.threads === 1)) {
-    L.push(`| ${r.label} | ${r.renderer} | ${fmt(r.fullSortMs)} | ${fmt(r.resortMs)} | ${r.orderReusedFrames} of ${FRAMES - 1} |`);
+    L.push(`| ${r.label} | ${r.renderer} | ${fmt(r.fullSortMs)} | ${fmt(r.resortMs)} | ${r.orderReusedFrames} of ${(FRAMES - 1) * (r.rounds ?? 1)} |`);
   }
   L.push('', '## Where a frame goes (native, 1 thread, medians of frames 2..N, ms)', '');
   L.push('| scene | render | sort | collect (sweep listing faces) | bin (faces to tiles) | tiles (project + composite) | other | faces projected | cells skipped invisible / off screen |');
