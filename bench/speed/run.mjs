@@ -5,7 +5,7 @@
 // transfer functions and image size (bench/speed/scenes/scenes.json). Prints one
 // table and writes bench/results/speed-<date>.{md,json}.
 //
-//   node bench/speed/run.mjs [--scenes a,b] [--frames N] [--vtk-zsweep-frames N]
+//   node bench/speed/run.mjs [--scenes a,b] [--frames N] [--repeat N] [--vtk-zsweep-frames N]
 //                            [--no-vtk] [--no-browser] [--no-reference] [--out-dir DIR]
 //   node bench/speed/run.mjs --report-only bench/results/speed-<date>.json
 import { execFile } from 'node:child_process';
