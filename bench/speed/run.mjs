@@ -153,7 +153,7 @@ async function runNative(scene, meshBin, size, threads) {
  *  figures, the median over the later frames of every round, the last round's image. */
 function mergeRounds(rs) {
   const frames = [rs[0].frames[0], ...rs.flatMap((r) => r.frames.slice(1))];
-  const row = { ...rs.at(-1), ...summarize(frames, rs[0].setMeshMs), firstS: rs[0].firstS, fullSortMs: rs[0].fullSortMs };
+  const row = { ...rs.at(-1), ...summarize(frames, rs[0].setMeshMs), fullSortMs: rs[0].fullSortMs };
   row.peakMB = Math.max(...rs.map((r) => r.peakMB));
   if (rs[0].maxRssMB !== undefined) row.maxRssMB = Math.max(...rs.map((r) => r.maxRssMB));
   row.rounds = rs.length;

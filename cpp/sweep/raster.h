@@ -78,8 +78,8 @@ inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, doub
   // breaking ties. Without the swap to that direction: E is an exact integer
   // from either endpoint, so flipping the direction only negates E and the
   // side's sign takes that back; the direction only shows in the tie rule.
-  // No data-dependent branches: V8 compiles each select of a double to one,
-  // and the edges' orientations are what a branch would mispredict on.
+  // No branch on the orientation: V8 compiles each select of a double to a
+  // branch, and the edges' orientations are what it would mispredict on.
   const double ex = bx - ax, ey = by - ay;
   auto E = [&](double px, double py) { return ex * (py - ay) - ey * (px - ax); };
   const double side = E(rx, ry);  // the triangle's side of this edge
@@ -88,7 +88,8 @@ inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, doub
   // The perturbation changes canonical E by ex*eps - ey*eps^2: its sign is
   // that of ex, or of -ey where ex == 0, taken in the canonical direction;
   // times the side's sign in it, the direction cancels (ex, ey not both 0 here).
-  const double key = ex + double(ex == 0) * -ey;
+  // (ex == 0 is rare: that branch predicts well.)
+  const double key = ex != 0 ? ex : -ey;
   Edge e;
   e.e0 = sgn * E(sx0, sy0);
   e.dx = sgn * (-ey) * kSubpixel;
@@ -179,8 +180,8 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
   }
   // Both attributes in the lanes of one vector, each lane the scalar operations' result.
   const D2 base = {v0.a1, v0.a2}, gx = {g1x, g2x}, gy = {g1y, g2y};
-  const D2 w0 = {v0.a1, v0.a2}, w1 = {v1.a1, v1.a2}, w2 = {v2.a1, v2.a2};
-  const D2 lo = clampMin(clampMin(w0, w1), w2), hi = clampMax(clampMax(w0, w1), w2);
+  const D2 w1 = {v1.a1, v1.a2}, w2 = {v2.a1, v2.a2};
+  const D2 lo = clampMin(clampMin(base, w1), w2), hi = clampMax(clampMax(base, w1), w2);
 
   // Per row, the span where all three edge functions pass, found by exact
   // evaluation (the values are integers), so slivers cost their area, not

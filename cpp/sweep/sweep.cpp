@@ -319,13 +319,21 @@ uint8_t Sweep::cellSides(const uint32_t* v, int n) const {
   return b;
 }
 
+ZSWEEP_INLINE inline void Sweep::scalarRange(const ScreenVertex& u0, const ScreenVertex& u1, const ScreenVertex& u2, double* smin,
+                                             double* smax) {
+  // (min, -max) by pmin: no branch on which vertex holds them (see clampMin).
+  using raster_detail::D2;
+  const D2 r = raster_detail::clampMin(raster_detail::clampMin(D2{u0.s, -u0.s}, D2{u1.s, -u1.s}), D2{u2.s, -u2.s});
+  *smin = r[0];
+  *smax = -r[1];
+}
+
 int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin, double* smax) const {
   const bool persp = view_->perspective;
   const ScreenVertex& u0 = sv_[t[0]];
   const ScreenVertex& u1 = sv_[t[1]];
   const ScreenVertex& u2 = sv_[t[2]];
-  *smin = std::min({double(u0.s), double(u1.s), double(u2.s)});
-  *smax = std::max({double(u0.s), double(u1.s), double(u2.s)});
+  scalarRange(u0, u1, u2, smin, smax);
   if (u0.simple & u1.simple & u2.simple) {
     out[0][0] = u0.rv;
     out[0][1] = u1.rv;
@@ -1034,10 +1042,9 @@ void Sweep::sweepTileFaces(TileWorker& w, int tile) {
       // Vertices in one interval: every intersection is (s is clamped to
       // their range), and its entry says which (kTFIntervalShift).
       const uint32_t tfu = u0.tfu == u1.tfu && u0.tfu == u2.tfu ? u0.tfu : 0u;
-      // The scalar's range as (min, -max) by pmin: no branch on which vertex holds it.
-      using raster_detail::D2;
-      const D2 r = raster_detail::clampMin(raster_detail::clampMin(D2{u0.s, -u0.s}, D2{u1.s, -u1.s}), D2{u2.s, -u2.s});
-      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, (f.epoch_flags & 7u) | tfu << kTFIntervalShift, r[0], -r[1]);
+      double smin, smax;
+      scalarRange(u0, u1, u2, &smin, &smax);
+      rasterize<kPersp>(w, u0.rv, u1.rv, u2.rv, bounds, (f.epoch_flags & 7u) | tfu << kTFIntervalShift, smin, smax);
     } else {
       double smin, smax;
       const int nt = projectFace(f.v, tris, &smin, &smax);

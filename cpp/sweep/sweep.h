@@ -139,6 +139,9 @@ class Sweep {
     float s;          // the scalar (in what was padding: one record less to fetch per vertex)
   };
   std::vector<ScreenVertex> sv_;
+  // The smallest and largest scalar of a face's vertices.
+  static void scalarRange(const ScreenVertex& u0, const ScreenVertex& u1, const ScreenVertex& u2, double* smin,
+                          double* smax);
   // Per simple vertex, firstPixel and lastPixel of its snapped position,
   // clamped to the image (x0, y0 to [0, size], x1, y1 to [-1, size - 1]);
   // x0 = kNotSimple otherwise. Both are monotonic, so the min and max over a
