@@ -867,6 +867,10 @@ template <class W>
 uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const ListEntry* e, uint32_t n,
                     double tscale, double zl, W weights) {
   constexpr uint32_t kBatch = 32;
+  // A segment crossing up to kMaxCross breakpoints is cut into its pieces in
+  // the batch; one crossing more, or one that starts or ends exactly at a
+  // transfer-function point, takes integrateBetween's general path.
+  constexpr uint32_t kMaxCross = 7;
   // A linear piece with no breakpoint inside: colour weights at optical
   // depths a, b (at least one non-zero) and the end colours.
   struct Piece {
@@ -879,28 +883,68 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
     detail::Cursor c0, c1;
     double s0, s1, len;
   };
-  Piece pc[kBatch];
+  Piece pc[kBatch + kMaxCross];
   Split sp[kBatch];
+  uint32_t np = 0;
+  // composePiece's piece, its weights and accumulation left for later.
+  auto addPiece = [&](const detail::Value& f, const detail::Value& k, double len) ZSWEEP_INLINE {
+    const double a = f.t * len, b = k.t * len;
+    if (a == 0 && b == 0) return;  // invisible: zeta = 1, no colour
+    Piece& q = pc[np++];
+    q.a = a; q.b = b;
+    q.fr = f.r; q.fg = f.g; q.fb = f.b;
+    q.kr = k.r; q.kg = k.g; q.kb = k.b;
+    q.split = 0;
+  };
+  const size_t npts = tf.s_.size();
   uint32_t i = 0;
   while (i < n && e[i].z <= zl) {
-    uint32_t np = 0, ns = 0;
+    np = 0;
+    uint32_t ns = 0;
     for (; i < n && e[i].z <= zl && np < kBatch; ++i) {
       const ListEntry nd = e[i];
       const uint32_t tu = nd.flags >> kTFIntervalShift;
       const detail::Cursor cur = tu ? lookup.inInterval(tu, nd.s) : lookup.at(nd.s);
+      const detail::Cursor& c0 = ray.last_tf;
       double t0, t1;
       if (ray.segment(nd, tscale, &t0, &t1)) {
-        if (t0 >= 0 && ray.last_tf.u == cur.u && !ray.last_tf.at_point && !cur.at_point) {
-          // integrateBetween's direct case (len > 0: t1 > t0, with gradual underflow).
-          const double len = t1 - t0;
-          const double a = ray.last_tf.v.t * len, b = cur.v.t * len;
-          if (!(a == 0 && b == 0)) {  // else invisible: zeta = 1, no colour
-            Piece& q = pc[np++];
-            q.a = a; q.b = b;
-            q.fr = ray.last_tf.v.r; q.fg = ray.last_tf.v.g; q.fb = ray.last_tf.v.b;
-            q.kr = cur.v.r; q.kg = cur.v.g; q.kb = cur.v.b;
-            q.split = 0;
+        // len > 0: t1 > t0, with gradual underflow.
+        const double len = t1 - t0;
+        const double s0 = ray.last_s, s1 = nd.s;
+        const uint32_t cross = uint32_t(c0.u > cur.u ? c0.u - cur.u : cur.u - c0.u);
+        if (t0 >= 0 && !c0.at_point && !cur.at_point && c0.u == cur.u) {
+          addPiece(c0.v, cur.v, len);  // integrateBetween's direct case
+        } else if (t0 >= 0 && !c0.at_point && !cur.at_point && cross <= kMaxCross && s0 == s0 && s1 == s1) {
+          // integrateSplit's walk over the breakpoints strictly inside, the
+          // very same pieces: with neither end at a point, the cursors hold
+          // its end values (right and left limits agree there).
+          const double inv = 1.0 / (s1 - s0);
+          double x = 0;  // fraction of the segment done
+          detail::Value front = c0.v;
+          size_t k = c0.u;
+          if (c0.u < cur.u) {
+            while (k < npts && tf.s_[k] < s1) {
+              size_t k2 = k;
+              while (k2 + 1 < npts && tf.s_[k2 + 1] == tf.s_[k]) ++k2;  // a step: points k..k2 share s
+              const double xk = (tf.s_[k] - s0) * inv;
+              addPiece(front, detail::pointValue(tf, k), len * (xk - x));
+              front = detail::pointValue(tf, k2);
+              x = xk;
+              k = k2 + 1;
+            }
+          } else {
+            while (k > 0 && tf.s_[k - 1] > s1) {
+              const size_t k2 = k - 1;
+              size_t k1 = k2;
+              while (k1 > 0 && tf.s_[k1 - 1] == tf.s_[k2]) --k1;  // a step: points k1..k2 share s
+              const double xk = (tf.s_[k2] - s0) * inv;
+              addPiece(front, detail::pointValue(tf, k2), len * (xk - x));
+              front = detail::pointValue(tf, k1);
+              x = xk;
+              k = k1;
+            }
           }
+          addPiece(front, cur.v, len * (1.0 - x));
         } else {
           Split& x = sp[ns];
           if (t0 < 0) {
