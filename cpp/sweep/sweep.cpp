@@ -863,18 +863,20 @@ uint32_t walkSegments(const TFTable& tf, const TFLookup& lookup, Ray& ray, const
 // then the weights of the pieces (independent of each other and of the ray,
 // so their long polynomial chains overlap instead of waiting on one another),
 // then the front-to-back accumulation in order.
-template <class W>
+// pair(a, b, wf, wb, zeta): the weights of two pieces at once where it can,
+// else false (then weights for each).
+template <class W, class Pair>
 uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const ListEntry* e, uint32_t n,
-                    double tscale, double zl, W weights) {
+                    double tscale, double zl, W weights, Pair pair) {
   constexpr uint32_t kBatch = 32;
   // A segment crossing up to kMaxCross breakpoints is cut into its pieces in
   // the batch; one crossing more, or one that starts or ends exactly at a
   // transfer-function point, takes integrateBetween's general path.
   constexpr uint32_t kMaxCross = 7;
   // A linear piece with no breakpoint inside: colour weights at optical
-  // depths a, b (at least one non-zero) and the end colours.
+  // depths a, b (at least one non-zero) and the end colours. The weights'
+  // inputs and outputs in arrays of their own, two pieces a vector.
   struct Piece {
-    double a, b, wf, wb, zeta;
     double fr, fg, fb, kr, kg, kb;
     uint32_t split;  // 0, or 1 + index into `splits`
   };
@@ -883,15 +885,18 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
     detail::Cursor c0, c1;
     double s0, s1, len;
   };
-  Piece pc[kBatch + kMaxCross];
+  constexpr uint32_t kCap = kBatch + kMaxCross;
+  Piece pc[kCap];
+  alignas(16) double pa[kCap], pb[kCap], pwf[kCap], pwb[kCap], pzeta[kCap];
   Split sp[kBatch];
   uint32_t np = 0;
   // composePiece's piece, its weights and accumulation left for later.
   auto addPiece = [&](const detail::Value& f, const detail::Value& k, double len) ZSWEEP_INLINE {
     const double a = f.t * len, b = k.t * len;
     if (a == 0 && b == 0) return;  // invisible: zeta = 1, no colour
+    pa[np] = a;
+    pb[np] = b;
     Piece& q = pc[np++];
-    q.a = a; q.b = b;
     q.fr = f.r; q.fg = f.g; q.fb = f.b;
     q.kr = k.r; q.kg = k.g; q.kb = k.b;
     q.split = 0;
@@ -964,8 +969,12 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
       }
       ray.advance(nd, cur);
     }
-    for (uint32_t k = 0; k < np; ++k)
-      if (!pc[k].split) weights(pc[k].a, pc[k].b, &pc[k].wf, &pc[k].wb, &pc[k].zeta);
+    for (uint32_t k = 0; k < np; k += 2) {
+      if (k + 1 < np && !(pc[k].split | pc[k + 1].split) && pair(pa + k, pb + k, pwf + k, pwb + k, pzeta + k))
+        continue;
+      for (uint32_t j = k; j < std::min(k + 2, np); ++j)
+        if (!pc[j].split) weights(pa[j], pb[j], &pwf[j], &pwb[j], &pzeta[j]);
+    }
     RayAccum& acc = ray.acc;
     for (uint32_t k = 0; k < np; ++k) {
       const Piece& q = pc[k];
@@ -973,10 +982,11 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
         const Split& x = sp[q.split - 1];
         detail::integrateBetween(tf, x.c0, x.c1, x.s0, x.s1, x.len, acc, weights);
       } else if (acc.T != 0) {
-        acc.r += acc.T * (q.fr * q.wf + q.kr * q.wb);
-        acc.g += acc.T * (q.fg * q.wf + q.kg * q.wb);
-        acc.b += acc.T * (q.fb * q.wf + q.kb * q.wb);
-        acc.T *= q.zeta;
+        const double wf = pwf[k], wb = pwb[k];
+        acc.r += acc.T * (q.fr * wf + q.kr * wb);
+        acc.g += acc.T * (q.fg * wf + q.kg * wb);
+        acc.b += acc.T * (q.fb * wf + q.kb * wb);
+        acc.T *= pzeta[k];
       }
     }
   }
@@ -997,13 +1007,17 @@ uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
       });
     case Integrator::PreintegratedTable:
       return compositeWith(w, zlimit, final, [&](Ray& ray, const ListEntry* e, uint32_t n, double tscale, double zl) {
-        return walkPieces(tf, lookup, ray, e, n, tscale, zl, tableSegmentWeights);
+        return walkPieces(tf, lookup, ray, e, n, tscale, zl, tableSegmentWeights,
+                          [](const double*, const double*, double*, double*, double*) { return false; });
       });
     default:
       return compositeWith(w, zlimit, final, [&](Ray& ray, const ListEntry* e, uint32_t n, double tscale, double zl) {
         return walkPieces(tf, lookup, ray, e, n, tscale, zl,
                           [](double a, double b, double* wf, double* wb, double* zeta) ZSWEEP_INLINE {
                             linearSegmentWeights(a, b, wf, wb, zeta);
+                          },
+                          [](const double* a, const double* b, double* wf, double* wb, double* zeta) ZSWEEP_INLINE {
+                            return special::seriesTier0Pair(a, b, wf, wb, zeta);
                           });
       });
   }

@@ -164,10 +164,44 @@ async function selfTest() {
   }
 }
 
-declare global {
-  interface Window {
-    zsBench: { run: typeof run; probe: typeof probe; selfTest: typeof selfTest };
+/**
+ * Paired A/B of single-thread modules (bench/speed/ab.mjs): one renderer per
+ * module URL on one page, their frames taking turns, so a burst of load on
+ * the machine hits every variant alike. Returns each variant's frame times.
+ */
+async function pair(job: Job & { wasmUrls: string[]; frames: number }) {
+  const mesh = await fetchMesh(job.meshUrl);
+  const rs: ZSweepRenderer[] = [];
+  try {
+    for (const url of job.wasmUrls) {
+      const r = await ZSweepRenderer.create({ wasmUrl: url });
+      rs.push(r);
+      r.setMesh(mesh);
+      r.setTransferFunction(job.tf);
+      r.setOptions({ width: job.size[0], height: job.size[1], integrator: 'exact', threads: 1 });
+      // Two frames first: the engine's optimizing tier compiles the hot functions.
+      for (let i = 0; i < 2; i++) {
+        r.setCamera(job.cameras[i % job.cameras.length]);
+        r.render();
+      }
+    }
+    const times: number[][] = rs.map(() => []);
+    for (let i = 0; i < job.frames; i++)
+      for (let k = 0; k < rs.length; k++) {
+        rs[k].setCamera(job.cameras[1 + (i % (job.cameras.length - 1))]);
+        times[k].push(rs[k].render().renderMs);
+        await new Promise((res) => setTimeout(res, 0));
+      }
+    return times;
+  } finally {
+    for (const r of rs) r.dispose();
   }
 }
-window.zsBench = { run, probe, selfTest };
+
+declare global {
+  interface Window {
+    zsBench: { run: typeof run; probe: typeof probe; selfTest: typeof selfTest; pair: typeof pair };
+  }
+}
+window.zsBench = { run, probe, selfTest, pair };
 document.getElementById('status')!.textContent = 'ready';

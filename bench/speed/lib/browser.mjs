@@ -46,6 +46,12 @@ export async function startBrowser({ isolated = true } = {}) {
       const meshUrl = `/@fs${job.meshFile}`;
       return page.evaluate((j) => window.zsBench.run(j), { ...job, meshFile: undefined, meshUrl });
     },
+    /** fn(page) on a fresh page (bench/speed/ab.mjs). */
+    async page(fn) {
+      await page.goto(url);
+      await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
+      return fn(page);
+    },
     probe: () => page.evaluate(() => window.zsBench.probe()),
     async close() {
       await browser.close();
