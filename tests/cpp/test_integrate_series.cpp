@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -224,4 +225,50 @@ TEST(IntegrateSeries, SeriesRangeAndSpecialValues) {
       EXPECT_LE(std::fabs(wb - (a / 6 + b / 3)), 4 * dm) << a << " " << b;
     }
   }
+}
+
+TEST(IntegrateSeries, PairOfTier0PiecesIsBitIdenticalToOneAtATime) {
+  // seriesTier0Pair must give each lane exactly what seriesWeights gives that
+  // piece, and decline (writing nothing) unless both pieces are in tier 0.
+  std::mt19937_64 rng(7);
+  const double t0 = special::kSeriesTierMax[0];
+  std::uniform_real_distribution<double> u01(0, 1);
+  auto depth = [&] {
+    // Log-spread in tier 0, with exact zeros, the tier's edge and just past it.
+    const double r = u01(rng);
+    if (r < 0.05) return 0.0;
+    if (r < 0.08) return t0;
+    if (r < 0.10) return std::nextafter(t0, 1.0);
+    if (r < 0.15) return t0 * (1 + u01(rng));
+    return t0 * std::pow(2.0, -40 * u01(rng));
+  };
+  int pairs = 0, declined = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double a[2] = {depth(), depth()}, b[2] = {depth(), depth()};
+    double wf[2] = {-1, -1}, wb[2] = {-1, -1}, z[2] = {-1, -1};
+    const bool ok = special::seriesTier0Pair(a, b, wf, wb, z);
+    // Tier 0 is decided on s + |t| = 2 max(a, b) to rounding, as seriesWeights does.
+    bool tier0[2];
+    for (int l = 0; l < 2; ++l) tier0[l] = (a[l] + b[l]) + std::fabs(b[l] - a[l]) <= 2 * t0;
+    ASSERT_EQ(ok, tier0[0] && tier0[1]) << a[0] << " " << b[0] << " " << a[1] << " " << b[1];
+    if (!ok) {
+      ++declined;
+      ASSERT_TRUE(wf[0] == -1 && wf[1] == -1 && wb[0] == -1 && z[1] == -1);
+      continue;
+    }
+    ++pairs;
+    for (int l = 0; l < 2; ++l) {
+      double ef, eb, ez;
+      ASSERT_TRUE(special::seriesWeights(a[l], b[l], &ef, &eb, &ez));
+      ASSERT_EQ(std::memcmp(&wf[l], &ef, sizeof ef), 0) << a[l] << " " << b[l];
+      ASSERT_EQ(std::memcmp(&wb[l], &eb, sizeof eb), 0) << a[l] << " " << b[l];
+      ASSERT_EQ(std::memcmp(&z[l], &ez, sizeof ez), 0) << a[l] << " " << b[l];
+    }
+  }
+  EXPECT_GT(pairs, 50000);
+  EXPECT_GT(declined, 10000);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double a[2] = {0.001, nan}, b[2] = {0.001, 0.002};
+  double wf[2], wb[2], z[2];
+  EXPECT_FALSE(special::seriesTier0Pair(a, b, wf, wb, z));
 }
