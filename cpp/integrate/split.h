@@ -86,6 +86,46 @@ inline void composePiece(const Value& f, const Value& k, double len, RayAccum& a
 }
 
 
+// The walk over the breakpoints strictly inside a segment from s0 to s1
+// (s0 != s1, neither NaN) of path length len: piece(front, back, length) for
+// each piece before the last, from *front and *k as rightLimit (s0 < s1) or
+// leftLimit (s0 > s1) gives them at s0. The walk stops early where piece
+// returns false (then false). After it, *front is the last piece's front, *k
+// the index valueIn takes for its back value at s1, and *x the fraction of
+// the segment done. One binary search for the front (the caller's); the
+// breakpoints inside are walked one by one (each costs a piece anyway).
+template <class Piece>
+inline bool walkBreakpoints(const TFTable& tf, double s0, double s1, double len, Value* front, size_t* k, double* x,
+                            Piece piece) {
+  const double inv = 1.0 / (s1 - s0);
+  const size_t n = tf.s_.size();
+  if (s0 < s1) {
+    while (*k < n && tf.s_[*k] < s1) {
+      size_t k2 = *k;
+      while (k2 + 1 < n && tf.s_[k2 + 1] == tf.s_[*k]) ++k2;  // a step: points k..k2 share s
+      const double xk = (tf.s_[*k] - s0) * inv;
+      if (!piece(*front, pointValue(tf, *k), len * (xk - *x))) return false;
+      *front = pointValue(tf, k2);
+      *x = xk;
+      *k = k2 + 1;
+    }
+    // k: first point with s >= s1; the back takes the left limit at s1.
+  } else {
+    while (*k > 0 && tf.s_[*k - 1] > s1) {
+      const size_t k2 = *k - 1;
+      size_t k1 = k2;
+      while (k1 > 0 && tf.s_[k1 - 1] == tf.s_[k2]) --k1;  // a step: points k1..k2 share s
+      const double xk = (tf.s_[k2] - s0) * inv;
+      if (!piece(*front, pointValue(tf, k2), len * (xk - *x))) return false;
+      *front = pointValue(tf, k1);
+      *x = xk;
+      *k = k1;
+    }
+    // k: first point with s > s1; the back takes the right limit at s1.
+  }
+  return true;
+}
+
 // The contract's segment split at every breakpoint strictly inside, each piece
 // composed front to back with its one-sided end values.
 template <class W>
@@ -98,41 +138,14 @@ void integrateSplit(const TFTable& tf, double s0, double s1, double len, RayAccu
     return;
   }
   if (!(s0 == s0 && s1 == s1)) return;  // NaN scalar: nothing to integrate
-  const double inv = 1.0 / (s1 - s0);
-  const size_t n = tf.s_.size();
-  double x = 0;  // fraction of the segment done
-  Value front;
   size_t k;
-  // One binary search for the front; the breakpoints inside are then walked
-  // one by one (each costs a piece anyway) up to the back.
-  if (s0 < s1) {
-    front = rightLimit(tf, s0, &k);  // k: first point with s > s0
-    while (k < n && tf.s_[k] < s1) {
-      size_t k2 = k;
-      while (k2 + 1 < n && tf.s_[k2 + 1] == tf.s_[k]) ++k2;  // a step: points k..k2 share s
-      const double xk = (tf.s_[k] - s0) * inv;
-      composePiece(front, pointValue(tf, k), len * (xk - x), acc, weights);
-      front = pointValue(tf, k2);
-      x = xk;
-      k = k2 + 1;
-      if (acc.T == 0) return;
-    }
-    // k: first point with s >= s1; the back takes the left limit at s1.
-  } else {
-    front = leftLimit(tf, s0, &k);  // k: first point with s >= s0; walk down from k - 1
-    while (k > 0 && tf.s_[k - 1] > s1) {
-      const size_t k2 = k - 1;
-      size_t k1 = k2;
-      while (k1 > 0 && tf.s_[k1 - 1] == tf.s_[k2]) --k1;  // a step: points k1..k2 share s
-      const double xk = (tf.s_[k2] - s0) * inv;
-      composePiece(front, pointValue(tf, k2), len * (xk - x), acc, weights);
-      front = pointValue(tf, k1);
-      x = xk;
-      k = k1;
-      if (acc.T == 0) return;
-    }
-    // k: first point with s > s1; the back takes the right limit at s1.
-  }
+  Value front = s0 < s1 ? rightLimit(tf, s0, &k) : leftLimit(tf, s0, &k);
+  double x = 0;
+  if (!walkBreakpoints(tf, s0, s1, len, &front, &k, &x, [&](const Value& f, const Value& b, double l) {
+        composePiece(f, b, l, acc, weights);
+        return acc.T != 0;
+      }))
+    return;
   const Value back = valueIn(tf, k, s1);
   composePiece(front, back, len * (1.0 - x), acc, weights);
 }

@@ -901,7 +901,6 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
     q.kr = k.r; q.kg = k.g; q.kb = k.b;
     q.split = 0;
   };
-  const size_t npts = tf.s_.size();
   uint32_t i = 0;
   while (i < n && e[i].z <= zl) {
     np = 0;
@@ -923,32 +922,14 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
           // integrateSplit's walk over the breakpoints strictly inside, the
           // very same pieces: with neither end at a point, the cursors hold
           // its end values (right and left limits agree there).
-          const double inv = 1.0 / (s1 - s0);
-          double x = 0;  // fraction of the segment done
           detail::Value front = c0.v;
           size_t k = c0.u;
-          if (c0.u < cur.u) {
-            while (k < npts && tf.s_[k] < s1) {
-              size_t k2 = k;
-              while (k2 + 1 < npts && tf.s_[k2 + 1] == tf.s_[k]) ++k2;  // a step: points k..k2 share s
-              const double xk = (tf.s_[k] - s0) * inv;
-              addPiece(front, detail::pointValue(tf, k), len * (xk - x));
-              front = detail::pointValue(tf, k2);
-              x = xk;
-              k = k2 + 1;
-            }
-          } else {
-            while (k > 0 && tf.s_[k - 1] > s1) {
-              const size_t k2 = k - 1;
-              size_t k1 = k2;
-              while (k1 > 0 && tf.s_[k1 - 1] == tf.s_[k2]) --k1;  // a step: points k1..k2 share s
-              const double xk = (tf.s_[k2] - s0) * inv;
-              addPiece(front, detail::pointValue(tf, k2), len * (xk - x));
-              front = detail::pointValue(tf, k1);
-              x = xk;
-              k = k1;
-            }
-          }
+          double x = 0;
+          detail::walkBreakpoints(tf, s0, s1, len, &front, &k, &x,
+                                  [&](const detail::Value& f, const detail::Value& b, double l) {
+                                    addPiece(f, b, l);
+                                    return true;
+                                  });
           addPiece(front, cur.v, len * (1.0 - x));
         } else {
           Split& x = sp[ns];
