@@ -10,7 +10,8 @@
 import { copyFileSync, existsSync, mkdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { startBrowser } from './lib/browser.mjs';
-import { BENCH_CACHE, ROOT, library } from './lib/scene.mjs';
+import { pairedFrames } from './lib/pair.mjs';
+import { BENCH_CACHE, ROOT, library, readMeshBin } from './lib/scene.mjs';
 
 const argv = process.argv.slice(2);
 const opt = (name, def) => {
@@ -45,36 +46,9 @@ function report(engine, times) {
 
 async function inNode() {
   const { ZSweepRenderer } = await library();
-  const buf = readFileSync(job.meshFile);
-  const [np, nc, ns] = [buf.readUInt32LE(8), buf.readUInt32LE(12), buf.readUInt32LE(16)];
-  const take = (off, bytes) => buf.buffer.slice(buf.byteOffset + off, buf.byteOffset + off + bytes);
-  let off = 20;
-  const points = new Float64Array(take(off, np * 24));
-  off += np * 24;
-  const scalars = new Float32Array(take(off, np * 4));
-  off += np * 4;
-  const cellTypes = new Uint8Array(take(off, nc));
-  off += nc;
-  const connectivity = new Uint32Array(take(off, ns * 4));
-  const mesh = { points, scalars, cellTypes, connectivity, scalarRange: [0, 1], bounds: [0, 0, 0, 0, 0, 0], report: {} };
   const rs = [];
-  for (const w of wasms) {
-    const r = await ZSweepRenderer.create({ wasmBinary: readFileSync(w) });
-    r.setMesh(mesh);
-    r.setTransferFunction(job.tf);
-    r.setOptions({ width: job.size[0], height: job.size[1], integrator: 'exact', threads: 1 });
-    for (let i = 0; i < 2; i++) {
-      r.setCamera(job.cameras[i % job.cameras.length]);
-      r.render();
-    }
-    rs.push(r);
-  }
-  const times = rs.map(() => []);
-  for (let i = 0; i < frames; i++)
-    for (let k = 0; k < rs.length; k++) {
-      rs[k].setCamera(job.cameras[1 + (i % (job.cameras.length - 1))]);
-      times[k].push(rs[k].render().renderMs);
-    }
+  for (const w of wasms) rs.push(await ZSweepRenderer.create({ wasmBinary: readFileSync(w) }));
+  const times = await pairedFrames(rs, readMeshBin(job.meshFile), job, frames);
   for (const r of rs) r.dispose();
   report('node', times);
 }

@@ -405,6 +405,82 @@ class Tier:
         return "\n".join(out)
 
 
+    def pair_code(self, name):
+        """`name`Pair: the weights of two pieces of this (thin) tier at once, a
+        piece a lane, with the coefficients of code() a lane at a time from the
+        array `name`Lanes ([2 i + l]: lane l of coefficient i in both lanes).
+        Each vector operation is, in every lane, the operation code() performs
+        in that coefficient lane, so the weights are the same bit for bit."""
+        n = [0]
+
+        def lane(l):
+            # Replays code()'s sequence of coefficients: call k names coefficient k.
+            def pair(c):
+                n[0] += 1
+                return f"c[{2 * (n[0] - 1) + l}]"
+            return pair
+
+        def horner(cs, x, pair):
+            e = pair(cs[-1])
+            for c in reversed(cs[:-1]):
+                e = f"{x} * ({e})" if c == (0.0, 0.0) else f"{pair(c)} + {x} * ({e})"
+            return e
+
+        def poly(cs, pair):
+            if len(cs) < 3:
+                return horner(cs, "s", pair)
+            return f"({horner(cs[0::2], 'u', pair)}) + s * ({horner(cs[1::2], 'u', pair)})"
+
+        def both(f):
+            # The same traversal once per lane (the counter restarts).
+            n[0] = 0
+            e0 = f(lane(0))
+            n[0] = 0
+            e1 = f(lane(1))
+            return e0, e1
+
+        assert self.thin
+        out = [f"inline bool {name}Pair(const double a[2], const double b[2], double wf[2], double wb[2], double zeta[2]) {{",
+               "  typedef V2 V;",
+               "  typedef long long I2 __attribute__((vector_size(16)));",
+               "  V va, vb;",
+               "  __builtin_memcpy(&va, a, sizeof va);",
+               "  __builtin_memcpy(&vb, b, sizeof vb);",
+               "  const V s = va + vb, t = vb - va;",
+               "  const V h2 = s + V(I2(t) & I2{0x7fffffffffffffffLL, 0x7fffffffffffffffLL});  // s + |t|",
+               f"  const I2 in = h2 <= V{{{2 * self.r!r}, {2 * self.r!r}}};  // false for NaN",
+               "  if (!(in[0] & in[1])) return false;",
+               f"  const V* c = {name}Lanes;",
+               "  const V u = s * s, w = t * t;"]
+        def walk(pair):  # code()'s order of coefficients
+            vs = [poly(cs, pair) for cs in self.v]
+            z = horner(self.zv, "u", pair)
+            third, sixth = pair(None), pair(None)
+            return vs, z, third, sixth
+
+        (v0s, z0, th0, si0), (v1s, z1, th1, si1) = both(walk)
+        for j in range(len(self.v)):
+            out.append(f"  const V e{j} = {v0s[j]};")
+            out.append(f"  const V o{j} = {v1s[j]};")
+        for lane_name in "eo":
+            e = f"{lane_name}{len(self.v) - 1}"
+            for j in reversed(range(len(self.v) - 1)):
+                e = f"{lane_name}{j} + w * ({e})"
+            out.append(f"  const V {lane_name} = {e};")
+        out += [f"  const V z0 = {z0};",
+                f"  const V z1 = {z1};",
+                "  const V cz = z0 + s * z1, dh = e + t * o;",
+                f"  const V vf = (va * {th0} + vb * {si0}) + (cz + dh);",
+                f"  const V vw = (va * {th1} + vb * {si1}) + (cz - dh);  // cz + (-dh) in {name}: the same",
+                "  const V vz = V{1.0, 1.0} - (vf + vw);",
+                "  __builtin_memcpy(wf, &vf, sizeof vf);",
+                "  __builtin_memcpy(wb, &vw, sizeof vw);",
+                "  __builtin_memcpy(zeta, &vz, sizeof vz);",
+                "  return true;",
+                "}"]
+        return "\n".join(out)
+
+
 def check_tier(ex, tier, lo, seed):
     """Worst relative errors over max(a, b) <= tier.r (dense where the tier is used,
     lo < max(a, b)): (method, wf, wb, zeta). method: the polynomials with their double
@@ -534,12 +610,26 @@ def main():
         fn = t.code(f"seriesTier{k}", coef)
         w(f"// Tier {k}: max(a, b) <= {t.r!r}.\n")
         w(f"extern const V2 seriesTier{k}Coef[{len(coef)}];\n")
+        if k == 0:  # and for the pair form, a lane of each pair in both lanes
+            w(f"extern const V2 seriesTier{k}Lanes[{2 * len(coef)}];\n")
         w("#ifdef ZSWEEP_SPECIAL_TABLES_DEFINE\n")
         w(f"alignas(16) const V2 seriesTier{k}Coef[{len(coef)}] = {{\n")
         for c in coef:
             w(f"    {{{c[0]!r}, {c[1]!r}}},\n")
-        w("};\n#endif\n")
+        w("};\n")
+        if k == 0:
+            w(f"alignas(16) const V2 seriesTier{k}Lanes[{2 * len(coef)}] = {{\n")
+            for c in coef:
+                for l in range(2):
+                    w(f"    {{{c[l]!r}, {c[l]!r}}},\n")
+            w("};\n")
+        w("#endif\n")
         w(fn + "\n\n")
+        if k == 0:
+            w(f"// seriesWeights for two pieces at once, one a lane, when both are in tier {k}\n")
+            w("// (else false, nothing written): the same weights bit for bit, without the\n")
+            w(f"// splats and lane extractions of seriesTier{k} and its scalar tail two at a time.\n")
+            w(t.pair_code(f"seriesTier{k}") + "\n\n")
     w(dispatch_code(tiers) + "\n\n")
     w(f"// Order {LOW_ORDER} of the Taylor series of the weights in a, b, for the table integrator:\n")
     w(f"// relative error {lo_w:.2g} for max(a, b) <= kThinLowMax.\n")

@@ -221,6 +221,7 @@ typedef double V2 __attribute__((vector_size(16)));
 
 // Tier 0: max(a, b) <= 0.02209708691207961.
 extern const V2 seriesTier0Coef[20];
+extern const V2 seriesTier0Lanes[40];
 #ifdef ZSWEEP_SPECIAL_TABLES_DEFINE
 alignas(16) const V2 seriesTier0Coef[20] = {
     {7.675011832330702e-06, 0.0},
@@ -244,6 +245,48 @@ alignas(16) const V2 seriesTier0Coef[20] = {
     {0.3333333333333333, 0.16666666666666666},
     {0.16666666666666666, 0.3333333333333333},
 };
+alignas(16) const V2 seriesTier0Lanes[40] = {
+    {7.675011832330702e-06, 7.675011832330702e-06},
+    {0.0, 0.0},
+    {0.000781249919174779, 0.000781249919174779},
+    {-3.100133306421064e-05, -3.100133306421064e-05},
+    {0.020833333333330872, 0.020833333333330872},
+    {-0.003124999999933517, -0.003124999999933517},
+    {-8.680189339793968e-05, -8.680189339793968e-05},
+    {2.3085781762116573e-06, 2.3085781762116573e-06},
+    {-0.005208333332552778, -0.005208333332552778},
+    {0.00034722221143274697, 0.00034722221143274697},
+    {0.0, 0.0},
+    {0.02083333333333326, 0.02083333333333326},
+    {-1.2061943105280402e-06, -1.2061943105280402e-06},
+    {0.0, 0.0},
+    {-0.000148809348553739, -0.000148809348553739},
+    {-5.167375861799318e-06, -5.167375861799318e-06},
+    {-0.004166666666661929, -0.004166666666661929},
+    {-0.00014880952385611484, -0.00014880952385611484},
+    {1.549436851199221e-05, 1.549436851199221e-05},
+    {5.205828399321083e-07, 5.205828399321083e-07},
+    {0.0010416666649439483, 0.0010416666649439483},
+    {3.7202389058193215e-05, 3.7202389058193215e-05},
+    {-6.504480857367707e-08, -6.504480857367707e-08},
+    {0.0, 0.0},
+    {-4.133571390505458e-06, -4.133571390505458e-06},
+    {-9.398670454584656e-08, -9.398670454584656e-08},
+    {1.0303677668717524e-06, 1.0303677668717524e-06},
+    {2.5362297062492163e-08, 2.5362297062492163e-08},
+    {3.2826913784702175e-09, 3.2826913784702175e-09},
+    {0.0, 0.0},
+    {-1.0850255271189096e-05, -1.0850255271189096e-05},
+    {7.676864352776404e-07, 7.676864352776404e-07},
+    {-0.0013020833331417352, -0.0013020833331417352},
+    {0.00013020832043552646, 0.00013020832043552646},
+    {-0.06249999999999999, -0.06249999999999999},
+    {0.010416666666665358, 0.010416666666665358},
+    {0.3333333333333333, 0.3333333333333333},
+    {0.16666666666666666, 0.16666666666666666},
+    {0.16666666666666666, 0.16666666666666666},
+    {0.3333333333333333, 0.3333333333333333},
+};
 #endif
 inline void seriesTier0(double a, double b, double s, double t, double* wf, double* wb, double* zeta) {
   typedef V2 V;
@@ -261,6 +304,43 @@ inline void seriesTier0(double a, double b, double s, double t, double* wf, doub
   *wf = w[0];
   *wb = w[1];
   *zeta = 1.0 - (w[0] + w[1]);
+}
+
+// seriesWeights for two pieces at once, one a lane, when both are in tier 0
+// (else false, nothing written): the same weights bit for bit, without the
+// splats and lane extractions of seriesTier0 and its scalar tail two at a time.
+inline bool seriesTier0Pair(const double a[2], const double b[2], double wf[2], double wb[2], double zeta[2]) {
+  typedef V2 V;
+  typedef long long I2 __attribute__((vector_size(16)));
+  V va, vb;
+  __builtin_memcpy(&va, a, sizeof va);
+  __builtin_memcpy(&vb, b, sizeof vb);
+  const V s = va + vb, t = vb - va;
+  const V h2 = s + V(I2(t) & I2{0x7fffffffffffffffLL, 0x7fffffffffffffffLL});  // s + |t|
+  const I2 in = h2 <= V{0.04419417382415922, 0.04419417382415922};  // false for NaN
+  if (!(in[0] & in[1])) return false;
+  const V* c = seriesTier0Lanes;
+  const V u = s * s, w = t * t;
+  const V e0 = (u * (c[4] + u * (c[2] + u * (c[0])))) + s * (c[10] + u * (c[8] + u * (c[6])));
+  const V o0 = (u * (c[5] + u * (c[3] + u * (c[1])))) + s * (c[11] + u * (c[9] + u * (c[7])));
+  const V e1 = (c[16] + u * (c[14] + u * (c[12]))) + s * (c[20] + u * (c[18]));
+  const V o1 = (c[17] + u * (c[15] + u * (c[13]))) + s * (c[21] + u * (c[19]));
+  const V e2 = (c[24] + u * (c[22])) + s * (c[26]);
+  const V o2 = (c[25] + u * (c[23])) + s * (c[27]);
+  const V e3 = c[28];
+  const V o3 = c[29];
+  const V e = e0 + w * (e1 + w * (e2 + w * (e3)));
+  const V o = o0 + w * (o1 + w * (o2 + w * (o3)));
+  const V z0 = u * (c[34] + u * (c[32] + u * (c[30])));
+  const V z1 = u * (c[35] + u * (c[33] + u * (c[31])));
+  const V cz = z0 + s * z1, dh = e + t * o;
+  const V vf = (va * c[36] + vb * c[38]) + (cz + dh);
+  const V vw = (va * c[37] + vb * c[39]) + (cz - dh);  // cz + (-dh) in seriesTier0: the same
+  const V vz = V{1.0, 1.0} - (vf + vw);
+  __builtin_memcpy(wf, &vf, sizeof vf);
+  __builtin_memcpy(wb, &vw, sizeof vw);
+  __builtin_memcpy(zeta, &vz, sizeof vz);
+  return true;
 }
 
 // Tier 1: max(a, b) <= 0.125.

@@ -915,10 +915,11 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
         // len > 0: t1 > t0, with gradual underflow.
         const double len = t1 - t0;
         const double s0 = ray.last_s, s1 = nd.s;
-        const uint32_t cross = uint32_t(c0.u > cur.u ? c0.u - cur.u : cur.u - c0.u);
-        if (t0 >= 0 && !c0.at_point && !cur.at_point && c0.u == cur.u) {
+        // Both ends in front of the eye and strictly inside TF intervals.
+        const bool inner = t0 >= 0 && !c0.at_point && !cur.at_point;
+        if (inner && c0.u == cur.u) {
           addPiece(c0.v, cur.v, len);  // integrateBetween's direct case
-        } else if (t0 >= 0 && !c0.at_point && !cur.at_point && cross <= kMaxCross && s0 == s0 && s1 == s1) {
+        } else if (inner && (c0.u > cur.u ? c0.u - cur.u : cur.u - c0.u) <= kMaxCross && s0 == s0 && s1 == s1) {
           // integrateSplit's walk over the breakpoints strictly inside, the
           // very same pieces: with neither end at a point, the cursors hold
           // its end values (right and left limits agree there).

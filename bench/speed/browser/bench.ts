@@ -3,6 +3,7 @@
 // wrapper and reports per-frame timings, the build used and the last image.
 import { ZSweepRenderer } from '../../../web/core/renderer';
 import type { CameraJSON, MeshData, TransferFunctionJSON } from '../../../web/core/types';
+import { pairedFrames } from '../lib/pair.mjs';
 
 interface Job {
   meshUrl: string;
@@ -169,30 +170,12 @@ async function selfTest() {
  * module URL on one page, their frames taking turns, so a burst of load on
  * the machine hits every variant alike. Returns each variant's frame times.
  */
-async function pair(job: Job & { wasmUrls: string[]; frames: number }) {
+async function pair(job: Job & { wasmUrls: string[]; frames: number }): Promise<number[][]> {
   const mesh = await fetchMesh(job.meshUrl);
   const rs: ZSweepRenderer[] = [];
   try {
-    for (const url of job.wasmUrls) {
-      const r = await ZSweepRenderer.create({ wasmUrl: url });
-      rs.push(r);
-      r.setMesh(mesh);
-      r.setTransferFunction(job.tf);
-      r.setOptions({ width: job.size[0], height: job.size[1], integrator: 'exact', threads: 1 });
-      // Two frames first: the engine's optimizing tier compiles the hot functions.
-      for (let i = 0; i < 2; i++) {
-        r.setCamera(job.cameras[i % job.cameras.length]);
-        r.render();
-      }
-    }
-    const times: number[][] = rs.map(() => []);
-    for (let i = 0; i < job.frames; i++)
-      for (let k = 0; k < rs.length; k++) {
-        rs[k].setCamera(job.cameras[1 + (i % (job.cameras.length - 1))]);
-        times[k].push(rs[k].render().renderMs);
-        await new Promise((res) => setTimeout(res, 0));
-      }
-    return times;
+    for (const url of job.wasmUrls) rs.push(await ZSweepRenderer.create({ wasmUrl: url }));
+    return await pairedFrames(rs, mesh, job, job.frames, () => new Promise((res) => setTimeout(res, 0)));
   } finally {
     for (const r of rs) r.dispose();
   }

@@ -39,18 +39,15 @@ export async function startBrowser({ isolated = true } = {}) {
     version: browser.version(),
     problems,
     /** meshFile: absolute path of a ZSMESH01 file under the repository. */
-    async run(job) {
-      // A fresh page per job: one module per realm, and its memory never shrinks.
-      await page.goto(url);
-      await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
-      const meshUrl = `/@fs${job.meshFile}`;
-      return page.evaluate((j) => window.zsBench.run(j), { ...job, meshFile: undefined, meshUrl });
-    },
-    /** fn(page) on a fresh page (bench/speed/ab.mjs). */
+    /** fn(page) on a fresh page: one module per realm, and its memory never shrinks. */
     async page(fn) {
       await page.goto(url);
       await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
       return fn(page);
+    },
+    run(job) {
+      const meshUrl = `/@fs${job.meshFile}`;
+      return this.page((p) => p.evaluate((j) => window.zsBench.run(j), { ...job, meshFile: undefined, meshUrl }));
     },
     probe: () => page.evaluate(() => window.zsBench.probe()),
     async close() {

@@ -2,22 +2,11 @@
 //   node node-runner.mjs JOB.json OUT.json
 // JOB: { meshFile (ZSMESH01), tf, cameras, size, threads, build, fullSort }.
 import { readFileSync, writeFileSync } from 'node:fs';
-import { library } from './scene.mjs';
+import { library, readMeshBin } from './scene.mjs';
 
 const job = JSON.parse(readFileSync(process.argv[2], 'utf8'));
 const { ZSweepRenderer } = await library();
-const buf = readFileSync(job.meshFile);
-const [np, nc, ns] = [buf.readUInt32LE(8), buf.readUInt32LE(12), buf.readUInt32LE(16)];
-const copy = (off, bytes) => buf.buffer.slice(buf.byteOffset + off, buf.byteOffset + off + bytes);
-let off = 20;
-const points = new Float64Array(copy(off, np * 24));
-off += np * 24;
-const scalars = new Float32Array(copy(off, np * 4));
-off += np * 4;
-const cellTypes = new Uint8Array(copy(off, nc));
-off += nc;
-const connectivity = new Uint32Array(copy(off, ns * 4));
-const mesh = { points, scalars, cellTypes, connectivity, scalarRange: [0, 1], bounds: [0, 0, 0, 0, 0, 0], report: {} };
+const mesh = readMeshBin(job.meshFile);
 
 const r = await ZSweepRenderer.create({ build: job.build });
 const frames = [];

@@ -62,6 +62,23 @@ export function writeMeshBin(scene) {
   return file;
 }
 
+/** The mesh of a writeMeshBin file, as the library's setMesh takes it. */
+export function readMeshBin(file) {
+  const buf = readFileSync(file);
+  const [np, nc, ns] = [buf.readUInt32LE(8), buf.readUInt32LE(12), buf.readUInt32LE(16)];
+  let off = 20;
+  const take = (Type, n) => {
+    const a = new Type(buf.buffer.slice(buf.byteOffset + off, buf.byteOffset + off + n * Type.BYTES_PER_ELEMENT));
+    off += n * Type.BYTES_PER_ELEMENT;
+    return a;
+  };
+  const points = take(Float64Array, np * 3);
+  const scalars = take(Float32Array, np);
+  const cellTypes = take(Uint8Array, nc);
+  const connectivity = take(Uint32Array, ns);
+  return { points, scalars, cellTypes, connectivity, scalarRange: [0, 1], bounds: [0, 0, 0, 0, 0, 0], report: {} };
+}
+
 /** PARAMS.txt of bench_native.cpp. */
 export function writeParams(scene, { size, threads, fullSort, tag }) {
   const lines = [`size ${size[0]} ${size[1]}`, `threads ${threads}`, 'integrator exact', 'background 0 0 0'];
