@@ -3,6 +3,7 @@
 import { expect, type Page, type TestInfo } from '@playwright/test';
 import { PNG } from 'pngjs';
 import fs from 'node:fs';
+import type http from 'node:http';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -14,6 +15,15 @@ export interface Image {
   height: number;
   /** RGBA8, row 0 at the top. */
   data: Uint8Array;
+}
+
+/**
+ * Stops a test's HTTP server. Its open sockets are ended first: close() alone
+ * waits for every connection a browser still holds, which can be forever.
+ */
+export function closeServer(server: http.Server): Promise<void> {
+  server.closeAllConnections();
+  return new Promise((resolve, reject) => server.close((err) => (err ? reject(err) : resolve())));
 }
 
 /** Console errors, page errors and CSP violations seen on a page. */

@@ -12,7 +12,7 @@ import http from 'node:http';
 import type { AddressInfo } from 'node:net';
 import path from 'node:path';
 import { packAndInstall, readmeExample, type InstalledPackage } from '../cli/install-package';
-import { REPO, compare, coverage, decodePNG, watchPage, type Image } from './helpers';
+import { REPO, closeServer, compare, coverage, decodePNG, watchPage, type Image } from './helpers';
 
 const TYPES: Record<string, string> = {
   '.html': 'text/html',
@@ -37,7 +37,7 @@ async function serve(root: string, headers: Record<string, string> = {}): Promis
   await new Promise<void>((resolve) => server.listen(0, '127.0.0.1', resolve));
   return {
     url: `http://127.0.0.1:${(server.address() as AddressInfo).port}`,
-    close: () => new Promise((resolve) => server.close(() => resolve())),
+    close: () => closeServer(server),
   };
 }
 

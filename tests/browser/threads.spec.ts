@@ -67,7 +67,9 @@ test('production bundle behind COOP/COEP: the bundled pthread module runs its Wo
       expect(r.threadsUsed).toEqual([1, 2, 4]);
       expect(r.identical).toBe(true);
     } finally {
-      await new Promise<void>((res) => server.httpServer.close(() => res()));
+      // Vite's close ends the page's open sockets too; a bare httpServer.close()
+      // waits for them and hung this test now and then.
+      await server.close();
     }
   } finally {
     rmSync(outDir, { recursive: true, force: true });
