@@ -37,7 +37,8 @@ if (!existsSync(jobFile)) {
 const job = JSON.parse(readFileSync(jobFile, 'utf8'));
 
 const median = (a) => [...a].sort((x, y) => x - y)[a.length >> 1];
-function report(engine, times) {
+function report(engine, frames) {
+  const times = frames.map((f) => f.ms);
   for (let k = 0; k < wasms.length; k++) {
     const ratio = k ? ` ratio to the first ${median(times[k].map((t, i) => t / times[0][i])).toFixed(4)}` : '';
     console.log(`${engine} ${path.relative(ROOT, wasms[k])}: min ${Math.min(...times[k]).toFixed(0)} ms, median ${median(times[k]).toFixed(0)} ms${ratio}`);
@@ -64,19 +65,14 @@ async function inChromium() {
   });
   const b = await startBrowser({ isolated: false });
   try {
-    const times = await b.page(async (page) =>
-      page.evaluate((j) => window.zsBench.pair(j), {
-        meshUrl: `/@fs${job.meshFile}`,
-        tf: job.tf,
-        cameras: job.cameras,
-        size: job.size,
-        threads: 1,
-        build: 'single',
-        fullSort: false,
-        wasmUrls: urls,
-        frames,
-      }),
-    );
+    const times = await b.pair({
+      meshFile: job.meshFile,
+      tf: job.tf,
+      cameras: job.cameras,
+      size: job.size,
+      variants: urls.map((wasmUrl) => ({ wasmUrl })),
+      frames,
+    });
     report('chromium', times);
   } finally {
     await b.close();

@@ -36,6 +36,16 @@ const VTK_ZSWEEP_FRAMES = Number(opt('--vtk-zsweep-frames', 3));
 const REPEAT = Number(opt('--repeat', 3));
 // No new VTK frame is started after this many seconds of rendering (render.py --time-limit).
 const VTK_TIME_LIMIT_S = Number(opt('--vtk-time-limit', 900));
+// Thread scaling in Chromium is also measured paired: on one page, the
+// single-thread module and the pthread module on 1, 2 and 4 threads render in
+// turn, this many frames each, so load from elsewhere falls on all of them alike.
+const SCALING_FRAMES = Number(opt('--scaling-frames', 8));
+const SCALING_VARIANTS = [
+  { build: 'single', threads: 1 },
+  { build: 'pthreads', threads: 1 },
+  { build: 'pthreads', threads: 2 },
+  { build: 'pthreads', threads: 4 },
+];
 const NATIVE = process.env.ZSWEEP_BENCH_NATIVE ?? path.join(ROOT, 'build/bench-speed/zsweep_bench_native');
 const REFERENCE = process.env.ZSWEEP_REFERENCE_NATIVE ?? path.join(ROOT, 'build/bench-speed-lib/zsweep_reference_native');
 const outDir = opt('--out-dir', path.join(ROOT, 'bench/results'));
@@ -182,6 +192,18 @@ async function runNode(scene, meshBin, size, threads, build) {
   return { ...wasmRow(r), maxRssMB: r.maxRssKb / 1024 };
 }
 
+/** SCALING_VARIANTS frame by frame in turn on one page; each variant's median frame and
+ *  its speed-up over the first (the single-thread module), the median of per-frame ratios. */
+async function pairedScaling(browser, scene, meshBin, size) {
+  const res = await browser.pair({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, frames: SCALING_FRAMES, variants: SCALING_VARIANTS });
+  return SCALING_VARIANTS.map((v, k) => {
+    if (res[k].build !== v.build || res[k].threadsUsed !== v.threads) throw new Error(`paired scaling: Chromium ran ${res[k].build} x${res[k].threadsUsed}, asked ${v.build} x${v.threads}`);
+    const speedup = median(res[0].ms.map((t, i) => t / res[k].ms[i]));
+    log(`  paired ${v.build} x${v.threads}: median ${fmt(median(res[k].ms), 0)} ms, speed-up over single-thread ${fmt(speedup)}`);
+    return { ...v, frames: res[k].ms.length, medianMs: median(res[k].ms), speedup, ms: res[k].ms.map((t) => +t.toFixed(1)) };
+  });
+}
+
 const fmt = (x, d = 2) => (x === undefined || x === null || Number.isNaN(x) ? 'n/a' : x.toFixed(d));
 
 async function main() {
@@ -190,7 +212,7 @@ async function main() {
     const file = opt('--report-only');
     const doc = JSON.parse(readFileSync(file, 'utf8'));
     doc.machine.finishedAt ??= statSync(file).mtime.toISOString().slice(0, 16).replace('T', ' ');
-    writeFileSync(file.replace(/\.json$/, '.md'), report(doc.machine, doc.rows, doc.notes));
+    writeFileSync(file.replace(/\.json$/, '.md'), report(doc.machine, doc.rows, doc.notes, doc.scaling ?? []));
     log(`rewrote ${file.replace(/\.json$/, '.md')}`);
     return;
   }
@@ -211,6 +233,7 @@ async function main() {
   }
   const rows = [];
   const notes = [];
+  const scaling = [];
   const t0 = Date.now();
   for (const spec of cfg.scenes.filter((s) => names.includes(s.name))) {
     log(`scene ${spec.name}`);
@@ -241,6 +264,7 @@ async function main() {
     const rounds = configs.map(() => []);
     for (let k = 0; k < REPEAT; k++) for (let c = 0; c < configs.length; c++) rounds[c].push(await configs[c].run());
     configs.forEach((c, i) => add(c.renderer, c.threads, mergeRounds(rounds[i])));
+    if (browser && SCALING_FRAMES > 0) scaling.push({ ...base, variants: await pairedScaling(browser, scene, meshBin, size) });
     if (useVtk) {
       for (const [mapper, threads] of [['zsweep', null], ['raycast', 2], ['projected', null]]) {
         const frames = mapper === 'zsweep' ? VTK_ZSWEEP_FRAMES : FRAMES;
@@ -284,16 +308,16 @@ async function main() {
     const vz = rows.find((q) => q.scene === r.scene && q.renderer.startsWith('VTK zsweep'));
     r.ratioToVtkZSweep = vz ? r.medianS / vz.medianS : null;
   }
-  const md = report(info, rows, notes);
+  const md = report(info, rows, notes, scaling);
   console.log(md);
   mkdirSync(outDir, { recursive: true });
   const date = new Date().toISOString().slice(0, 10);
   writeFileSync(path.join(outDir, `speed-${date}.md`), md);
-  writeFileSync(path.join(outDir, `speed-${date}.json`), JSON.stringify({ machine: info, frames: FRAMES, size, rows, notes }, null, 1) + '\n');
+  writeFileSync(path.join(outDir, `speed-${date}.json`), JSON.stringify({ machine: info, frames: FRAMES, size, rows, notes, scaling }, null, 1) + '\n');
   log(`wrote ${path.relative(ROOT, path.join(outDir, `speed-${date}.md`))} and .json`);
 }
 
-function report(info, rows, notes) {
+function report(info, rows, notes, scaling) {
   const L = [];
   L.push(`# Speed benchmark, ${info.finishedAt ?? new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC`, '');
   L.push(`Machine: ${info.cpu}, ${info.cores} cores, ${info.memoryGiB} GiB, ${info.os}; Node ${info.node}; ${info.emscripten}; ${info.gcc}${info.chromium ? `; Chromium ${info.chromium}` : ''}.`);
@@ -309,6 +333,16 @@ function report(info, rows, notes) {
         ? 'n/a'
         : `${fmt(r.ratioToVtkZSweep, 3)} (${fmt(1 / r.ratioToVtkZSweep, 1)}x faster)`;
     L.push(`| ${r.label} (${r.cells.toLocaleString('en')} cells) | ${r.renderer} | ${r.threads} | ${fmt(r.firstS)} | ${fmt(r.medianS, 3)} | ${fmt(r.peakMB, 0)} | ${err} | ${ratio} |`);
+  }
+  if (scaling.length) {
+    L.push('', '## Thread scaling in Chromium, paired (one page, the variants rendering frame by frame in turn)', '');
+    L.push(`Each variant ${scaling[0].variants[0].frames} frames after 2 warm-up frames, the same views for all (RenderStats.renderMs). Speed-up: the median over frames of the single-thread module's time divided by the variant's, so a burst of load on the machine falls on both sides of a ratio.`, '');
+    L.push('| scene | single-thread module, 1 thread ms | pthread module 1 / 2 / 4 threads ms | speed-up over the single-thread module: pthread 1 / 2 / 4 | 2 threads over the pthread module\'s 1 |');
+    L.push('|---|---|---|---|---|');
+    for (const s of scaling) {
+      const [one, p1, p2, p4] = s.variants;
+      L.push(`| ${s.label} | ${fmt(one.medianMs, 0)} | ${[p1, p2, p4].map((v) => fmt(v.medianMs, 0)).join(' / ')} | ${[p1, p2, p4].map((v) => `${fmt(v.speedup)}x`).join(' / ')} | ${fmt(median(p1.ms.map((t, i) => t / p2.ms[i])))}x |`);
+    }
   }
   L.push('', '## Re-sort after a 2-degree turn against a full sort (RenderStats.sort_ms)', '');
   L.push('| scene | renderer | full sort ms (same view, no previous order) | re-sort ms (median of frames 2..N) | frames reusing the order |');

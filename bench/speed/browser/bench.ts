@@ -166,16 +166,23 @@ async function selfTest() {
 }
 
 /**
- * Paired A/B of single-thread modules (bench/speed/ab.mjs): one renderer per
- * module URL on one page, their frames taking turns, so a burst of load on
- * the machine hits every variant alike. Returns each variant's frame times.
+ * Paired runs on one page (bench/speed/ab.mjs, and the thread scaling of
+ * bench/speed/run.mjs): one renderer per variant (a module URL, or a build,
+ * and a thread count), their frames taking turns, so a burst of load on the
+ * machine hits every variant alike. Returns each variant's frame times.
  */
-async function pair(job: Job & { wasmUrls: string[]; frames: number }): Promise<number[][]> {
+interface Variant {
+  wasmUrl?: string;
+  build?: 'single' | 'pthreads';
+  threads?: number;
+}
+async function pair(job: Job & { variants: Variant[]; frames: number }) {
   const mesh = await fetchMesh(job.meshUrl);
   const rs: ZSweepRenderer[] = [];
   try {
-    for (const url of job.wasmUrls) rs.push(await ZSweepRenderer.create({ wasmUrl: url }));
-    return await pairedFrames(rs, mesh, job, job.frames, () => new Promise((res) => setTimeout(res, 0)));
+    for (const v of job.variants) rs.push(await ZSweepRenderer.create(v.wasmUrl ? { wasmUrl: v.wasmUrl } : { build: v.build ?? 'single' }));
+    const frames = await pairedFrames(rs, mesh, job, job.frames, () => new Promise((res) => setTimeout(res, 0)), job.variants.map((v) => v.threads ?? 1));
+    return frames.map((f, k) => ({ ...f, build: rs[k].build }));
   } finally {
     for (const r of rs) r.dispose();
   }

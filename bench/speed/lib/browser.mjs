@@ -49,6 +49,11 @@ export async function startBrowser({ isolated = true } = {}) {
       const meshUrl = `/@fs${job.meshFile}`;
       return this.page((p) => p.evaluate((j) => window.zsBench.run(j), { ...job, meshFile: undefined, meshUrl }));
     },
+    /** Variants' frames taking turns on one fresh page (zsBench.pair); job.meshFile as for run(). */
+    pair(job) {
+      const meshUrl = `/@fs${job.meshFile}`;
+      return this.page((p) => p.evaluate((j) => window.zsBench.pair(j), { ...job, meshFile: undefined, meshUrl }));
+    },
     probe: () => page.evaluate(() => window.zsBench.probe()),
     async close() {
       await browser.close();
