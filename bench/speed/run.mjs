@@ -2,11 +2,12 @@
 // headless Chromium with the single-thread module and the pthread module on 2
 // and 4 threads) and, where .cache/vtk-anchor is set up, VTK's ZSweep, ray-cast
 // (2 threads) and projected-tetrahedra mappers, on the same meshes, views,
-// transfer functions and image size (bench/speed/scenes/scenes.json). Prints one
-// table and writes bench/results/speed-<date>.{md,json}.
+// transfer functions and image size (bench/speed/scenes/scenes.json), then the
+// Chromium thread scaling once more with the variants' frames taking turns on
+// one page. Prints the tables and writes bench/results/speed-<date>.{md,json}.
 //
 //   node bench/speed/run.mjs [--scenes a,b] [--frames N] [--repeat N] [--vtk-zsweep-frames N]
-//                            [--no-vtk] [--no-browser] [--no-reference] [--out-dir DIR]
+//                            [--scaling-frames N] [--no-vtk] [--no-browser] [--no-reference] [--out-dir DIR]
 //   node bench/speed/run.mjs --report-only bench/results/speed-<date>.json
 import { execFile } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
