@@ -3,6 +3,7 @@
 // wrapper and reports per-frame timings, the build used and the last image.
 import { ZSweepRenderer } from '../../../web/core/renderer';
 import type { CameraJSON, MeshData, TransferFunctionJSON } from '../../../web/core/types';
+import { parseMeshBin } from '../lib/mesh-bin.mjs';
 import { pairedFrames } from '../lib/pair.mjs';
 
 interface Job {
@@ -16,35 +17,7 @@ interface Job {
 }
 
 async function fetchMesh(url: string): Promise<MeshData> {
-  const buf = await (await fetch(url)).arrayBuffer();
-  const magic = new TextDecoder().decode(new Uint8Array(buf, 0, 8));
-  if (magic !== 'ZSMESH01') throw new Error(`${url}: not a ZSMESH01 file`);
-  const [np, nc, ns] = new Uint32Array(buf, 8, 3);
-  let off = 20;
-  const take = <T>(make: (b: ArrayBuffer, o: number, n: number) => T, n: number, bytes: number): T => {
-    const copy = buf.slice(off, off + n * bytes);
-    off += n * bytes;
-    return make(copy, 0, n);
-  };
-  const points = take((b, o, n) => new Float64Array(b, o, n), np * 3, 8);
-  const scalars = take((b, o, n) => new Float32Array(b, o, n), np, 4);
-  const cellTypes = take((b, o, n) => new Uint8Array(b, o, n), nc, 1);
-  const connectivity = take((b, o, n) => new Uint32Array(b, o, n), ns, 4);
-  let lo = Infinity;
-  let hi = -Infinity;
-  for (const v of scalars) {
-    lo = Math.min(lo, v);
-    hi = Math.max(hi, v);
-  }
-  return {
-    points,
-    scalars,
-    cellTypes,
-    connectivity,
-    scalarRange: [lo, hi],
-    bounds: [0, 0, 0, 0, 0, 0],
-    report: { format: 'vtk-binary', points: np, cells: nc, cellCounts: { tetra: nc, pyramid: 0, wedge: 0, hexahedron: 0 }, scalarName: '', availableScalars: [], conversions: [], warnings: [] },
-  };
+  return parseMeshBin(await (await fetch(url)).arrayBuffer(), url) as MeshData;
 }
 
 function toBase64(bytes: Uint8Array): string {

@@ -45,14 +45,17 @@ export async function startBrowser({ isolated = true } = {}) {
       await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
       return fn(page);
     },
-    run(job) {
+    /** zsBench[fn](job) on a fresh page, job.meshFile turned into the URL the page fetches. */
+    call(fn, job) {
       const meshUrl = `/@fs${job.meshFile}`;
-      return this.page((p) => p.evaluate((j) => window.zsBench.run(j), { ...job, meshFile: undefined, meshUrl }));
+      return this.page((p) => p.evaluate(([f, j]) => window.zsBench[f](j), [fn, { ...job, meshFile: undefined, meshUrl }]));
     },
-    /** Variants' frames taking turns on one fresh page (zsBench.pair); job.meshFile as for run(). */
+    run(job) {
+      return this.call('run', job);
+    },
+    /** Variants' frames taking turns on one fresh page (zsBench.pair). */
     pair(job) {
-      const meshUrl = `/@fs${job.meshFile}`;
-      return this.page((p) => p.evaluate((j) => window.zsBench.pair(j), { ...job, meshFile: undefined, meshUrl }));
+      return this.call('pair', job);
     },
     probe: () => page.evaluate(() => window.zsBench.probe()),
     async close() {

@@ -3,6 +3,7 @@
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { parseMeshBin } from './mesh-bin.mjs';
 import { vtkCameraFrames, vtkTransferFunction } from './vtk-scene.mjs';
 
 export const ROOT = path.resolve(fileURLToPath(new URL('../../..', import.meta.url)));
@@ -65,18 +66,7 @@ export function writeMeshBin(scene) {
 /** The mesh of a writeMeshBin file, as the library's setMesh takes it. */
 export function readMeshBin(file) {
   const buf = readFileSync(file);
-  const [np, nc, ns] = [buf.readUInt32LE(8), buf.readUInt32LE(12), buf.readUInt32LE(16)];
-  let off = 20;
-  const take = (Type, n) => {
-    const a = new Type(buf.buffer.slice(buf.byteOffset + off, buf.byteOffset + off + n * Type.BYTES_PER_ELEMENT));
-    off += n * Type.BYTES_PER_ELEMENT;
-    return a;
-  };
-  const points = take(Float64Array, np * 3);
-  const scalars = take(Float32Array, np);
-  const cellTypes = take(Uint8Array, nc);
-  const connectivity = take(Uint32Array, ns);
-  return { points, scalars, cellTypes, connectivity, scalarRange: [0, 1], bounds: [0, 0, 0, 0, 0, 0], report: {} };
+  return parseMeshBin(buf.buffer.slice(buf.byteOffset, buf.byteOffset + buf.byteLength), file);
 }
 
 /** PARAMS.txt of bench_native.cpp. */
