@@ -618,6 +618,10 @@ def main():
             w(f"    {{{c[0]!r}, {c[1]!r}}},\n")
         w("};\n")
         if k == 0:
+            # Derivable from the Coef table, but splatting its lanes in the pair
+            # form (a shuffle per coefficient) made native 1M-tet tiles 3-5% slower
+            # (g++, 6 alternating runs) with WASM unchanged: one aligned load a
+            # coefficient needs the table.
             w(f"alignas(16) const V2 seriesTier{k}Lanes[{2 * len(coef)}] = {{\n")
             for c in coef:
                 for l in range(2):
