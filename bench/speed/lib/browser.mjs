@@ -38,14 +38,14 @@ export async function startBrowser({ isolated = true } = {}) {
   return {
     version: browser.version(),
     problems,
-    /** meshFile: absolute path of a ZSMESH01 file under the repository. */
     /** fn(page) on a fresh page: one module per realm, and its memory never shrinks. */
     async page(fn) {
       await page.goto(url);
       await page.waitForFunction(() => window.zsBench !== undefined, null, { timeout: 60_000 });
       return fn(page);
     },
-    /** zsBench[fn](job) on a fresh page, job.meshFile turned into the URL the page fetches. */
+    /** zsBench[fn](job) on a fresh page; job.meshFile, the absolute path of a ZSMESH01 file
+     *  under the repository, turned into the URL the page fetches. */
     call(fn, job) {
       const meshUrl = `/@fs${job.meshFile}`;
       return this.page((p) => p.evaluate(([f, j]) => window.zsBench[f](j), [fn, { ...job, meshFile: undefined, meshUrl }]));
