@@ -8,6 +8,7 @@ export type ZSweepErrorCode =
   | 'NO_MESH'
   | 'PARSE_ERROR'
   | 'UNSUPPORTED_FORMAT'
+  | 'MISSING_FILE'
   | 'ABORTED'
   | 'INTERNAL';
 

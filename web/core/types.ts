@@ -4,13 +4,40 @@
 export type CellTypeId = 10 | 12 | 13 | 14;
 
 export interface MeshLoadReport {
-  format: 'toff' | 'vtk-ascii' | 'vtk-binary' | 'vtu';
+  /** The file's format ('vtk-ascii' / 'vtk-binary' for legacy VTK; the XML kinds by extension). */
+  format:
+    | 'toff'
+    | 'vtk-ascii'
+    | 'vtk-binary'
+    | 'vtu'
+    | 'vti'
+    | 'vts'
+    | 'vtr'
+    | 'pvtu'
+    | 'pvti'
+    | 'pvts'
+    | 'pvtr'
+    | 'vtm'
+    | 'pvd'
+    | 'msh';
+  /** Points and cells given to the core (after conversions). */
   points: number;
   cells: number;
   cellCounts: { tetra: number; pyramid: number; wedge: number; hexahedron: number };
+  /** Cells in the file, and their count by VTK cell type name. */
+  fileCells?: number;
+  fileCellCounts?: Record<string, number>;
+  /** The label of the scalar rendered ('' when the file has no data array: constant 0). */
   scalarName: string;
-  /** Names of every one-component array found (point or cell), for a scalar picker. */
+  /** Every scalar the file offers, by ParaView's labels ("p", "U (Magnitude)", "U (X)", ...). */
   availableScalars: string[];
+  /** The file's data arrays (range only when asked for, as `zsweep info` does). */
+  arrays?: { name: string; association: 'point' | 'cell'; components: number; range?: [number, number] }[];
+  /** Pieces or blocks merged (.pvtu, .vtm, multi-piece files). */
+  blocks?: string[];
+  /** Time steps of the file (.pvd, Gmsh, ...), and the one read. */
+  timeSteps?: { index: number; time: number; file?: string }[];
+  timeStep?: number;
   /** e.g. "cell scalar 'X' averaged to points" */
   conversions: string[];
   warnings: string[];

@@ -1,40 +1,73 @@
 /**
  * Mesh loading shared by the command line (Node) and the browser viewer: bytes in, typed
- * arrays out (no Node-only API). Formats: TOFF, legacy VTK UNSTRUCTURED_GRID (ASCII/BINARY,
- * 2.0-5.1) and VTK XML UnstructuredGrid (.vtu).
+ * arrays out (no Node-only API). Formats (FORMATS below): TOFF; legacy VTK (unstructured and
+ * structured datasets); VTK XML .vtu/.vti/.vts/.vtr; their parallel forms .pvtu/.pvti/.pvts/
+ * .pvtr, .vtm multiblock and .pvd time series; Gmsh .msh 2.2 and 4.1.
  *
- * Scalars: `report.availableScalars` lists every one-component point and cell array by its
- * plain name; a name used by both a point and a cell array appears as "name (point)" and
- * "name (cell)". `options.scalar` takes either form. Default: the first one-component point
- * array, else the first cell array averaged to points (reported in `report.conversions`),
- * else 0 everywhere (reported in `report.warnings`). TOFF's one scalar is named "scalar".
+ * Files that name other files (collections) are loaded in two steps: referencedFiles()
+ * lists what a file names, and loadMesh() takes those files' bytes in `related`, keyed by
+ * their path relative to the main file's folder (resolveRelative). openMesh() does both with
+ * a reader the caller supplies (fs under Node, fetch or a dropped folder in the browser).
  *
- * Errors are ZSweepError: PARSE_ERROR (malformed), UNSUPPORTED_FORMAT (e.g. a cell type
- * zsweep does not render), INVALID_MESH (ids out of range, non-finite values, empty mesh),
- * INVALID_ARGUMENT (a scalar name the file does not have).
+ * Scalars: see scalars.ts. Cells: see cells.ts. Errors are ZSweepError: PARSE_ERROR
+ * (malformed), UNSUPPORTED_FORMAT (e.g. no 3D cell), INVALID_MESH (ids out of range,
+ * non-finite values, empty mesh), INVALID_ARGUMENT (a scalar or time step the file does not
+ * have), MISSING_FILE (a piece, block or step a collection names is not given). Messages
+ * name the file when `fileName` is given.
  */
 import { ZSweepError } from '../core/errors';
 import type { MeshData } from '../core/types';
+import { parseCollection, collectionReferences } from './collection';
+import type { CollectionFormat } from './collection';
+import { parseGmsh } from './gmsh';
 import { finalizeMesh } from './mesh';
-import type { ParsedMesh } from './mesh';
+import type { FinalizeOptions, ParsedMesh } from './mesh';
 import { parseToff } from './toff';
 import { parseLegacyVtk } from './vtk';
-import { parseVtu } from './vtu';
+import { parseVtkXml, parseVtu } from './vtu';
 
-export type MeshFormat = 'toff' | 'vtk' | 'vtu';
+/** Every format, by the file extensions that select it. */
+export const FORMATS = {
+  toff: ['off', 'toff'],
+  vtk: ['vtk'],
+  vtu: ['vtu'],
+  vti: ['vti'],
+  vts: ['vts'],
+  vtr: ['vtr'],
+  pvtu: ['pvtu'],
+  pvti: ['pvti'],
+  pvts: ['pvts'],
+  pvtr: ['pvtr'],
+  vtm: ['vtm'],
+  pvd: ['pvd'],
+  msh: ['msh'],
+} as const;
 
-export interface LoadMeshOptions {
+export type MeshFormat = keyof typeof FORMATS;
+
+/** The formats whose files name other files. */
+export const COLLECTION_FORMATS: ReadonlySet<string> = new Set<CollectionFormat>(['pvtu', 'pvti', 'pvts', 'pvtr', 'vtm', 'pvd']);
+
+function isCollection(f: MeshFormat): f is CollectionFormat {
+  return COLLECTION_FORMATS.has(f);
+}
+
+/** For a file input's accept attribute: ".off,.toff,.vtk,...". */
+export const MESH_FILE_ACCEPT = Object.values(FORMATS)
+  .flat()
+  .map((e) => `.${e}`)
+  .join(',');
+
+export interface LoadMeshOptions extends FinalizeOptions {
   /** Skips sniffing. */
   format?: MeshFormat;
-  /** Used for its extension (.off/.toff, .vtk, .vtu) when format is not given. */
+  /** Used for its extension when format is not given, and in error messages. */
   fileName?: string;
-  /** The scalar to render, as listed in report.availableScalars. */
-  scalar?: string;
   /**
-   * Keep the corner nodes of quadratic cells (VTK 24 -> 10, 25 -> 12, 26 -> 13, 27 -> 14,
-   * 29 -> 12) instead of rejecting them; points left unused are dropped. Reported.
+   * The files a collection names, by their path relative to the main file's folder
+   * (resolveRelative of the naming file's path and the reference as written).
    */
-  linearizeQuadratic?: boolean;
+  related?: ReadonlyMap<string, Uint8Array>;
 }
 
 function startsWith(b: Uint8Array, at: number, s: string): boolean {
@@ -43,51 +76,185 @@ function startsWith(b: Uint8Array, at: number, s: string): boolean {
   return true;
 }
 
+function formatOfExtension(fileName: string): MeshFormat | undefined {
+  const ext = /\.([^./\\]+)$/.exec(fileName)?.[1]?.toLowerCase();
+  if (!ext) return undefined;
+  for (const [f, exts] of Object.entries(FORMATS)) if ((exts as readonly string[]).includes(ext)) return f as MeshFormat;
+  return undefined;
+}
+
+/** The VTKFile type attribute's format, for an XML file without a known extension. */
+function sniffXmlType(bytes: Uint8Array): MeshFormat {
+  const head = new TextDecoder('latin1').decode(bytes.subarray(0, Math.min(bytes.length, 4096)));
+  const type = /<VTKFile[^>]*\btype\s*=\s*["']([A-Za-z]+)["']/.exec(head)?.[1];
+  const byType: Record<string, MeshFormat> = {
+    UnstructuredGrid: 'vtu',
+    ImageData: 'vti',
+    StructuredGrid: 'vts',
+    RectilinearGrid: 'vtr',
+    PUnstructuredGrid: 'pvtu',
+    PImageData: 'pvti',
+    PStructuredGrid: 'pvts',
+    PRectilinearGrid: 'pvtr',
+    vtkMultiBlockDataSet: 'vtm',
+    Collection: 'pvd',
+  };
+  return (type && byType[type]) || 'vtu';
+}
+
 /** Picks the format: from the file name's extension, else from the first bytes, else TOFF. */
 export function detectFormat(bytes: Uint8Array, fileName?: string): MeshFormat {
-  if (fileName) {
-    const ext = /\.([^./\\]+)$/.exec(fileName)?.[1]?.toLowerCase();
-    if (ext === 'vtk') return 'vtk';
-    if (ext === 'vtu') return 'vtu';
-    if (ext === 'off' || ext === 'toff') return 'toff';
-  }
+  const byName = fileName ? formatOfExtension(fileName) : undefined;
+  if (byName) return byName;
   let p = 0;
   if (startsWith(bytes, 0, '\xef\xbb\xbf')) p = 3; // UTF-8 byte order mark
   if (startsWith(bytes, p, '# vtk DataFile')) return 'vtk';
+  if (startsWith(bytes, p, '$MeshFormat')) return 'msh';
   while (p < bytes.length && (bytes[p] === 32 || bytes[p] === 9 || bytes[p] === 10 || bytes[p] === 13)) p++;
-  if (startsWith(bytes, p, '<?xml') || startsWith(bytes, p, '<VTKFile')) return 'vtu';
+  if (startsWith(bytes, p, '<?xml') || startsWith(bytes, p, '<VTKFile')) return sniffXmlType(bytes);
   return 'toff';
 }
 
 function asBytes(data: ArrayBuffer | Uint8Array): Uint8Array {
   if (data instanceof Uint8Array) return data;
   if (data instanceof ArrayBuffer) return new Uint8Array(data);
-  if (ArrayBuffer.isView(data)) {
+  if (data != null && ArrayBuffer.isView(data)) {
     const v = data as ArrayBufferView;
     return new Uint8Array(v.buffer, v.byteOffset, v.byteLength);
   }
   throw new ZSweepError('INVALID_ARGUMENT', 'loadMesh takes an ArrayBuffer or a Uint8Array');
 }
 
-/** Parses a mesh file's bytes into MeshData, validated (see the module comment). */
-export function loadMesh(data: ArrayBuffer | Uint8Array, options: LoadMeshOptions = {}): MeshData {
-  const bytes = asBytes(data);
-  const format = options.format ?? detectFormat(bytes, options.fileName);
-  let parsed: ParsedMesh;
+/**
+ * `ref` as written in the file at `fromFile` (a path relative to the main file's folder, '/'
+ * separated), as a normalised path relative to the main file's folder. Absolute paths and
+ * URLs stay as they are.
+ */
+export function resolveRelative(fromFile: string, ref: string): string {
+  const r = ref.replace(/\\/g, '/');
+  if (r.startsWith('/') || /^[A-Za-z][A-Za-z0-9+.-]*:/.test(r)) return r;
+  const dir = fromFile.replace(/\\/g, '/').split('/').slice(0, -1);
+  const parts = [...dir];
+  for (const seg of r.split('/')) {
+    if (seg === '' || seg === '.') continue;
+    if (seg === '..' && parts.length > 0 && parts[parts.length - 1] !== '..') parts.pop();
+    else parts.push(seg);
+  }
+  return parts.join('/');
+}
+
+/** The base name of a path or URL, the key of the main file itself. */
+export function baseName(path: string): string {
+  return path.replace(/\\/g, '/').replace(/[?#].*$/, '').split('/').pop() ?? path;
+}
+
+/** Parses one file (a collection parses the files it names, from options.related). */
+export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat, options: LoadMeshOptions): ParsedMesh {
   switch (format) {
     case 'toff':
-      parsed = parseToff(bytes);
-      break;
+      return parseToff(bytes);
     case 'vtk':
-      parsed = parseLegacyVtk(bytes);
-      break;
+      return parseLegacyVtk(bytes);
     case 'vtu':
-      parsed = parseVtu(bytes);
-      break;
+      return parseVtu(bytes);
+    case 'vti':
+    case 'vts':
+    case 'vtr':
+      return parseVtkXml(bytes, format);
+    case 'msh':
+      return parseGmsh(bytes, { timeStep: options.timeStep });
+    case 'pvtu':
+    case 'pvti':
+    case 'pvts':
+    case 'pvtr':
+    case 'vtm':
+    case 'pvd':
+      return parseCollection(bytes, key, format, {
+        timeStep: options.timeStep,
+        open: (path) => {
+          const b = options.related?.get(path);
+          if (!b) {
+            throw new ZSweepError('MISSING_FILE', `'${path}', named by '${key}', was not found`);
+          }
+          return parseMeshFile(b, path, detectFormat(b, path), options);
+        },
+      });
     default:
-      throw new ZSweepError('INVALID_ARGUMENT', `unknown mesh format '${String(format)}'; expected 'toff', 'vtk' or 'vtu'`);
+      throw new ZSweepError(
+        'INVALID_ARGUMENT',
+        `unknown mesh format '${String(format)}'; expected one of ${Object.keys(FORMATS).map((f) => `'${f}'`).join(', ')}`,
+      );
   }
-  return finalizeMesh(parsed, options);
+}
+
+/** Prefixes a loader error with the file's name (once). */
+function named(e: unknown, fileName: string | undefined): unknown {
+  if (!(e instanceof ZSweepError) || !fileName || e.message.startsWith(`${fileName}:`)) return e;
+  return new ZSweepError(e.code, `${fileName}: ${e.message}`);
+}
+
+/** Parses a mesh file's bytes into MeshData, validated (see the module comment). */
+export function loadMesh(data: ArrayBuffer | Uint8Array, options: LoadMeshOptions = {}): MeshData {
+  try {
+    const bytes = asBytes(data);
+    const format = options.format ?? detectFormat(bytes, options.fileName);
+    const key = baseName(options.fileName ?? `mesh.${FORMATS[format]?.[0] ?? format}`);
+    return finalizeMesh(parseMeshFile(bytes, key, format, options), options);
+  } catch (e) {
+    throw named(e, options.fileName);
+  }
+}
+
+/**
+ * The files a file names directly (pieces, blocks, the chosen time step), resolved relative
+ * to the main file's folder; [] for a file that names none. `key` is the file's own path
+ * relative to that folder (its base name for the main file).
+ */
+export function referencedFiles(bytes: Uint8Array, key: string, options: LoadMeshOptions = {}): string[] {
+  const format = options.format && key === baseName(options.fileName ?? key) ? options.format : detectFormat(bytes, key);
+  if (!isCollection(format)) return [];
+  return collectionReferences(bytes, key, format, { timeStep: options.timeStep }).map((r) => resolveRelative(key, r));
+}
+
+/** Reads a file by its path relative to the main file's folder. */
+export type ReadRelated = (path: string) => Promise<Uint8Array>;
+
+/** Most files one collection may pull in (pieces of all nested collections). */
+export const MAX_RELATED_FILES = 10000;
+
+/**
+ * Loads a mesh and every file it names, recursively. `read(path)` reads a file named by a
+ * collection (path relative to the main file's folder); a read that fails becomes a
+ * MISSING_FILE error naming the file and the one that names it.
+ */
+export async function openMesh(main: Uint8Array, read: ReadRelated, options: LoadMeshOptions = {}): Promise<MeshData> {
+  const related = new Map<string, Uint8Array>(options.related ?? []);
+  const root = baseName(options.fileName ?? 'mesh');
+  try {
+    const queue: [string, Uint8Array][] = [[root, main]];
+    while (queue.length > 0) {
+      const [key, bytes] = queue.shift()!;
+      for (const ref of referencedFiles(bytes, key, { ...options, fileName: options.fileName ?? root })) {
+        if (related.has(ref)) continue;
+        if (related.size >= MAX_RELATED_FILES) {
+          throw new ZSweepError('INVALID_MESH', `the collection names more than ${MAX_RELATED_FILES} files`);
+        }
+        let b: Uint8Array;
+        try {
+          b = await read(ref);
+        } catch (e) {
+          if (e instanceof ZSweepError && e.code !== 'MISSING_FILE') throw e;
+          const why = e instanceof Error ? e.message : String(e);
+          throw new ZSweepError('MISSING_FILE', `'${ref}', named by '${key}', cannot be read: ${why}`);
+        }
+        related.set(ref, b);
+        queue.push([ref, b]);
+      }
+    }
+  } catch (e) {
+    throw named(e, options.fileName);
+  }
+  return loadMesh(main, { ...options, related });
 }
 
 export { parseToff, parseLegacyVtk, parseVtu };

@@ -497,3 +497,8 @@ export function parseVtu(bytes: Uint8Array): ParsedMesh {
     conversions: [],
   };
 }
+
+/** VTK XML ImageData (.vti), StructuredGrid (.vts), RectilinearGrid (.vtr). TODO(xml-structured). */
+export function parseVtkXml(_bytes: Uint8Array, format: 'vti' | 'vts' | 'vtr'): ParsedMesh {
+  throw new ZSweepError('UNSUPPORTED_FORMAT', `.${format} files are not read yet`);
+}
