@@ -1,21 +1,2 @@
-import type { TransferFunctionJSON } from '../core/types';
-import type { Bounds } from './camera';
-
-/** Optical depth across the bounding box diagonal at the densest scalar, for the default TF. */
-export const DEFAULT_DEPTH = 4;
-
-/** A usable first transfer function for a mesh nobody chose one for: Cool to Warm colours
- *  (the end and middle points of ParaView's default map) and extinction rising with the scalar. */
-export function defaultTransferFunction(range: [number, number], bounds: Bounds): TransferFunctionJSON {
-  const [lo, hi0] = range;
-  const hi = hi0 > lo ? hi0 : lo + 1;
-  const diagonal = Math.hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]) || 1;
-  return {
-    points: [
-      [lo, 0.231373, 0.298039, 0.752941, 0],
-      [(lo + hi) / 2, 0.865, 0.865, 0.865, 0.5],
-      [hi, 0.705882, 0.0156863, 0.14902, 1],
-    ],
-    scale: DEFAULT_DEPTH / diagonal,
-  };
-}
+// Defined in core/ so that the command line uses the viewer's default transfer function.
+export { DEFAULT_DEPTH, defaultTransferFunction } from '../core/defaults';
