@@ -266,8 +266,8 @@ describe('legacy VTK: bad files', () => {
     expect(none.scalarRange).toEqual([0, 0]);
     expect(none.report.scalarName).toBe('');
     expect(none.report.availableScalars).toEqual([]);
-    expect(none.report.warnings).toEqual(['the file has no one-component scalar array; the scalar is 0 everywhere']);
-    expectZError(() => loadMesh(tiny({ data: '' }), { scalar: 'x' }), 'INVALID_ARGUMENT', 'no one-component arrays');
+    expect(none.report.warnings).toEqual(['the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape']);
+    expectZError(() => loadMesh(tiny({ data: '' }), { scalar: 'x' }), 'INVALID_ARGUMENT', 'none (the file has no data arrays)');
   });
 
   it('a name used by a point and a cell array is listed qualified and picked either way', () => {

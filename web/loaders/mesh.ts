@@ -155,16 +155,21 @@ function checkStructure(p: ParsedMesh, nFilePoints: number): void {
   }
 }
 
-/** Positions of file points followed by derived points, then only the points some cell uses. */
+/**
+ * Positions of the file points followed by the derived points some cell uses. File points
+ * keep their ids (and stay in the bounds) unless `dropUnused`: then only used ones remain.
+ */
 function compactPoints(
   filePoints: Float64Array,
   lin: LinearCells,
+  dropUnused: boolean,
 ): { points: Float64Array; map: Int32Array; used: number } {
   const nFile = filePoints.length / 3;
   const nDerived = lin.derived.offsets.length - 1;
   const total = nFile + nDerived;
   const usedFlag = new Uint8Array(total);
   const conn = lin.connectivity;
+  if (!dropUnused) usedFlag.fill(1, 0, nFile);
   for (let i = 0; i < conn.length; i++) usedFlag[conn[i]] = 1;
   const map = new Int32Array(total).fill(-1);
   let used = 0;
@@ -213,11 +218,11 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
       `the file has no 3D cells (${describeCellTypes(p.cellTypes)}); zsweep renders volume meshes (tetrahedra, hexahedra, wedges, pyramids and the cells that convert to them)`,
     );
   }
-  const { points, map, used } = compactPoints(p.points, lin);
+  // Corner-only cells leave their other nodes unused: those are dropped, as they are not part
+  // of the mesh rendered (their scalars would widen the range).
+  const { points, map, used } = compactPoints(p.points, lin, mode === 'corners');
   const dropped = nFilePoints + (lin.derived.offsets.length - 1) - used;
-  if (dropped > 0 && lin.derived.offsets.length - 1 === 0) {
-    conversions.push(`dropped ${dropped} points that no rendered cell uses; points renumbered in file order`);
-  }
+  if (dropped > 0) conversions.push(`dropped ${dropped} points that no rendered cell uses; points renumbered in file order`);
 
   const scalar = computeScalars(p.arrays, opts.scalar, {
     nFilePoints,
