@@ -14,5 +14,5 @@ export { ZSweepError, STATUS_CODES } from './core/errors';
 export { rotateCamera } from './core/camera';
 export type { ZSweepErrorCode } from './core/errors';
 export type * from './core/types';
-export { loadMesh, detectFormat } from './loaders';
-export type { LoadMeshOptions, MeshFormat } from './loaders';
+export { loadMesh, openMesh, referencedFiles, resolveRelative, detectFormat, FORMATS, MESH_FILE_ACCEPT } from './loaders';
+export type { LoadMeshOptions, MeshFormat, ReadRelated } from './loaders';
