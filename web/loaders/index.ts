@@ -187,6 +187,19 @@ export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat
   }
 }
 
+function checkOptions(opts: LoadMeshOptions | null | undefined): LoadMeshOptions {
+  if (opts === undefined || opts === null) return {};
+  if (typeof opts !== 'object') throw new ZSweepError('INVALID_ARGUMENT', `loadMesh options must be an object, not ${typeof opts}`);
+  if (opts.fileName !== undefined && typeof opts.fileName !== 'string') throw new ZSweepError('INVALID_ARGUMENT', 'loadMesh: fileName must be a string');
+  if (opts.timeStep !== undefined && !(Number.isInteger(opts.timeStep) && opts.timeStep >= 0)) {
+    throw new ZSweepError('INVALID_ARGUMENT', `loadMesh: timeStep must be a non-negative integer, not ${String(opts.timeStep)}`);
+  }
+  if (opts.higherOrder !== undefined && opts.higherOrder !== 'subdivide' && opts.higherOrder !== 'corners') {
+    throw new ZSweepError('INVALID_ARGUMENT', `loadMesh: higherOrder must be 'subdivide' or 'corners', not ${JSON.stringify(opts.higherOrder)}`);
+  }
+  return opts;
+}
+
 /** Prefixes a loader error with the file's name (once). */
 function named(e: unknown, fileName: string | undefined): unknown {
   if (!(e instanceof ZSweepError) || !fileName || e.message.startsWith(`${fileName}:`)) return e;
@@ -194,7 +207,8 @@ function named(e: unknown, fileName: string | undefined): unknown {
 }
 
 /** Parses a mesh file's bytes into MeshData, validated (see the module comment). */
-export function loadMesh(data: ArrayBuffer | Uint8Array, options: LoadMeshOptions = {}): MeshData {
+export function loadMesh(data: ArrayBuffer | Uint8Array, opts?: LoadMeshOptions | null): MeshData {
+  const options = checkOptions(opts);
   try {
     const bytes = asBytes(data);
     const format = options.format ?? detectFormat(bytes, options.fileName);
@@ -227,7 +241,8 @@ export const MAX_RELATED_FILES = 10000;
  * collection (path relative to the main file's folder); a read that fails becomes a
  * MISSING_FILE error naming the file and the one that names it.
  */
-export async function openMesh(main: Uint8Array, read: ReadRelated, options: LoadMeshOptions = {}): Promise<MeshData> {
+export async function openMesh(main: Uint8Array, read: ReadRelated, opts?: LoadMeshOptions | null): Promise<MeshData> {
+  const options = checkOptions(opts);
   const related = new Map<string, Uint8Array>(options.related ?? []);
   const root = baseName(options.fileName ?? 'mesh');
   try {
