@@ -1,89 +1,59 @@
 /**
  * The `zsweep` command line (launched by bin/zsweep.js). Renders under Node with
  * the same WASM module and wrapper the browser uses. A bad argument or input
- * prints one line on stderr and exits with 2, leaving no partial output file.
+ * prints one line on stderr and exits with 2, leaving no output file behind.
  */
-import { readFile, rename, stat, unlink, writeFile } from 'node:fs/promises';
+import { rename, stat, unlink, writeFile } from 'node:fs/promises';
 import { basename, dirname, resolve } from 'node:path';
 import { PNG } from 'pngjs';
-import { rotateCamera } from '../core/camera';
-import { ZSweepError } from '../core/errors';
+import { frameBounds, rotateCamera } from '../core/camera';
+import { defaultTransferFunction } from '../core/defaults';
 import { ZSweepRenderer, parseCamera, parseTransferFunction } from '../core/renderer';
-import type { CameraJSON, RenderStats, TransferFunctionJSON } from '../core/types';
-import { loadMesh } from '../loaders';
+import type { CameraJSON, CoreLoadReport, MeshData, RenderStats, TransferFunctionJSON } from '../core/types';
 import { USAGE, UsageError, parseArgs } from './args';
 import type { RenderArgs } from './args';
-
-/** Errors that mean "the user's input is wrong": exit status 2. */
-const INPUT_CODES = new Set([
-  'INVALID_ARGUMENT',
-  'INVALID_MESH',
-  'INVALID_TRANSFER_FUNCTION',
-  'INVALID_CAMERA',
-  'NO_MESH',
-  'PARSE_ERROR',
-  'UNSUPPORTED_FORMAT',
-]);
-
-/** A failure with the exit status it maps to. */
-class CliError extends Error {
-  constructor(
-    message: string,
-    readonly status: number,
-  ) {
-    super(message);
-  }
-}
-
-function inputError(what: string, e: unknown): CliError {
-  if (e instanceof CliError) return e;
-  if (e instanceof ZSweepError) return new CliError(`${what}: ${e.message}`, INPUT_CODES.has(e.code) ? 2 : 1);
-  return new CliError(`${what}: ${(e as Error)?.message ?? String(e)}`, 1);
-}
-
-async function readInput(flag: string, path: string): Promise<Buffer> {
-  try {
-    return await readFile(path);
-  } catch (e) {
-    const code = (e as NodeJS.ErrnoException).code;
-    const why = code === 'ENOENT' ? 'no such file' : code === 'EISDIR' ? 'is a directory' : (e as Error).message;
-    throw new CliError(`cannot read ${flag} ${JSON.stringify(path)}: ${why}`, 2);
-  }
-}
-
-async function readJson(flag: string, path: string): Promise<unknown> {
-  const text = (await readInput(flag, path)).toString('utf8');
-  try {
-    return JSON.parse(text);
-  } catch (e) {
-    throw new CliError(`${flag} ${JSON.stringify(path)} is not valid JSON: ${(e as Error).message}`, 2);
-  }
-}
-
-async function checkOutputDir(flag: string, path: string): Promise<void> {
-  const dir = dirname(resolve(path));
-  let ok = false;
-  try {
-    ok = (await stat(dir)).isDirectory();
-  } catch {
-    ok = false;
-  }
-  if (!ok) throw new CliError(`${flag} ${JSON.stringify(path)}: directory ${JSON.stringify(dir)} does not exist`, 2);
-}
-
-/** Writes atomically: a temporary file in the same directory, then a rename. */
-async function writeAtomic(path: string, data: Uint8Array | string): Promise<void> {
-  const tmp = resolve(dirname(resolve(path)), `.${basename(path)}.${process.pid}.tmp`);
-  try {
-    await writeFile(tmp, data);
-    await rename(tmp, path);
-  } catch (e) {
-    await unlink(tmp).catch(() => {});
-    throw new CliError(`cannot write ${JSON.stringify(path)}: ${(e as Error).message}`, 1);
-  }
-}
+import { formatInfo, infoJson } from './info';
+import { CliError, inputError, readJson, readMesh } from './input';
 
 export { rotateCamera };
+
+interface Io {
+  out: (line: string) => void;
+  err: (line: string) => void;
+}
+
+/** Checks before any work that `path` can become a file: not a directory, its folder exists. */
+async function checkOutput(flag: string, path: string): Promise<void> {
+  const target = await stat(path).catch(() => undefined);
+  if (target?.isDirectory()) throw new CliError(`${flag} ${JSON.stringify(path)} is a directory`, 2);
+  const dir = dirname(resolve(path));
+  const parent = await stat(dir).catch(() => undefined);
+  if (!parent?.isDirectory()) throw new CliError(`${flag} ${JSON.stringify(path)}: directory ${JSON.stringify(dir)} does not exist`, 2);
+}
+
+/**
+ * Writes every file or none: each to a temporary file beside it, then the renames; a failed
+ * rename removes what was already renamed and every temporary file.
+ */
+async function writeAll(files: [path: string, data: Uint8Array | string][]): Promise<void> {
+  const tmp = files.map(([path]) => resolve(dirname(resolve(path)), `.${basename(path)}.${process.pid}.tmp`));
+  const done: string[] = [];
+  let current = files[0][0];
+  try {
+    for (let i = 0; i < files.length; i++) {
+      current = files[i][0];
+      await writeFile(tmp[i], files[i][1]);
+    }
+    for (let i = 0; i < files.length; i++) {
+      current = files[i][0];
+      await rename(tmp[i], current);
+      done.push(current);
+    }
+  } catch (e) {
+    await Promise.all([...tmp, ...done].map((p) => unlink(p).catch(() => {})));
+    throw new CliError(`cannot write ${JSON.stringify(current)}: ${(e as Error).message}`, 1);
+  }
+}
 
 function median(values: number[]): number {
   const s = [...values].sort((x, y) => x - y);
@@ -98,84 +68,91 @@ function toPng(rgba: Uint8ClampedArray, width: number, height: number): Buffer {
   return PNG.sync.write(png, { colorType: 2, inputColorType: 6, inputHasAlpha: true });
 }
 
-async function render(args: RenderArgs, out: (line: string) => void): Promise<void> {
-  const [meshBytes, tfJson, camJson] = await Promise.all([
-    readInput('MESH', args.mesh),
-    readJson('--tf', args.tf),
-    readJson('--camera', args.camera),
-  ]);
-  let tf: TransferFunctionJSON;
-  let camera: CameraJSON;
-  try {
-    tf = parseTransferFunction(tfJson);
-  } catch (e) {
-    throw inputError(`--tf ${JSON.stringify(args.tf)}`, e);
-  }
-  try {
-    camera = parseCamera(camJson);
-  } catch (e) {
-    throw inputError(`--camera ${JSON.stringify(args.camera)}`, e);
-  }
-  await checkOutputDir('--out', args.out);
-  if (args.stats) await checkOutputDir('--stats', args.stats);
+/** The core's findings that change the picture, as warnings (the loaders' come with the mesh). */
+function coreWarnings(r: CoreLoadReport): string[] {
+  const w: string[] = [];
+  if (r.zeroVolumeCells > 0) w.push(`${r.zeroVolumeCells} of ${r.cells} cells have zero volume and add nothing to the image`);
+  if (r.invertedCellsReordered > 0) w.push(`${r.invertedCellsReordered} of ${r.cells} cells have their vertices in inverted order; the core reordered them (the image is unaffected)`);
+  return w;
+}
 
-  let mesh;
+function warn(io: Io, warnings: readonly string[]): void {
+  for (const w of warnings) io.err(`warning: ${w.replace(/\s*\n\s*/g, ' ')}`);
+}
+
+/** Runs `f`, turning what it throws into a CliError about `label`. */
+function about<T>(label: string, f: () => T): T {
   try {
-    mesh = loadMesh(meshBytes, { fileName: args.mesh, scalar: args.scalar });
+    return f();
   } catch (e) {
-    throw inputError(`MESH ${JSON.stringify(args.mesh)}`, e);
+    throw inputError(label, e);
   }
+}
+
+/** --tf and --camera as given, validated; undefined when not given (the defaults need the mesh). */
+async function readScene(args: RenderArgs): Promise<{ tf?: TransferFunctionJSON; camera?: CameraJSON }> {
+  const limit = args.maxInputBytes;
+  const tfLabel = `--tf ${JSON.stringify(args.tf)}`;
+  const camLabel = `--camera ${JSON.stringify(args.camera)}`;
+  const [tfJson, camJson] = await Promise.all([
+    args.tf === undefined ? undefined : readJson(tfLabel, args.tf, limit),
+    args.camera === undefined ? undefined : readJson(camLabel, args.camera, limit),
+  ]);
+  return {
+    tf: tfJson === undefined ? undefined : about(tfLabel, () => parseTransferFunction(tfJson)),
+    camera: camJson === undefined ? undefined : about(camLabel, () => parseCamera(camJson)),
+  };
+}
+
+/** The viewer's defaults for what was not given, each printed as one line of JSON. */
+function defaults(args: RenderArgs, mesh: MeshData, given: { tf?: TransferFunctionJSON; camera?: CameraJSON }, io: Io) {
+  let { tf, camera } = given;
+  if (!tf) {
+    tf = defaultTransferFunction(mesh.scalarRange, mesh.bounds);
+    io.err(`default --tf: ${JSON.stringify(tf)}`);
+  }
+  if (!camera) {
+    camera = frameBounds(mesh.bounds, { aspect: args.width / args.height });
+    io.err(`default --camera: ${JSON.stringify(camera)}`);
+  }
+  return { tf, camera };
+}
+
+async function render(args: RenderArgs, io: Io): Promise<void> {
+  await checkOutput('--out', args.out);
+  if (args.stats) await checkOutput('--stats', args.stats);
+  const scene = await readScene(args);
+  const mesh = await readMesh(args);
+  warn(io, mesh.report.warnings);
+  const { tf, camera } = defaults(args, mesh, scene, io);
+  const tfLabel = args.tf ? `--tf ${JSON.stringify(args.tf)}` : 'the default transfer function';
+  const camLabel = args.camera ? `--camera ${JSON.stringify(args.camera)}` : 'the default camera';
 
   const renderer = await ZSweepRenderer.create().catch((e) => {
     throw inputError('cannot start the WebAssembly renderer', e);
   });
   try {
-    let coreReport;
-    try {
-      coreReport = renderer.setMesh(mesh);
-    } catch (e) {
-      throw inputError(`MESH ${JSON.stringify(args.mesh)}`, e);
-    }
-    try {
-      renderer.setTransferFunction(tf);
-    } catch (e) {
-      throw inputError(`--tf ${JSON.stringify(args.tf)}`, e);
-    }
-    try {
-      renderer.setCamera(camera);
-    } catch (e) {
-      throw inputError(`--camera ${JSON.stringify(args.camera)}`, e);
-    }
-    try {
+    const coreReport = about(`MESH ${JSON.stringify(args.mesh)}`, () => renderer.setMesh(mesh));
+    warn(io, coreWarnings(coreReport));
+    about(tfLabel, () => renderer.setTransferFunction(tf));
+    about(camLabel, () => renderer.setCamera(camera));
+    about('options', () =>
       renderer.setOptions({
         width: args.width,
         height: args.height,
         integrator: args.integrator,
         background: args.background,
         threads: args.threads,
-      });
-    } catch (e) {
-      throw inputError('options', e);
-    }
+      }),
+    );
 
     const frames: (RenderStats & { frame: number; rotationDeg: number })[] = [];
     for (let f = 0; f < args.frames; f++) {
       const deg = f * args.rotate;
-      if (f > 0 && args.rotate !== 0) {
-        try {
-          renderer.setCamera(rotateCamera(camera, deg));
-        } catch (e) {
-          throw inputError(`--camera rotated by ${deg} degrees`, e);
-        }
-      }
-      let stats: RenderStats;
-      try {
-        stats = renderer.render();
-      } catch (e) {
-        throw inputError(`render of frame ${f + 1}`, e);
-      }
+      if (f > 0 && args.rotate !== 0) about(`${camLabel} rotated by ${deg} degrees`, () => renderer.setCamera(rotateCamera(camera, deg)));
+      const stats = about(`render of frame ${f + 1}`, () => renderer.render());
       frames.push({ frame: f + 1, rotationDeg: deg, ...stats });
-      out(
+      io.out(
         `frame ${f + 1}/${args.frames}: ${args.width}x${args.height} ${args.integrator}, ` +
           `render ${stats.renderMs.toFixed(1)} ms (sort ${stats.sortMs.toFixed(1)} ms, ` +
           `order ${stats.orderReused ? 'reused' : 'new'}), ${stats.intersections} intersections, ` +
@@ -184,7 +161,7 @@ async function render(args: RenderArgs, out: (line: string) => void): Promise<vo
       );
     }
 
-    const png = toPng(renderer.readPixels(), renderer.width, renderer.height);
+    const files: [string, Uint8Array | string][] = [[args.out, toPng(renderer.readPixels(), renderer.width, renderer.height)]];
     if (args.stats) {
       const doc = {
         mesh: args.mesh,
@@ -194,15 +171,17 @@ async function render(args: RenderArgs, out: (line: string) => void): Promise<vo
         background: args.background,
         rotateDeg: args.rotate,
         threads: args.threads,
+        transferFunction: tf,
+        camera,
         loadReport: mesh.report,
         coreLoadReport: coreReport,
         frames,
         medianRenderMs: median(frames.map((s) => s.renderMs)),
       };
-      await writeAtomic(args.stats, JSON.stringify(doc, null, 2) + '\n');
+      files.push([args.stats, JSON.stringify(doc, null, 2) + '\n']);
     }
-    await writeAtomic(args.out, png);
-    out(`wrote ${args.out}${args.stats ? ` and ${args.stats}` : ''}`);
+    await writeAll(files);
+    io.out(`wrote ${files.map(([p]) => p).join(' and ')}`);
   } finally {
     renderer.dispose();
   }
@@ -211,18 +190,25 @@ async function render(args: RenderArgs, out: (line: string) => void): Promise<vo
 /** Runs the command line; returns the exit status. Never throws. */
 export async function main(
   argv: string[],
-  io: { out: (line: string) => void; err: (line: string) => void } = {
+  io: Io = {
     out: (l) => process.stdout.write(l + '\n'),
     err: (l) => process.stderr.write(l + '\n'),
   },
 ): Promise<number> {
+  const oneLine = (s: string): string => s.replace(/\s*\n\s*/g, ' ');
   try {
     const args = parseArgs(argv);
     if (args.command === 'help') {
       io.out(USAGE);
       return 0;
     }
-    await render(args, io.out);
+    if (args.command === 'info') {
+      const mesh = await readMesh(args, { arrayRanges: true });
+      warn(io, mesh.report.warnings);
+      io.out(args.json ? JSON.stringify(infoJson(args.mesh, mesh), null, 2) : formatInfo(args.mesh, mesh));
+      return 0;
+    }
+    await render(args, io);
     return 0;
   } catch (e) {
     if (e instanceof UsageError) {
@@ -230,10 +216,10 @@ export async function main(
       return 2;
     }
     if (e instanceof CliError) {
-      io.err(`zsweep: ${e.message.replace(/\s*\n\s*/g, ' ')}`);
+      io.err(`zsweep: ${oneLine(e.message)}`);
       return e.status;
     }
-    io.err(`zsweep: internal error: ${String((e as Error)?.message ?? e).replace(/\s*\n\s*/g, ' ')}`);
+    io.err(`zsweep: internal error: ${oneLine(String((e as Error)?.message ?? e))}`);
     return 1;
   }
 }
