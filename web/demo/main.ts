@@ -1,7 +1,21 @@
 /** The zsweep demo: the viewer, the transfer-function widgets, datasets from public/data.
  *  URL parameters (used by the browser tests too): dataset=<id from scenes/index.json>,
  *  or data=<url> with optional tf=<url> and camera=<url>; size=<N> or <W>x<H>; offscreen=0. */
-import { DEFAULT_DEPTH, createViewer, type LoadReport, type RenderResult } from '../viewer';
+import {
+  DEFAULT_DEPTH,
+  MESH_FILE_ACCEPT,
+  createViewer,
+  displayRange,
+  droppedFiles,
+  pathOfFile,
+  pickMainFile,
+  relatedFiles,
+  type LoadReport,
+  type PathFile,
+  type ReadOptions,
+  type RenderResult,
+} from '../viewer';
+import { baseName } from '../loaders';
 import { ZSweepError } from '../core/errors';
 import type { CameraJSON, TransferFunctionJSON } from '../core/types';
 import {
@@ -89,14 +103,15 @@ tfBox.append(presets.element, editor.element, range.element, scale.element, file
 // Every model change goes to the viewer; drags give reduced previews, the release a full frame.
 // Before a mesh is loaded there is nothing to apply it to.
 // `synced` settles when the viewer shows the model's latest state.
+// It rejects when that failed (also shown through the 'error' event).
 let synced: Promise<unknown> = Promise.resolve();
+function applyModel(preview: boolean): Promise<unknown> {
+  const p = viewer.setTransferFunction(model.toJSON()).then(() => viewer.render({ preview }));
+  p.catch(() => {});
+  return p;
+}
 model.on('change', (e) => {
-  if (!viewer.loadReport) return;
-  const preview = e.detail.interactive;
-  synced = viewer
-    .setTransferFunction(model.toJSON())
-    .then(() => viewer.render({ preview }))
-    .catch(() => {}); // shown through the 'error' event
+  if (viewer.loadReport) synced = applyModel(e.detail.interactive);
 });
 
 // ---- status: progress, errors, statistics ----
@@ -166,6 +181,12 @@ viewer.on('render', (e) => {
 
 const meshInfo = $('mesh-info');
 const scalarSelect = $<HTMLSelectElement>('scalar');
+const timeField = $('time-field');
+const timeSelect = $<HTMLSelectElement>('time-step');
+const cornersField = $('corners-field');
+const cornersBox = $<HTMLInputElement>('corners');
+/** The loaders' names of quadratic and higher-order volume cells (celltypes.ts). */
+const HIGHER_ORDER_3D = /(quadratic|lagrange|bezier).*(tetra|hexahedron|wedge|pyramid)/i;
 function showMesh(r: LoadReport): void {
   const c = r.mesh.cellCounts;
   const kinds = [
@@ -182,16 +203,26 @@ function showMesh(r: LoadReport): void {
     `${r.mesh.points.toLocaleString('en')} points; ${kinds}`,
     `Scalar ${r.mesh.scalarName}: ${formatNumber(r.scalarRange[0])} .. ${formatNumber(r.scalarRange[1])}`,
     `Parse ${r.parseMs.toFixed(0)} ms, preprocess ${r.preprocessMs.toFixed(0)} ms; ${r.core.boundaryTriangles.toLocaleString('en')} boundary of ${r.core.triangles.toLocaleString('en')} triangles`,
+    ...(r.mesh.blocks?.length ? [`${r.mesh.blocks.length} blocks or pieces: ${r.mesh.blocks.join(', ')}`] : []),
     ...r.mesh.conversions,
     ...r.mesh.warnings.map((w) => `Warning: ${w}`),
   ];
   meshInfo.textContent = lines.join('\n');
   scalarSelect.replaceChildren(...r.mesh.availableScalars.map((n) => new Option(n, n, false, n === r.mesh.scalarName)));
   scalarSelect.disabled = r.mesh.availableScalars.length < 2;
+  const steps = r.mesh.timeSteps ?? [];
+  timeField.hidden = steps.length < 2;
+  timeSelect.replaceChildren(
+    ...steps.map((t) => new Option(`${t.index + 1} of ${steps.length}: t = ${formatNumber(t.time)}`, String(t.index), false, t.index === r.mesh.timeStep)),
+  );
+  // Shown for files with higher-order cells, which the loaders subdivide unless told 'corners'.
+  cornersField.hidden = !Object.keys(r.mesh.fileCellCounts ?? {}).some((name) => HIGHER_ORDER_3D.test(name));
 }
 
 // ---- loading ----
-type Source = { kind: 'url'; url: string } | { kind: 'file'; file: File };
+/** What the demo loaded: a URL (a collection's files fetched relative to it), or a file of a
+ *  pick, drop or folder with the files it may name. */
+type Source = { kind: 'url'; url: string } | { kind: 'file'; main: PathFile; files: PathFile[] };
 let current: Source | null = null;
 
 async function fetchJSON(url: string): Promise<unknown> {
@@ -204,41 +235,81 @@ async function fetchJSON(url: string): Promise<unknown> {
   }
 }
 
+/** How the TF follows a new mesh: a scene's, the default ramp, the range reset to the new data
+ *  (another scalar), or kept as it is (another time step or cell conversion). */
+type TfMode = { kind: 'scene'; tf: TransferFunctionJSON } | { kind: 'default' } | { kind: 'data-range' } | { kind: 'keep' };
+
+/** The shown state, to put back when a mesh was accepted but could not be shown. */
+interface Shown {
+  source: Source;
+  read: ReadOptions;
+  tf: TransferFunctionJSON;
+  camera: CameraJSON;
+}
+function shownState(): Shown | null {
+  const report = viewer.loadReport;
+  const camera = viewer.camera;
+  if (!current || !report || !camera) return null;
+  const read: ReadOptions = { scalar: report.mesh.scalarName || undefined, timeStep: report.mesh.timeStep, higherOrder: higherOrder() };
+  return { source: current, read, tf: model.toJSON(), camera };
+}
+
+const higherOrder = () => (cornersBox.checked ? 'corners' : 'subdivide') as 'corners' | 'subdivide';
+
 /** Loads a mesh; with a scene TF/camera those are used, else defaults for the data (the
- *  current preset, a ramp, optical depth DEFAULT_DEPTH across the diagonal). On failure what was shown stays. */
+ *  current preset, a ramp, optical depth DEFAULT_DEPTH across the diagonal). On failure what
+ *  was shown stays: the viewer refuses a file before changing anything, and a mesh it accepted
+ *  whose frame then fails is replaced by the previous one again. */
 async function loadSource(
   source: Source,
-  opts: { tf?: TransferFunctionJSON; camera?: CameraJSON; scalar?: string; keepView?: boolean } = {},
+  opts: { tf?: TransferFunctionJSON; camera?: CameraJSON; read?: ReadOptions } = {},
 ): Promise<LoadReport> {
   clearError();
   // A scene TF goes through a scratch model first, so a bad one fails before the load.
   const scene = opts.tf ? new TransferFunctionModel() : null;
   scene?.setFromJSON(opts.tf);
-  const report = await viewer.load(source.kind === 'url' ? source.url : source.file, {
-    scalar: opts.scalar,
-    camera: opts.camera,
-    keepCamera: opts.keepView,
-  });
+  const previous = shownState();
+  const read = { higherOrder: higherOrder(), ...opts.read };
+  const report =
+    source.kind === 'url'
+      ? await viewer.load(source.url, { ...read, camera: opts.camera })
+      : await viewer.load(source.main.file, { ...read, camera: opts.camera, fileName: baseName(source.main.path), files: relatedFiles(source.main.path, source.files) });
   current = source;
-  handle.loads++;
-  handle.lastLoad = report;
-  showMesh(report);
-  editor.setHistogram(report.histogram);
-  const b = report.bounds;
-  const diag = Math.hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]) || 1;
-  scale.setBase(1 / diag);
-  // Each branch ends in one model change, which sends the TF and asks for the frame.
-  if (scene) {
-    model.setDataRange(report.scalarRange, false);
-    model.setFromJSON(scene.toJSON());
-  } else if (opts.keepView) {
-    model.setDataRange(report.scalarRange, true);
-  } else {
-    model.setDataRange(report.scalarRange, false);
-    model.update({ range: report.scalarRange, scale: DEFAULT_DEPTH / diag, opacity: [{ x: 0, y: 0 }, { x: 1, y: 1 }] });
+  return show(report, scene ? { kind: 'scene', tf: scene.toJSON() } : { kind: 'default' }, previous);
+}
+
+/** Reads the shown file again with other read options (time step, scalar, corners). */
+async function reread(read: ReadOptions, tf: TfMode): Promise<LoadReport> {
+  clearError();
+  const previous = shownState();
+  return show(await viewer.reload(read), tf, previous);
+}
+
+/** Shows a mesh the viewer accepted: its report, histogram and TF, then the frame. */
+async function show(report: LoadReport, tf: TfMode, previous: Shown | null): Promise<LoadReport> {
+  try {
+    handle.loads++;
+    handle.lastLoad = report;
+    showMesh(report);
+    const range = displayRange(report.scalarRange);
+    editor.setHistogram(report.histogram);
+    const b = report.bounds;
+    const diag = Math.hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]) || 1;
+    scale.setBase(1 / diag);
+    // Each branch but 'keep' ends in one model change, which sends the TF and asks for the frame.
+    model.setDataRange(range, tf.kind === 'data-range');
+    if (tf.kind === 'scene') model.setFromJSON(tf.tf);
+    else if (tf.kind === 'default') model.update({ range, scale: DEFAULT_DEPTH / diag, opacity: [{ x: 0, y: 0 }, { x: 1, y: 1 }] });
+    else if (tf.kind === 'keep') synced = applyModel(false);
+    await synced;
+    return report;
+  } catch (err) {
+    if (previous) {
+      // Put back what was shown (a failure there is reported too), then report the first.
+      await loadSource(previous.source, { tf: previous.tf, camera: previous.camera, read: previous.read }).catch(() => {});
+    }
+    throw err;
   }
-  await synced;
-  return report;
 }
 
 async function loadDataset(entry: DatasetEntry): Promise<LoadReport> {
@@ -251,15 +322,29 @@ async function loadDataset(entry: DatasetEntry): Promise<LoadReport> {
 
 async function loadUrl(url: string, opts: { tf?: string; camera?: string; scalar?: string } = {}): Promise<LoadReport> {
   const [tf, camera] = await Promise.all([opts.tf ? fetchJSON(opts.tf) : undefined, opts.camera ? fetchJSON(opts.camera) : undefined]);
-  return loadSource({ kind: 'url', url }, { tf: tf as TransferFunctionJSON, camera: camera as CameraJSON, scalar: opts.scalar });
+  return loadSource({ kind: 'url', url }, { tf: tf as TransferFunctionJSON, camera: camera as CameraJSON, read: { scalar: opts.scalar } });
 }
 
+/** Opens what the user picked or dropped: one mesh file, or a collection with its files. */
+function openFiles(files: PathFile[]): void {
+  const main = pickMainFile(files);
+  if (!main) {
+    showError(new ZSweepError('UNSUPPORTED_FORMAT', `no mesh file among ${files.map((f) => f.path).join(', ') || 'the files given'} (zsweep opens ${MESH_FILE_ACCEPT})`));
+    return;
+  }
+  loadSource({ kind: 'file', main, files }).catch(() => {}); // shown through the 'error' event
+}
+
+const pickedFiles = (input: HTMLInputElement): PathFile[] => {
+  const list = [...(input.files ?? [])].map((f) => ({ path: pathOfFile(f), file: f }));
+  input.value = '';
+  return list;
+};
 const fileInput = $<HTMLInputElement>('file');
-fileInput.addEventListener('change', () => {
-  const file = fileInput.files?.[0];
-  fileInput.value = '';
-  if (file) loadSource({ kind: 'file', file }).catch(() => {}); // shown through the 'error' event
-});
+fileInput.accept = MESH_FILE_ACCEPT;
+fileInput.addEventListener('change', () => openFiles(pickedFiles(fileInput)));
+const folderInput = $<HTMLInputElement>('folder');
+folderInput.addEventListener('change', () => openFiles(pickedFiles(folderInput)));
 
 const drop = $('drop-zone');
 drop.addEventListener('dragover', (e) => {
@@ -270,12 +355,19 @@ drop.addEventListener('dragleave', () => drop.classList.remove('dragging'));
 drop.addEventListener('drop', (e) => {
   e.preventDefault();
   drop.classList.remove('dragging');
-  const file = e.dataTransfer?.files[0];
-  if (file) loadSource({ kind: 'file', file }).catch(() => {});
+  if (!e.dataTransfer) return;
+  // The drop's items are read before its handler returns; folders are walked after.
+  droppedFiles(e.dataTransfer).then(openFiles, showError);
 });
 
 scalarSelect.addEventListener('change', () => {
-  if (current) loadSource(current, { scalar: scalarSelect.value, keepView: true }).catch(() => {});
+  reread({ scalar: scalarSelect.value }, { kind: 'data-range' }).catch(() => {});
+});
+timeSelect.addEventListener('change', () => {
+  reread({ timeStep: Number(timeSelect.value) }, { kind: 'keep' }).catch(() => {});
+});
+cornersBox.addEventListener('change', () => {
+  reread({ higherOrder: higherOrder() }, { kind: 'keep' }).catch(() => {});
 });
 
 const datasetSelect = $<HTMLSelectElement>('dataset');

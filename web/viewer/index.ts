@@ -9,3 +9,8 @@ export { ZSweepError } from '../core/errors';
 export type { ZSweepErrorCode } from '../core/errors';
 // The contract's JSON and the frame statistics, so 'zsweep/viewer' users need no second import.
 export type { CameraJSON, TransferFunctionJSON, RenderStats, IntegratorName } from '../core/types';
+export { displayRange } from '../core/defaults';
+export { droppedFiles, pickMainFile, pathOfFile, type PathFile } from './files';
+export type { MeshSource, ReadOptions } from './viewer';
+export { relatedFiles } from './files';
+export { MESH_FILE_ACCEPT } from '../loaders';

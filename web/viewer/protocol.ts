@@ -8,6 +8,7 @@ import type {
   TransferFunctionJSON,
 } from '../core/types';
 import type { ZSweepErrorCode } from '../core/errors';
+import type { MeshFormat } from '../loaders';
 
 export interface Histogram {
   /** Counts of point scalars in equal bins over range. */
@@ -28,6 +29,13 @@ export interface LoadReport {
   preprocessMs: number;
 }
 
+/** How a file is read (the loaders' LoadMeshOptions the viewer passes on). */
+export interface WorkerLoadOptions {
+  scalar?: string;
+  higherOrder?: 'subdivide' | 'corners';
+  timeStep?: number;
+}
+
 export interface CoreOptions {
   integrator: IntegratorName;
   background: [number, number, number];
@@ -44,12 +52,18 @@ export type ToWorker =
   | {
       type: 'load';
       id: number;
-      buffer: ArrayBuffer;
-      fileName: string;
-      format?: 'toff' | 'vtk' | 'vtu';
-      scalar?: string;
-      linearizeQuadratic?: boolean;
-    }
+      /** The main file's bytes and name; without them the last file loaded is read again
+       *  (with its collection's files) for another time step, scalar or cell conversion. */
+      source?: {
+        buffer: ArrayBuffer;
+        fileName: string;
+        /** Where the main file was fetched from: the files it names are fetched relative to it. */
+        url?: string;
+        /** The files it may name (a drop or a folder), by path relative to its folder. */
+        files?: Map<string, Blob>;
+        format?: MeshFormat;
+      };
+    } & WorkerLoadOptions
   | { type: 'tf'; id: number; tf: TransferFunctionJSON }
   | { type: 'camera'; id: number; camera: CameraJSON }
   | { type: 'options'; id: number; options: Partial<CoreOptions> }

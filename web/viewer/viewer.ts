@@ -7,7 +7,9 @@ import type { CameraJSON, IntegratorName, RenderStats, TransferFunctionJSON } fr
 import { frameBounds, type FrameOptions } from './camera';
 import { defaultTransferFunction } from './defaults';
 import { InteractionController } from './interaction';
-import type { CoreOptions, FromWorker, LoadReport, Phase, RenderReply, SerializedError, ToWorker } from './protocol';
+import { pathOfFile, relatedFiles } from './files';
+import type { MeshFormat } from '../loaders';
+import type { CoreOptions, FromWorker, LoadReport, Phase, RenderReply, SerializedError, ToWorker, WorkerLoadOptions } from './protocol';
 
 export type { LoadReport, Phase } from './protocol';
 
@@ -40,14 +42,29 @@ export interface ViewerOptions {
   wasmUrl?: string | URL;
 }
 
-export interface LoadOptions {
-  /** 'toff' | 'vtk' | 'vtu'; otherwise taken from the file name, else from the first bytes. */
-  format?: 'toff' | 'vtk' | 'vtu';
-  fileName?: string;
-  /** Name of the point (or cell) array to render; default the first one. */
+/** How the file is read; reload() changes these for the file shown. */
+export interface ReadOptions {
+  /** Label of the scalar to render ("p", "U (Magnitude)", "U (X)"; report.mesh.availableScalars); default the loaders' choice. */
   scalar?: string;
-  /** Keep the corner nodes of quadratic cells instead of rejecting them (reported). */
+  /** Quadratic and higher-order cells: 'subdivide' (default) at their nodes, or 'corners' only. */
+  higherOrder?: 'subdivide' | 'corners';
+  /** @deprecated higherOrder: 'corners'. */
   linearizeQuadratic?: boolean;
+  /** The time step to read (report.mesh.timeSteps), of a .pvd or a Gmsh file with several. */
+  timeStep?: number;
+}
+
+export interface LoadOptions extends ReadOptions {
+  /** A key of FORMATS ('vtu', 'pvd', 'msh', ...); otherwise taken from the file name, else from the first bytes. */
+  format?: MeshFormat;
+  fileName?: string;
+  /**
+   * The files a collection (.pvtu, .vtm, .pvd, ...) may name, when the source is one of a
+   * drop or a folder: Files by their webkitRelativePath (else their name), or a Map keyed by
+   * path relative to the source's folder. Without it, the files named by a source given as a
+   * URL are fetched relative to that URL.
+   */
+  files?: readonly File[] | ReadonlyMap<string, Blob>;
   /** Keep the current camera instead of framing the new mesh. */
   keepCamera?: boolean;
   /** The camera for the new mesh (instead of framing it); checked before anything is read. */
@@ -121,6 +138,8 @@ export class Viewer extends EventTarget {
     tf: null,
     camera: null,
   };
+  /** How the mesh shown was read, for reload(). */
+  private readOpts: WorkerLoadOptions = {};
   private lastResult: RenderResult | null = null;
   private frameCount = 0;
 
@@ -225,7 +244,7 @@ export class Viewer extends EventTarget {
   /** Reads the file (a File, a URL, or bytes: an ArrayBuffer is transferred to the worker and
    *  detached), parses it in the worker and hands it to the renderer. On failure the previous
    *  mesh, transfer function, camera and image stay. */
-  async load(source: File | Blob | string | URL | ArrayBuffer | Uint8Array, opts: LoadOptions = {}): Promise<LoadReport> {
+  async load(source: MeshSource, opts: LoadOptions = {}): Promise<LoadReport> {
     try {
       this.alive();
       // Checked first so a bad camera or TF cannot leave a new mesh with the old ones.
@@ -236,33 +255,54 @@ export class Viewer extends EventTarget {
       this.emit('progress', { phase: 'read', fraction: 0 });
       const buffer = await readBytes(source, (f) => this.emit('progress', { phase: 'read', fraction: f }));
       this.emit('progress', { phase: 'read', fraction: 1 });
-      const report = (await this.call(
-        {
-          type: 'load',
-          id: 0,
-          buffer,
-          fileName,
-          format: opts.format,
-          scalar: opts.scalar,
-          linearizeQuadratic: opts.linearizeQuadratic,
-        },
-        [buffer],
-        (phase, fraction) => this.emit('progress', { phase, fraction }),
-      )) as LoadReport;
-      this.state.report = report;
-      // The new mesh needs a camera and a transfer function before it can be drawn.
-      if (camera) await this.setCameraState(camera);
-      else if (!opts.keepCamera || !this.state.camera) await this.setCameraState(this.framedCamera());
-      if (tf) await this.setTransferState(tf);
-      else if (opts.resetTransferFunction || !this.state.tf) {
-        await this.setTransferState(defaultTransferFunction(report.scalarRange, report.bounds));
-      }
-      this.emit('load', report);
-      this.autoFrame();
-      return report;
+      const url = typeof source === 'string' || source instanceof URL ? absoluteUrl(source) : undefined;
+      const msg: ToWorker = {
+        type: 'load',
+        id: 0,
+        source: { buffer, fileName, url, files: opts.files && filesMap(source, opts.files), format: opts.format },
+        ...readOptions(opts),
+      };
+      return await this.accept(msg, [buffer], { ...opts, camera, transferFunction: tf });
     } catch (err) {
       throw this.report(err);
     }
+  }
+
+  /** Reads the file shown again (with the files it names) with other read options, e.g. another
+   *  time step or scalar; the options not given stay as they were. Keeps the camera and the
+   *  transfer function unless opts say otherwise. On failure everything shown stays. */
+  async reload(opts: ReadOptions & Pick<LoadOptions, 'keepCamera' | 'resetTransferFunction'> = {}): Promise<LoadReport> {
+    try {
+      this.alive();
+      await this.ready;
+      if (!this.state.report) throw new ZSweepError('NO_MESH', 'no mesh loaded: nothing to read again');
+      const msg: ToWorker = { type: 'load', id: 0, ...this.readOpts, ...readOptions(opts) };
+      return await this.accept(msg, [], { keepCamera: true, ...opts });
+    } catch (err) {
+      throw this.report(err);
+    }
+  }
+
+  /** Reads another time step (an index of report.mesh.timeSteps) of the file shown, keeping the camera and transfer function. */
+  setTimeStep(index: number): Promise<LoadReport> {
+    return this.reload({ timeStep: index });
+  }
+
+  /** Loads in the worker, then gives the new mesh its camera and transfer function. */
+  private async accept(msg: ToWorker & { type: 'load' }, transfer: Transferable[], opts: LoadOptions): Promise<LoadReport> {
+    const report = (await this.call(msg, transfer, (phase, fraction) => this.emit('progress', { phase, fraction }))) as LoadReport;
+    this.state.report = report;
+    this.readOpts = { scalar: msg.scalar, higherOrder: msg.higherOrder, timeStep: report.mesh.timeStep ?? msg.timeStep };
+    // The new mesh needs a camera and a transfer function before it can be drawn.
+    if (opts.camera) await this.setCameraState(opts.camera);
+    else if (!opts.keepCamera || !this.state.camera) await this.setCameraState(this.framedCamera());
+    if (opts.transferFunction) await this.setTransferState(opts.transferFunction);
+    else if (opts.resetTransferFunction || !this.state.tf) {
+      await this.setTransferState(defaultTransferFunction(report.scalarRange, report.bounds));
+    }
+    this.emit('load', report);
+    this.autoFrame();
+    return report;
   }
 
   /** Sets the transfer function (the contract's JSON); on failure the previous one stays.
@@ -540,6 +580,31 @@ export class Viewer extends EventTarget {
   }
 }
 
+/** What load() reads: a File or Blob, a URL, or the bytes. */
+export type MeshSource = File | Blob | string | URL | ArrayBuffer | Uint8Array;
+
+function readOptions(o: ReadOptions): WorkerLoadOptions {
+  const higherOrder = o.higherOrder ?? (o.linearizeQuadratic ? 'corners' : undefined);
+  const out: WorkerLoadOptions = {};
+  if (o.scalar !== undefined) out.scalar = o.scalar;
+  if (higherOrder !== undefined) out.higherOrder = higherOrder;
+  if (o.timeStep !== undefined) out.timeStep = o.timeStep;
+  return out;
+}
+
+function absoluteUrl(source: string | URL): string {
+  return new URL(String(source), globalThis.location?.href ?? 'http://localhost/').href;
+}
+
+/** The files a collection may name, keyed by path relative to the main file's folder. */
+function filesMap(source: MeshSource, files: readonly File[] | ReadonlyMap<string, Blob>): Map<string, Blob> {
+  if (files instanceof Map) return new Map(files);
+  const list = files as readonly File[];
+  // Files given with a URL or bytes are taken as relative to the main file's folder.
+  const mainPath = typeof File !== 'undefined' && source instanceof File ? pathOfFile(source) : '';
+  return relatedFiles(mainPath, list.map((f) => ({ path: pathOfFile(f), file: f })));
+}
+
 function defaultName(source: unknown): string {
   if (typeof File !== 'undefined' && source instanceof File) return source.name;
   if (typeof source === 'string' || source instanceof URL) {
@@ -550,7 +615,7 @@ function defaultName(source: unknown): string {
 }
 
 /** The bytes of the source as an ArrayBuffer this viewer may transfer, with read progress. */
-async function readBytes(source: File | Blob | string | URL | ArrayBuffer | Uint8Array, progress: (f: number) => void): Promise<ArrayBuffer> {
+async function readBytes(source: MeshSource, progress: (f: number) => void): Promise<ArrayBuffer> {
   if (source instanceof ArrayBuffer) return source;
   if (ArrayBuffer.isView(source)) return source.slice().buffer as ArrayBuffer;
   let stream: ReadableStream<Uint8Array> | null;

@@ -2,7 +2,8 @@
 /** The viewer's worker: owns the WASM renderer, parses files with the loaders, and
  *  draws frames onto the transferred OffscreenCanvas (or sends the pixels back). */
 import { ZSweepRenderer } from '../core/renderer';
-import { loadMesh } from '../loaders';
+import { openMesh, type MeshFormat, type ReadRelated } from '../loaders';
+import { displayRange } from '../core/defaults';
 import { ZSweepError, type ZSweepErrorCode } from '../core/errors';
 import type { CoreOptions, FromWorker, LoadReport, RenderReply, SerializedError, ToWorker } from './protocol';
 import { histogram } from './histogram';
@@ -15,6 +16,49 @@ let canvas: OffscreenCanvas | null = null;
 let scratch: OffscreenCanvas | null = null;
 /** The last full-resolution frame (only kept when this worker draws onto the canvas). */
 let lastFull: { width: number; height: number; pixels: Uint8ClampedArray } | null = null;
+
+/** A main file and how to read the files it names. */
+interface OpenedFile {
+  main: Uint8Array;
+  fileName: string;
+  format?: MeshFormat;
+  read: ReadRelated;
+}
+/** The file last loaded, kept to read another time step or scalar of it. */
+let opened: OpenedFile | null = null;
+
+function openedFile(src: NonNullable<Extract<ToWorker, { type: 'load' }>['source']>): OpenedFile {
+  const { files, url } = src;
+  const fetchRelative = async (path: string): Promise<Uint8Array> => {
+    if (files) {
+      const blob = files.get(path);
+      if (!blob) throw new Error('it is not among the files given (drop or open the folder that holds it)');
+      return new Uint8Array(await blob.arrayBuffer());
+    }
+    if (!url) throw new Error('the file was given alone: drop or open it with the files it names, or load it from a URL');
+    const target = new URL(path, url);
+    let res: Response;
+    try {
+      res = await fetch(target);
+    } catch (err) {
+      throw new Error(`cannot fetch ${target.href}: ${(err as Error).message}`);
+    }
+    if (!res.ok) throw new Error(`HTTP ${res.status} for ${target.href}`);
+    return new Uint8Array(await res.arrayBuffer());
+  };
+  // Each file is read once per source: a time step read again needs no second fetch.
+  const cache = new Map<string, Promise<Uint8Array>>();
+  const read: ReadRelated = (path) => {
+    let p = cache.get(path);
+    if (!p) {
+      p = fetchRelative(path);
+      p.catch(() => cache.delete(path));
+      cache.set(path, p);
+    }
+    return p;
+  };
+  return { main: new Uint8Array(src.buffer), fileName: src.fileName, format: src.format, read };
+}
 
 function post(msg: FromWorker, transfer: Transferable[] = []): void {
   self.postMessage(msg, transfer);
@@ -81,20 +125,23 @@ async function handle(msg: ToWorker): Promise<void> {
       const r = need();
       const progress = (phase: 'parse' | 'preprocess', fraction: number) =>
         post({ type: 'progress', id: msg.id, phase, fraction });
+      const source = msg.source ? openedFile(msg.source) : opened;
+      if (!source) throw new ZSweepError('NO_MESH', 'no mesh loaded: nothing to read again');
       progress('parse', 0);
       const t0 = performance.now();
       let mesh;
       try {
-        mesh = loadMesh(msg.buffer, {
-          fileName: msg.fileName,
-          format: msg.format,
+        mesh = await openMesh(source.main, source.read, {
+          fileName: source.fileName,
+          format: source.format,
           scalar: msg.scalar,
-          linearizeQuadratic: msg.linearizeQuadratic,
+          higherOrder: msg.higherOrder,
+          timeStep: msg.timeStep,
         });
       } catch (err) {
         // Name the file; anything a loader throws that is not a ZSweepError is still a file it could not read.
         const e = serialize(err, 'PARSE_ERROR');
-        throw new ZSweepError(e.code, e.message.includes(msg.fileName) ? e.message : `${msg.fileName}: ${e.message}`);
+        throw new ZSweepError(e.code, e.message.includes(source.fileName) ? e.message : `${source.fileName}: ${e.message}`);
       }
       const parseMs = performance.now() - t0;
       progress('parse', 1);
@@ -105,18 +152,20 @@ async function handle(msg: ToWorker): Promise<void> {
         core = r.setMesh(mesh);
       } catch (err) {
         const e = serialize(err, 'INTERNAL');
-        throw new ZSweepError(e.code, `${msg.fileName}: ${e.message}`);
+        throw new ZSweepError(e.code, `${source.fileName}: ${e.message}`);
       }
       const preprocessMs = performance.now() - t1;
       progress('preprocess', 1);
+      // The file shown is the one read again for another step or scalar.
+      opened = source;
       const report: LoadReport = {
-        fileName: msg.fileName,
-        bytes: msg.buffer.byteLength,
+        fileName: source.fileName,
+        bytes: source.main.byteLength,
         mesh: mesh.report,
         core,
         bounds: mesh.bounds,
         scalarRange: mesh.scalarRange,
-        histogram: histogram(mesh.scalars, mesh.scalarRange),
+        histogram: histogram(mesh.scalars, displayRange(mesh.scalarRange)),
         parseMs,
         preprocessMs,
       };
@@ -165,6 +214,7 @@ async function handle(msg: ToWorker): Promise<void> {
     case 'dispose':
       renderer?.dispose();
       renderer = null;
+      opened = null;
       reply();
       self.close();
       return;
