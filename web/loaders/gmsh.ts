@@ -1,10 +1,849 @@
 /**
- * Gmsh .msh 2.2 and 4.1, ASCII and binary.
- * TODO(gmsh): not written yet.
+ * Gmsh .msh 2.2 and 4.1, ASCII and binary (the MSH format of the Gmsh manual).
+ * - Sections: $MeshFormat, $PhysicalNames, $Entities (4.1), $Nodes, $Elements, $NodeData,
+ *   $ElementData, $ElementNodeData; any other section is skipped up to its $End marker.
+ * - Node and element tags are arbitrary integers (sparse, any order, up to 2^53): they map to
+ *   dense indices in file order (TagMap).
+ * - Elements: linear and second-order volume elements become VTK cells in VTK's node order
+ *   (GMSH_TO_VTK, checked against gmsh's and VTK's reference elements by
+ *   tests/loaders/gen/gmsh_fixtures.py); points, lines, triangles and quadrangles pass as
+ *   their VTK types so that cells.ts counts and leaves them out; higher orders are refused.
+ * - Data: each view is an array with its components; views of one name at several time
+ *   steps are the file's time steps (the last by default). ElementData is per element;
+ *   ElementNodeData is averaged at the nodes. Physical groups and elementary entities are
+ *   the cell arrays "gmsh:physical" and "gmsh:geometrical" (meshio's names).
+ * Counts are checked against the bytes left before anything is allocated from them.
  */
 import { ZSweepError } from '../core/errors';
-import type { ParsedMesh } from './mesh';
+import type { ParsedMesh, ScalarArrayInfo, TimeStepInfo } from './mesh';
+import { showToken, TextScanner } from './text';
 
-export function parseGmsh(_bytes: Uint8Array, _opts: { timeStep?: number }): ParsedMesh {
-  throw new ZSweepError('UNSUPPORTED_FORMAT', 'Gmsh .msh files are not read yet');
+interface ElementKind {
+  nodes: number;
+  /** VTK type written for it. */
+  vtk: number;
+  /** vtk[i] = gmsh[perm[i]]; absent: the same order. */
+  perm?: readonly number[];
+  dim: number;
+}
+
+/**
+ * Gmsh element types zsweep reads (GmshDefines.h), with the VTK cell each becomes. The
+ * 14-node pyramid has no VTK cell: it is read as the 13-node one (its base centre unused).
+ * Higher-order curves and faces pass as VTK's Lagrange cells, unordered: they are left out.
+ */
+const GMSH_TO_VTK: Readonly<Record<number, ElementKind>> = {
+  15: { nodes: 1, vtk: 1, dim: 0 },
+  1: { nodes: 2, vtk: 3, dim: 1 },
+  8: { nodes: 3, vtk: 21, dim: 1 },
+  26: { nodes: 4, vtk: 68, dim: 1 },
+  27: { nodes: 5, vtk: 68, dim: 1 },
+  28: { nodes: 6, vtk: 68, dim: 1 },
+  2: { nodes: 3, vtk: 5, dim: 2 },
+  3: { nodes: 4, vtk: 9, dim: 2 },
+  9: { nodes: 6, vtk: 22, dim: 2 },
+  10: { nodes: 9, vtk: 28, dim: 2 },
+  16: { nodes: 8, vtk: 23, dim: 2 },
+  20: { nodes: 9, vtk: 69, dim: 2 },
+  21: { nodes: 10, vtk: 69, dim: 2 },
+  22: { nodes: 12, vtk: 69, dim: 2 },
+  23: { nodes: 15, vtk: 69, dim: 2 },
+  24: { nodes: 15, vtk: 69, dim: 2 },
+  25: { nodes: 21, vtk: 69, dim: 2 },
+  4: { nodes: 4, vtk: 10, dim: 3 },
+  5: { nodes: 8, vtk: 12, dim: 3 },
+  6: { nodes: 6, vtk: 13, dim: 3 },
+  7: { nodes: 5, vtk: 14, dim: 3 },
+  11: { nodes: 10, vtk: 24, dim: 3, perm: [0, 1, 2, 3, 4, 5, 6, 7, 9, 8] },
+  17: { nodes: 20, vtk: 25, dim: 3, perm: [0, 1, 2, 3, 4, 5, 6, 7, 8, 11, 13, 9, 16, 18, 19, 17, 10, 12, 14, 15] },
+  12: {
+    nodes: 27,
+    vtk: 29,
+    dim: 3,
+    perm: [0, 1, 2, 3, 4, 5, 6, 7, 8, 11, 13, 9, 16, 18, 19, 17, 10, 12, 14, 15, 22, 23, 21, 24, 20, 25, 26],
+  },
+  18: { nodes: 15, vtk: 26, dim: 3, perm: [0, 1, 2, 3, 4, 5, 6, 9, 7, 12, 14, 13, 8, 10, 11] },
+  13: { nodes: 18, vtk: 32, dim: 3, perm: [0, 1, 2, 3, 4, 5, 6, 9, 7, 12, 14, 13, 8, 10, 11, 15, 17, 16] },
+  19: { nodes: 13, vtk: 27, dim: 3, perm: [0, 1, 2, 3, 4, 5, 8, 10, 6, 7, 9, 11, 12] },
+  14: { nodes: 14, vtk: 27, dim: 3, perm: [0, 1, 2, 3, 4, 5, 8, 10, 6, 7, 9, 11, 12] },
+};
+
+/** Higher-order volume elements, named in the refusal. */
+const HIGHER_ORDER: Readonly<Record<number, string>> = {
+  29: '20-node tetrahedron (order 3)',
+  30: '35-node tetrahedron (order 4)',
+  31: '56-node tetrahedron (order 5)',
+  92: '64-node hexahedron (order 3)',
+  93: '125-node hexahedron (order 4)',
+  90: '40-node prism (order 3)',
+  91: '75-node prism (order 4)',
+  118: '30-node pyramid (order 3)',
+  119: '55-node pyramid (order 4)',
+};
+
+export function gmshElementKind(type: number): ElementKind {
+  const k = GMSH_TO_VTK[type];
+  if (k) return k;
+  const high = HIGHER_ORDER[type];
+  throw new ZSweepError(
+    'UNSUPPORTED_FORMAT',
+    high
+      ? `Gmsh element type ${type} (${high}) is not read: zsweep reads linear and second-order volume elements`
+      : `unknown Gmsh element type ${type}`,
+  );
+}
+
+function invalid(msg: string): never {
+  throw new ZSweepError('INVALID_MESH', `Gmsh: ${msg}`);
+}
+
+/** Tags (integers, any order) to dense indices: a table when they are dense enough, else a Map. */
+export class TagMap {
+  private table?: Int32Array;
+  private base = 0;
+  private map?: Map<number, number>;
+
+  constructor(tags: Float64Array, n: number, what: string) {
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let i = 0; i < n; i++) {
+      if (tags[i] < lo) lo = tags[i];
+      if (tags[i] > hi) hi = tags[i];
+    }
+    if (n > 0 && hi - lo < 4 * n + 1024) {
+      const t = (this.table = new Int32Array(hi - lo + 1).fill(-1));
+      this.base = lo;
+      for (let i = 0; i < n; i++) {
+        const j = tags[i] - lo;
+        if (t[j] >= 0) invalid(`${what} tag ${tags[i]} appears twice`);
+        t[j] = i;
+      }
+    } else {
+      const m = (this.map = new Map());
+      for (let i = 0; i < n; i++) {
+        if (m.has(tags[i])) invalid(`${what} tag ${tags[i]} appears twice`);
+        m.set(tags[i], i);
+      }
+    }
+  }
+
+  /** The index of a tag, -1 if absent. */
+  get(tag: number): number {
+    if (this.table) {
+      const j = tag - this.base;
+      return j >= 0 && j < this.table.length ? this.table[j] : -1;
+    }
+    return this.map!.get(tag) ?? -1;
+  }
+}
+
+/** A Uint32Array that grows by doubling (connectivity of unknown total length). */
+class GrowU32 {
+  a = new Uint32Array(1024);
+  n = 0;
+  push(v: number): void {
+    if (this.n === this.a.length) {
+      const b = new Uint32Array(this.a.length * 2);
+      b.set(this.a);
+      this.a = b;
+    }
+    this.a[this.n++] = v;
+  }
+}
+
+/**
+ * Reads one section's text and binary parts: the scanner's label names the section, so a
+ * truncated or malformed file says where it stopped.
+ */
+class Reader {
+  s: TextScanner;
+  binary = false;
+  little = true;
+  /** Bytes of a size_t in 4.1 binary files (the header's data-size). */
+  sizeT = 8;
+  dv: DataView;
+
+  constructor(readonly bytes: Uint8Array) {
+    this.s = new TextScanner(bytes, 'Gmsh');
+    this.dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  }
+
+  section(name: string): void {
+    const s = this.s;
+    this.s = new TextScanner(this.bytes, `Gmsh ${name}`, s.pos, s.line);
+    this.s.byOffset = s.byOffset;
+    // Binary data starts on the line after the header.
+    if (this.binary) this.s.restOfLine();
+  }
+
+  /** A whole number written in text. */
+  int(what: string): number {
+    const v = this.s.number(what);
+    if (!Number.isSafeInteger(v)) this.s.fail(`expected ${what} (an integer), found ${v}`);
+    return v;
+  }
+
+  /** A count written in text, at most `max` (what the bytes left can hold). */
+  count(what: string, max: number): number {
+    const v = this.s.count(what);
+    if (v > max) this.s.fail(`${what} ${v} is more than the ${this.s.remaining} bytes left can hold: the file is truncated or corrupt`);
+    return v;
+  }
+
+  /** Checks that n bytes are there for a binary read. */
+  need(n: number, what: string): void {
+    this.s.byOffset = true;
+    if (n > this.s.remaining) this.s.fail(`truncated: ${what} needs ${n} bytes, ${this.s.remaining} are left`);
+  }
+
+  i32(): number {
+    const v = this.dv.getInt32(this.s.pos, this.little);
+    this.s.pos += 4;
+    return v;
+  }
+
+  f64(): number {
+    const v = this.dv.getFloat64(this.s.pos, this.little);
+    this.s.pos += 8;
+    return v;
+  }
+
+  /** An unsigned size_t of sizeT bytes (exact below 2^53). */
+  size(): number {
+    const p = this.s.pos;
+    this.s.pos += this.sizeT;
+    if (this.sizeT === 4) return this.dv.getUint32(p, this.little);
+    const lo = this.dv.getUint32(this.little ? p : p + 4, this.little);
+    const hi = this.dv.getUint32(this.little ? p + 4 : p, this.little);
+    return hi * 4294967296 + lo;
+  }
+
+  /** A binary size_t that must be a count the bytes left can hold, each item `bytes` long. */
+  sizeCount(what: string, bytesEach: number): number {
+    const v = this.size();
+    if (v * bytesEach > this.s.remaining) this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
+    return v;
+  }
+
+  /** A binary int32 count, likewise. */
+  i32Count(what: string, bytesEach: number): number {
+    const v = this.i32();
+    if (v < 0) this.s.fail(`negative count of ${what}: ${v}`);
+    if (v * bytesEach > this.s.remaining) this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
+    return v;
+  }
+
+  /** The section's end marker, after optional whitespace. */
+  end(name: string): void {
+    const t = this.s.token();
+    if (t !== `$End${name}`) {
+      if (t === '') this.s.fail(`truncated: the file ends before $End${name}`);
+      this.s.fail(`expected $End${name}, found ${showToken(t)}`);
+    }
+  }
+
+  /** Skips an unknown section up to its end marker at the start of a line. */
+  skip(name: string): void {
+    const marker = `\n$End${name}`;
+    const b = this.bytes;
+    const first = marker.charCodeAt(1);
+    for (let p = this.s.pos - 1; p + marker.length <= b.length; p++) {
+      if (b[p] !== 10 || b[p + 1] !== first) continue;
+      let k = 2;
+      while (k < marker.length && b[p + k] === marker.charCodeAt(k)) k++;
+      if (k === marker.length) {
+        this.s.pos = p + marker.length;
+        this.s.byOffset = true;
+        return;
+      }
+    }
+    this.s.fail(`truncated: the file ends before $End${name}`);
+  }
+}
+
+interface Nodes {
+  points: Float64Array;
+  tags: Float64Array;
+  map: TagMap;
+}
+
+interface Elements {
+  n: number;
+  tags: Float64Array;
+  gmshTypes: Uint16Array;
+  physical: Int32Array;
+  entity: Int32Array;
+  offsets: Uint32Array;
+  connectivity: Uint32Array;
+}
+
+/** One $NodeData / $ElementData / $ElementNodeData section. */
+interface View {
+  kind: 'NodeData' | 'ElementData' | 'ElementNodeData';
+  name: string;
+  time: number;
+  step: number;
+  ncomp: number;
+  n: number;
+  tags: Float64Array;
+  /** ElementNodeData: values per entry start at valueStart[i] (nodes * ncomp values). */
+  valueStart?: Uint32Array;
+  values: Float64Array;
+}
+
+interface FileState {
+  version: 2 | 4;
+  nodes?: Nodes;
+  elements?: Elements;
+  /** dim * 2^32 + entity tag -> its first physical tag (4.1 $Entities). */
+  entityPhysical: Map<number, number>;
+  physicalNames: string[];
+  views: View[];
+}
+
+const entityKey = (dim: number, tag: number): number => dim * 4294967296 + (tag >>> 0);
+
+function readMeshFormat(r: Reader): 2 | 4 {
+  const s = r.s;
+  const version = s.token();
+  const fileType = r.int('the file type (0 ASCII, 1 binary)');
+  const dataSize = r.int('the data size');
+  let major: 2 | 4;
+  if (/^2(\.[012])?$/.test(version)) major = 2;
+  else if (version === '4.1') major = 4;
+  else {
+    throw new ZSweepError(
+      'UNSUPPORTED_FORMAT',
+      `Gmsh: MSH version ${showToken(version)} is not read; zsweep reads MSH 2.2 and 4.1 (gmsh -save -format msh22 or msh41 converts)`,
+    );
+  }
+  if (fileType !== 0 && fileType !== 1) s.fail(`the file type is ${fileType}; expected 0 (ASCII) or 1 (binary)`);
+  if (major === 2 ? dataSize !== 8 : dataSize !== 8 && dataSize !== 4) {
+    s.fail(`the data size is ${dataSize}; expected 8${major === 4 ? ' or 4' : ''}`);
+  }
+  r.binary = fileType === 1;
+  r.sizeT = major === 4 ? dataSize : 8;
+  if (r.binary) {
+    // One int 1 in the writer's byte order, after the header line.
+    s.restOfLine();
+    r.need(4, 'the byte-order mark');
+    const le = r.dv.getInt32(s.pos, true);
+    const be = r.dv.getInt32(s.pos, false);
+    if (le !== 1 && be !== 1) s.fail(`the byte-order mark reads ${le}; expected the integer 1`);
+    r.little = le === 1;
+    s.pos += 4;
+  }
+  return major;
+}
+
+function readQuoted(r: Reader, what: string): string {
+  r.s.skipWs();
+  const line = r.s.restOfLine().trim();
+  const m = /^"(.*)"/.exec(line);
+  if (!m) r.s.fail(`expected ${what} in double quotes, found ${showToken(line)}`);
+  return m[1];
+}
+
+function readPhysicalNames(r: Reader, st: FileState): void {
+  const n = r.count('the number of physical names', r.s.remaining / 6);
+  for (let i = 0; i < n; i++) {
+    const dim = r.int('the dimension of a physical name');
+    const tag = r.int('the tag of a physical name');
+    st.physicalNames.push(`physical ${tag} (${dim}D) "${readQuoted(r, 'a physical name')}"`);
+  }
+}
+
+function readEntities(r: Reader, st: FileState): void {
+  const counts: number[] = [];
+  for (let d = 0; d < 4; d++) {
+    if (r.binary) {
+      r.need(r.sizeT, 'the entity counts');
+      counts.push(r.sizeCount('entities', 4));
+    } else counts.push(r.count('the number of entities', r.s.remaining / 2));
+  }
+  for (let dim = 0; dim < 4; dim++) {
+    for (let e = 0; e < counts[dim]; e++) {
+      const coords = dim === 0 ? 3 : 6;
+      let tag: number;
+      let nphys: number;
+      let first = 0;
+      if (r.binary) {
+        r.need(4 + 8 * coords + r.sizeT, 'an entity');
+        tag = r.i32();
+        r.s.pos += 8 * coords;
+        nphys = r.sizeCount('physical tags', 4);
+        for (let k = 0; k < nphys; k++) {
+          const p = r.i32();
+          if (k === 0) first = p;
+        }
+        if (dim > 0) {
+          r.need(r.sizeT, 'an entity');
+          const nb = r.sizeCount('bounding entities', 4);
+          r.s.pos += 4 * nb;
+        }
+      } else {
+        tag = r.int('an entity tag');
+        for (let k = 0; k < coords; k++) r.s.number('an entity coordinate');
+        nphys = r.count('the number of physical tags', r.s.remaining / 2);
+        for (let k = 0; k < nphys; k++) {
+          const p = r.int('a physical tag');
+          if (k === 0) first = p;
+        }
+        if (dim > 0) {
+          const nb = r.count('the number of bounding entities', r.s.remaining / 2);
+          for (let k = 0; k < nb; k++) r.int('a bounding entity tag');
+        }
+      }
+      if (nphys > 0) st.entityPhysical.set(entityKey(dim, tag), first);
+    }
+  }
+}
+
+function readNodes2(r: Reader): Nodes {
+  const n = r.count('the number of nodes', r.s.remaining / (r.binary ? 28 : 8));
+  if (r.binary) r.s.restOfLine();
+  const tags = new Float64Array(n);
+  const points = new Float64Array(3 * n);
+  if (r.binary) r.need(28 * n, `${n} nodes`);
+  for (let i = 0; i < n; i++) {
+    if (r.binary) {
+      tags[i] = r.i32();
+      points[3 * i] = r.f64();
+      points[3 * i + 1] = r.f64();
+      points[3 * i + 2] = r.f64();
+    } else {
+      tags[i] = r.int('a node tag');
+      points[3 * i] = r.s.number('a node x');
+      points[3 * i + 1] = r.s.number('a node y');
+      points[3 * i + 2] = r.s.number('a node z');
+    }
+  }
+  return { points, tags, map: new TagMap(tags, n, 'node') };
+}
+
+function readNodes4(r: Reader): Nodes {
+  const b = r.binary;
+  const header = (what: string): number => (b ? r.size() : r.count(what, r.s.remaining / 2));
+  if (b) r.need(4 * r.sizeT, 'the $Nodes header');
+  const blocks = header('the number of node blocks');
+  const n = header('the number of nodes');
+  header('the smallest node tag');
+  header('the largest node tag');
+  // A node takes at least a tag and 3 coordinates: 4 * 2 bytes of text, sizeT + 24 binary.
+  if (n * (b ? r.sizeT + 24 : 8) > r.s.remaining) r.s.fail(`truncated: ${n} nodes cannot fit in the ${r.s.remaining} bytes left`);
+  const tags = new Float64Array(n);
+  const points = new Float64Array(3 * n);
+  let at = 0;
+  for (let k = 0; k < blocks; k++) {
+    let dim: number;
+    let parametric: number;
+    let m: number;
+    if (b) {
+      r.need(12 + r.sizeT, 'a node block header');
+      dim = r.i32();
+      r.i32();
+      parametric = r.i32();
+      m = r.size();
+    } else {
+      dim = r.int('the dimension of a node block');
+      r.int('the entity tag of a node block');
+      parametric = r.int('the parametric flag of a node block');
+      m = r.count('the number of nodes in a block', n);
+    }
+    if (m > n - at) r.s.fail(`node block ${k + 1} has ${m} nodes, more than the ${n} the header announces`);
+    const per = 3 + (parametric ? Math.max(0, Math.min(3, dim)) : 0);
+    if (b) {
+      r.need(m * (r.sizeT + 8 * per), `node block ${k + 1}`);
+      for (let i = 0; i < m; i++) tags[at + i] = r.size();
+      for (let i = 0; i < m; i++) {
+        const q = 3 * (at + i);
+        points[q] = r.f64();
+        points[q + 1] = r.f64();
+        points[q + 2] = r.f64();
+        r.s.pos += 8 * (per - 3);
+      }
+    } else {
+      for (let i = 0; i < m; i++) tags[at + i] = r.int('a node tag');
+      for (let i = 0; i < m; i++) {
+        const q = 3 * (at + i);
+        points[q] = r.s.number('a node x');
+        points[q + 1] = r.s.number('a node y');
+        points[q + 2] = r.s.number('a node z');
+        for (let j = 3; j < per; j++) r.s.number('a parametric coordinate');
+      }
+    }
+    at += m;
+  }
+  if (at !== n) r.s.fail(`the node blocks hold ${at} nodes; the header announces ${n}`);
+  return { points, tags, map: new TagMap(tags, n, 'node') };
+}
+
+/** Builds the element arrays one element at a time, node tags mapped and reordered to VTK. */
+class ElementBuilder {
+  readonly e: Elements;
+  private conn = new GrowU32();
+  private k = 0;
+  private readonly raw = new Float64Array(32);
+
+  constructor(
+    n: number,
+    private readonly nodes: Nodes,
+  ) {
+    this.e = {
+      n,
+      tags: new Float64Array(n),
+      gmshTypes: new Uint16Array(n),
+      physical: new Int32Array(n),
+      entity: new Int32Array(n),
+      offsets: new Uint32Array(n + 1),
+      connectivity: new Uint32Array(0),
+    };
+  }
+
+  get count(): number {
+    return this.k;
+  }
+
+  /** Adds an element whose gmsh-ordered node tags are in `tags` (next(i) reads the i-th). */
+  add(tag: number, type: number, kind: ElementKind, physical: number, entity: number, next: () => number): void {
+    const e = this.e;
+    const i = this.k++;
+    if (i >= e.n) invalid(`there are more elements than the ${e.n} the $Elements header announces`);
+    const raw = this.raw;
+    for (let j = 0; j < kind.nodes; j++) raw[j] = next();
+    e.tags[i] = tag;
+    e.gmshTypes[i] = type;
+    e.physical[i] = physical;
+    e.entity[i] = entity;
+    const perm = kind.perm;
+    const m = perm ? perm.length : kind.nodes;
+    for (let j = 0; j < m; j++) {
+      const t = raw[perm ? perm[j] : j];
+      const idx = this.nodes.map.get(t);
+      if (idx < 0) invalid(`element ${tag} refers to node ${t}, which the $Nodes section does not have`);
+      this.conn.push(idx);
+    }
+    e.offsets[i + 1] = this.conn.n;
+  }
+
+  finish(what: string): Elements {
+    if (this.k !== this.e.n) invalid(`${what} holds ${this.k} elements; its header announces ${this.e.n}`);
+    this.e.connectivity = this.conn.a.slice(0, this.conn.n);
+    return this.e;
+  }
+}
+
+function readElements2(r: Reader, nodes: Nodes): Elements {
+  const b = r.binary;
+  const n = r.count('the number of elements', r.s.remaining / (b ? 12 : 8));
+  if (b) r.s.restOfLine();
+  const out = new ElementBuilder(n, nodes);
+  if (!b) {
+    for (let i = 0; i < n; i++) {
+      const tag = r.int('an element tag');
+      const type = r.int('an element type');
+      const kind = gmshElementKind(type);
+      const ntags = r.count('the number of element tags', 64);
+      let physical = 0;
+      let entity = 0;
+      for (let k = 0; k < ntags; k++) {
+        const v = r.int('an element tag');
+        if (k === 0) physical = v;
+        else if (k === 1) entity = v;
+      }
+      out.add(tag, type, kind, physical, entity, () => r.int('a node tag'));
+    }
+    return out.finish('$Elements');
+  }
+  while (out.count < n) {
+    r.need(12, 'an element block header');
+    const type = r.i32();
+    const kind = gmshElementKind(type);
+    const m = r.i32();
+    const ntags = r.i32();
+    if (m <= 0 || m > n - out.count) r.s.fail(`an element block of ${m} elements; ${n - out.count} are left to read`);
+    if (ntags < 0 || ntags > 64) r.s.fail(`an element block with ${ntags} tags per element`);
+    r.need(m * 4 * (1 + ntags + kind.nodes), `a block of ${m} elements of type ${type}`);
+    for (let i = 0; i < m; i++) {
+      const tag = r.i32();
+      let physical = 0;
+      let entity = 0;
+      for (let k = 0; k < ntags; k++) {
+        const v = r.i32();
+        if (k === 0) physical = v;
+        else if (k === 1) entity = v;
+      }
+      out.add(tag, type, kind, physical, entity, () => r.i32());
+    }
+  }
+  return out.finish('$Elements');
+}
+
+function readElements4(r: Reader, nodes: Nodes, st: FileState): Elements {
+  const b = r.binary;
+  const header = (what: string): number => (b ? r.size() : r.count(what, r.s.remaining / 2));
+  if (b) r.need(4 * r.sizeT, 'the $Elements header');
+  const blocks = header('the number of element blocks');
+  const n = header('the number of elements');
+  header('the smallest element tag');
+  header('the largest element tag');
+  if (n * (b ? 2 * r.sizeT : 4) > r.s.remaining) r.s.fail(`truncated: ${n} elements cannot fit in the ${r.s.remaining} bytes left`);
+  const out = new ElementBuilder(n, nodes);
+  for (let k = 0; k < blocks; k++) {
+    let dim: number;
+    let entity: number;
+    let type: number;
+    let m: number;
+    if (b) {
+      r.need(12 + r.sizeT, 'an element block header');
+      dim = r.i32();
+      entity = r.i32();
+      type = r.i32();
+      m = r.size();
+    } else {
+      dim = r.int('the dimension of an element block');
+      entity = r.int('the entity tag of an element block');
+      type = r.int('the element type of a block');
+      m = r.count('the number of elements in a block', n);
+    }
+    const kind = gmshElementKind(type);
+    if (m > n - out.count) r.s.fail(`element block ${k + 1} has ${m} elements; ${n - out.count} are left of the ${n} the header announces`);
+    const physical = st.entityPhysical.get(entityKey(dim, entity)) ?? 0;
+    if (b) {
+      r.need(m * r.sizeT * (1 + kind.nodes), `element block ${k + 1}`);
+      for (let i = 0; i < m; i++) out.add(r.size(), type, kind, physical, entity, () => r.size());
+    } else {
+      for (let i = 0; i < m; i++) out.add(r.int('an element tag'), type, kind, physical, entity, () => r.int('a node tag'));
+    }
+  }
+  return out.finish('$Elements');
+}
+
+function readView(r: Reader, kind: View['kind']): View {
+  const s = r.s;
+  const nstr = r.count('the number of string tags', 64);
+  let name = '';
+  for (let i = 0; i < nstr; i++) {
+    const v = readQuoted(r, 'a string tag');
+    if (i === 0) name = v;
+  }
+  const nreal = r.count('the number of real tags', 64);
+  let time = 0;
+  for (let i = 0; i < nreal; i++) {
+    const v = s.number('a real tag');
+    if (i === 0) time = v;
+  }
+  const nint = r.count('the number of integer tags', 64);
+  const ints: number[] = [];
+  for (let i = 0; i < nint; i++) ints.push(r.int('an integer tag'));
+  if (ints.length < 3) s.fail(`${kind} needs 3 integer tags (time step, components, count); it has ${ints.length}`);
+  const [step, ncomp, n] = ints;
+  if (ncomp < 1 || ncomp > 1024) s.fail(`${kind} '${name}' has ${ncomp} components`);
+  const b = r.binary;
+  const minEntry = b ? (kind === 'ElementNodeData' ? 8 : 4 + 8 * ncomp) : 2 * (1 + ncomp);
+  if (n < 0 || n * minEntry > s.remaining) s.fail(`truncated: ${n} values of '${name}' cannot fit in the ${s.remaining} bytes left`);
+  if (b) s.restOfLine();
+  const tags = new Float64Array(n);
+  if (kind !== 'ElementNodeData') {
+    const values = new Float64Array(n * ncomp);
+    if (b) r.need(n * (4 + 8 * ncomp), `the values of '${name}'`);
+    for (let i = 0; i < n; i++) {
+      tags[i] = b ? r.i32() : r.int('a tag');
+      for (let c = 0; c < ncomp; c++) values[i * ncomp + c] = b ? r.f64() : s.number(`a value of '${name}'`);
+    }
+    return { kind, name, time, step, ncomp, n, tags, values };
+  }
+  const valueStart = new Uint32Array(n + 1);
+  const grow: number[] = [];
+  for (let i = 0; i < n; i++) {
+    if (b) r.need(8, `the values of '${name}'`);
+    tags[i] = b ? r.i32() : r.int('an element tag');
+    const m = b ? r.i32() : r.int('a node count');
+    if (m < 0 || m * ncomp * (b ? 8 : 2) > s.remaining) s.fail(`truncated: element ${tags[i]} of '${name}' has ${m} nodes of values`);
+    for (let j = 0; j < m * ncomp; j++) grow.push(b ? r.f64() : s.number(`a value of '${name}'`));
+    valueStart[i + 1] = grow.length;
+  }
+  return { kind, name, time, step, ncomp, n, tags, valueStart, values: Float64Array.from(grow) };
+}
+
+/** Parses the sections of a .msh file. */
+function readSections(bytes: Uint8Array): FileState {
+  const r = new Reader(bytes);
+  const first = r.s.token();
+  if (first !== '$MeshFormat') {
+    const hint = first === '$NOD' ? ' (MSH 1.0 starts with $NOD: zsweep reads MSH 2.2 and 4.1)' : '';
+    throw new ZSweepError('PARSE_ERROR', `Gmsh: the file starts with ${showToken(first)}, not $MeshFormat${hint}`);
+  }
+  r.section('$MeshFormat');
+  const st: FileState = { version: readMeshFormat(r), entityPhysical: new Map(), physicalNames: [], views: [] };
+  r.end('MeshFormat');
+  for (;;) {
+    r.s.skipWs();
+    if (r.s.atEnd()) break;
+    const head = r.s.token();
+    if (!head.startsWith('$')) r.s.fail(`expected a section such as $Nodes, found ${showToken(head)}`);
+    const name = head.slice(1);
+    r.section(head);
+    const { nodes } = st;
+    switch (name) {
+      case 'PhysicalNames':
+        readPhysicalNames(r, st);
+        break;
+      case 'Entities':
+        if (st.version === 4) readEntities(r, st);
+        else r.skip(name);
+        break;
+      case 'Nodes':
+        if (st.nodes) r.s.fail('a second $Nodes section');
+        st.nodes = st.version === 2 ? readNodes2(r) : readNodes4(r);
+        break;
+      case 'Elements':
+        if (!nodes) throw new ZSweepError('PARSE_ERROR', `Gmsh ${r.s.where()}: $Elements comes before $Nodes`);
+        if (st.elements) r.s.fail('a second $Elements section');
+        st.elements = st.version === 2 ? readElements2(r, nodes) : readElements4(r, nodes, st);
+        break;
+      case 'NodeData':
+      case 'ElementData':
+      case 'ElementNodeData':
+        st.views.push(readView(r, name));
+        break;
+      default:
+        r.skip(name);
+        continue;
+    }
+    r.end(name);
+  }
+  return st;
+}
+
+/** The distinct time steps of the views, by step number. */
+function timeStepsOf(views: View[]): TimeStepInfo[] {
+  const byStep = new Map<number, number>();
+  for (const v of views) if (!byStep.has(v.step)) byStep.set(v.step, v.time);
+  return [...byStep]
+    .sort((a, b) => a[0] - b[0])
+    .map(([, time], index) => ({ index, time }));
+}
+
+/**
+ * One array per view name and kind, at the chosen step: a view with no entry at that step
+ * uses its latest earlier one (or its first). Partitions of one step are merged.
+ */
+function viewArrays(st: FileState, stepNumber: number | undefined, warnings: string[]): ScalarArrayInfo[] {
+  const { nodes, elements } = st as Required<FileState>;
+  const groups = new Map<string, View[]>();
+  for (const v of st.views) {
+    const key = `${v.kind}\u0000${v.name}`;
+    const g = groups.get(key);
+    if (g) g.push(v);
+    else groups.set(key, [v]);
+  }
+  const arrays: ScalarArrayInfo[] = [];
+  for (const g of groups.values()) {
+    const steps = [...new Set(g.map((v) => v.step))].sort((a, b) => a - b);
+    let step = steps[0];
+    if (stepNumber !== undefined) for (const s of steps) if (s <= stepNumber) step = s;
+    const parts = g.filter((v) => v.step === step);
+    const { kind, name, ncomp } = parts[0];
+    if (parts.some((p) => p.ncomp !== ncomp)) invalid(`the parts of ${kind} '${name}' have different component counts`);
+    const isNode = kind !== 'ElementData';
+    const tuples = isNode ? nodes.tags.length : elements.n;
+    const values = new Float64Array(tuples * ncomp);
+    const hits = new Uint32Array(tuples);
+    for (const p of parts) {
+      if (kind === 'ElementNodeData') addElementNodeValues(p, elements, values, hits);
+      else {
+        const map = kind === 'NodeData' ? nodes.map : elementMap(elements);
+        for (let i = 0; i < p.n; i++) {
+          const j = map.get(p.tags[i]);
+          if (j < 0) invalid(`${kind} '${name}' has a value for ${kind === 'NodeData' ? 'node' : 'element'} ${p.tags[i]}, which the mesh does not have`);
+          for (let c = 0; c < ncomp; c++) values[j * ncomp + c] = p.values[i * ncomp + c];
+          hits[j] = 1;
+        }
+      }
+    }
+    let missing = 0;
+    for (let j = 0; j < tuples; j++) {
+      if (hits[j] > 1) for (let c = 0; c < ncomp; c++) values[j * ncomp + c] /= hits[j];
+      if (hits[j] === 0 && (isNode || GMSH_TO_VTK[elements.gmshTypes[j]].dim === 3)) missing++;
+    }
+    if (missing > 0) {
+      warnings.push(`${kind} '${name}' has no value for ${missing} ${isNode ? 'nodes' : 'volume elements'}: they get 0`);
+    }
+    if (kind === 'ElementNodeData') warnings.push(`ElementNodeData '${name}' averaged at each node over the elements around it`);
+    arrays.push({ name, association: isNode ? 'point' : 'cell', components: ncomp, read: () => values });
+  }
+  return arrays;
+}
+
+const elementMaps = new WeakMap<Elements, TagMap>();
+function elementMap(e: Elements): TagMap {
+  let m = elementMaps.get(e);
+  if (!m) elementMaps.set(e, (m = new TagMap(e.tags, e.n, 'element')));
+  return m;
+}
+
+/** Sums an ElementNodeData view's values at the nodes of each element (hits counts them). */
+function addElementNodeValues(v: View, e: Elements, values: Float64Array, hits: Uint32Array): void {
+  const map = elementMap(e);
+  const { ncomp, valueStart } = v;
+  for (let i = 0; i < v.n; i++) {
+    const c = map.get(v.tags[i]);
+    if (c < 0) invalid(`ElementNodeData '${v.name}' has values for element ${v.tags[i]}, which the mesh does not have`);
+    const kind = GMSH_TO_VTK[e.gmshTypes[c]];
+    const m = (valueStart![i + 1] - valueStart![i]) / ncomp;
+    if (m !== kind.nodes) invalid(`ElementNodeData '${v.name}' has ${m} node values for element ${v.tags[i]}, which has ${kind.nodes} nodes`);
+    const start = e.offsets[c];
+    const out = kind.perm ?? null;
+    const used = out ? out.length : kind.nodes;
+    for (let k = 0; k < used; k++) {
+      const node = e.connectivity[start + k];
+      const src = valueStart![i] + (out ? out[k] : k) * ncomp;
+      for (let q = 0; q < ncomp; q++) values[node * ncomp + q] += v.values[src + q];
+      hits[node]++;
+    }
+  }
+}
+
+export function parseGmsh(bytes: Uint8Array, opts: { timeStep?: number }): ParsedMesh {
+  const st = readSections(bytes);
+  if (!st.nodes) throw new ZSweepError('PARSE_ERROR', 'Gmsh: the file has no $Nodes section');
+  if (!st.elements) throw new ZSweepError('PARSE_ERROR', 'Gmsh: the file has no $Elements section');
+  const e = st.elements;
+  const warnings: string[] = [];
+  const all = timeStepsOf(st.views);
+  const timeSteps = all.length > 1 ? all : undefined;
+  let stepNumber: number | undefined;
+  let timeStep: number | undefined;
+  if (timeSteps) {
+    timeStep = opts.timeStep ?? timeSteps.length - 1;
+    if (!(Number.isInteger(timeStep) && timeStep >= 0 && timeStep < timeSteps.length)) {
+      throw new ZSweepError('INVALID_ARGUMENT', `time step ${timeStep}: the file has ${timeSteps.length} (0..${timeSteps.length - 1})`);
+    }
+    stepNumber = [...new Set(st.views.map((v) => v.step))].sort((a, b) => a - b)[timeStep];
+  } else if (opts.timeStep !== undefined && opts.timeStep !== 0) {
+    throw new ZSweepError('INVALID_ARGUMENT', `time step ${opts.timeStep}: the file has one (0)`);
+  }
+  const cellTypes = new Uint8Array(e.n);
+  for (let c = 0; c < e.n; c++) cellTypes[c] = GMSH_TO_VTK[e.gmshTypes[c]].vtk;
+  const arrays = viewArrays(st, stepNumber, warnings);
+  arrays.push(
+    { name: 'gmsh:physical', association: 'cell', read: () => e.physical },
+    { name: 'gmsh:geometrical', association: 'cell', read: () => e.entity },
+  );
+  const conversions: string[] = [];
+  const pyr14 = e.gmshTypes.reduce((k, t) => (t === 14 ? k + 1 : k), 0);
+  if (pyr14 > 0) conversions.push(`${pyr14} 14-node pyramids read as 13-node ones (VTK has no 14-node pyramid; the base-centre node is unused)`);
+  return {
+    format: 'msh',
+    points: st.nodes.points,
+    cellTypes,
+    offsets: e.offsets,
+    connectivity: e.connectivity,
+    arrays,
+    ...(st.physicalNames.length ? { blocks: st.physicalNames } : {}),
+    ...(timeSteps ? { timeSteps, timeStep } : {}),
+    warnings,
+    conversions,
+  };
 }
