@@ -25,8 +25,8 @@ describe.each(Object.keys(VTU_VARIANTS))('VTU fixture %s', (name) => {
     expect(Array.from(m.connectivity)).toEqual(MODEL_CELLS.flat());
     expect(m.report.cellCounts).toEqual({ tetra: 2, pyramid: 1, wedge: 1, hexahedron: 1 });
     expect(m.bounds).toEqual([0, 2.25, 0, 1, -1, 2]);
-    // The 3-component 'vel' is not a scalar.
-    expect(m.report.availableScalars).toEqual(['temp', 'pressure', 'mat', 'quality']);
+    // The 3-component 'vel' is offered by magnitude and component.
+    expect(m.report.availableScalars).toEqual(['temp', 'vel (Magnitude)', 'vel (X)', 'vel (Y)', 'vel (Z)', 'pressure', 'mat', 'quality']);
     expect(m.report.warnings).toEqual([]);
   });
 
@@ -100,7 +100,9 @@ describe('VTU: hand-written file with two pieces', () => {
     expect(Array.from(m.scalars)).toEqual([1.5, 2.5, 3.5, 4.5, 10, 20, 30, 40, 50]);
     expect(m.report.scalarName).toBe('T & p');
     expect(m.report.availableScalars).toEqual(['T & p', 'region']);
-    expect(m.report.warnings).toEqual(['2 pieces merged']);
+    // 'v' is only in piece 0 (issue 17: it must not become 0 in piece 1 silently).
+    expect(m.report.warnings).toEqual(["the point array 'v' is left out: it is missing from 1 of 2 parts ('piece 1')"]);
+    expect(m.report.conversions).toContain('2 pieces merged into one mesh');
     expect(m.bounds).toEqual([0, 3, 0, 1, 0, 1]);
     const r = loadMesh(readFixture('hand_two_pieces.vtu'), { scalar: 'region' });
     expect(Array.from(r.scalars)).toEqual([7, 7, 7, 7, 9, 9, 9, 9, 9]);
@@ -247,6 +249,6 @@ describe('VTU: bad files', () => {
   });
 
   it('a missing scalar name lists the available ones', () => {
-    expectZError(load(readFixture('binary_zlib.vtu'), { scalar: 'vel' }), 'INVALID_ARGUMENT', "no scalar named 'vel'", "available: 'temp', 'pressure', 'mat', 'quality'");
+    expectZError(load(readFixture('binary_zlib.vtu'), { scalar: 'nosuch' }), 'INVALID_ARGUMENT', "no scalar named 'nosuch'", "available: 'temp', 'vel (Magnitude)', 'vel (X)', 'vel (Y)', 'vel (Z)', 'pressure', 'mat', 'quality'");
   });
 });

@@ -1,24 +1,352 @@
 /**
- * Collections: .pvtu/.pvti/.pvts/.pvtr (pieces), .vtm (blocks), .pvd (time steps). They name
- * other files, which `open` parses (the caller has read them; see index.ts).
- * TODO(collections): not written yet.
+ * Collections: .pvtu/.pvti/.pvts/.pvtr (pieces), .vtm (blocks, nested), .pvd (time steps).
+ * They name other files, which `open` parses (the caller has read them; see index.ts); a
+ * reference is resolved relative to the file that names it. Unstructured parts are merged
+ * by mergeParts (also used for the Pieces of one .vtu); structured pieces are merged into
+ * one grid by extent (vtu.ts assembleGrid), as ParaView shows them.
+ * An array is offered only if every part has it (issue 17: a scalar missing from some
+ * pieces became 0 there); otherwise a warning names the parts that lack it, or, if it was
+ * asked for, an error does.
  */
 import { ZSweepError } from '../core/errors';
-import type { ParsedMesh } from './mesh';
+import { resolveRelative } from './index';
+import type { NumArray, ParsedMesh, ScalarArrayInfo, TimeStepInfo } from './mesh';
+import { assembleGrid, extentOf, gridOf, imageGeometry } from './vtu';
+import type { GridFile, GridPiece } from './vtu';
+import { lineOf, parseXml } from './xml';
+import type { XmlElement } from './xml';
 
 export type CollectionFormat = 'pvtu' | 'pvti' | 'pvts' | 'pvtr' | 'vtm' | 'pvd';
 
 export interface CollectionOptions {
   timeStep?: number;
+  /** The scalar asked for: an array missing from some parts is then an error naming them. */
+  scalar?: string;
   /** Parses a file the collection names, by its path relative to the main file's folder. */
   open: (path: string) => ParsedMesh;
 }
 
-/** The files the collection names directly, as written in it (for the time step chosen). */
-export function collectionReferences(_bytes: Uint8Array, key: string, format: CollectionFormat, _opts: { timeStep?: number }): string[] {
-  throw new ZSweepError('UNSUPPORTED_FORMAT', `${key}: .${format} files are not read yet`);
+/** A mesh to merge and the name the report and messages give it (piece file, block path). */
+export interface Part {
+  name: string;
+  mesh: ParsedMesh;
 }
 
-export function parseCollection(_bytes: Uint8Array, key: string, format: CollectionFormat, _opts: CollectionOptions): ParsedMesh {
-  throw new ZSweepError('UNSUPPORTED_FORMAT', `${key}: .${format} files are not read yet`);
+/** Lists names for a message: at most 10, then how many more. */
+function listNames(names: string[]): string {
+  const head = names.slice(0, 10).map((n) => `'${n}'`).join(', ');
+  return names.length > 10 ? `${head} and ${names.length - 10} more` : head;
+}
+
+/**
+ * The arrays every part has (same name, association and component count), each as its
+ * parts' infos in part order. Others are left out with a warning naming the parts that lack
+ * them; if `wanted` names one, that is an INVALID_ARGUMENT error instead.
+ */
+export function commonArrays(parts: { name: string; arrays: ScalarArrayInfo[] }[], warnings: string[], wanted?: string): ScalarArrayInfo[][] {
+  const byKey = new Map<string, ScalarArrayInfo[]>();
+  const key = (a: ScalarArrayInfo) => `${a.association}\0${a.name}`;
+  parts.forEach((p, i) => {
+    for (const a of p.arrays) {
+      let list = byKey.get(key(a));
+      if (!list) byKey.set(key(a), (list = new Array<ScalarArrayInfo>(parts.length)));
+      list[i] ??= a;
+    }
+  });
+  const out: ScalarArrayInfo[][] = [];
+  for (const list of byKey.values()) {
+    const first = list.find((a) => a)!;
+    const label = `${first.association} array '${first.name}'`;
+    const lacking = parts.filter((_, i) => !list[i]).map((p) => p.name);
+    const ncomp = (a: ScalarArrayInfo) => a.components ?? 1;
+    const mixed = lacking.length === 0 && list.some((a) => ncomp(a) !== ncomp(first));
+    if (lacking.length === 0 && !mixed) {
+      out.push(list);
+      continue;
+    }
+    const why = mixed
+      ? `has different component counts in different parts (${[...new Set(list.map(ncomp))].join(', ')})`
+      : `is missing from ${lacking.length} of ${parts.length} parts (${listNames(lacking)})`;
+    if (wanted !== undefined && (wanted === first.name || wanted.startsWith(`${first.name} (`))) {
+      throw new ZSweepError('INVALID_ARGUMENT', `scalar '${wanted}': the ${label} ${why}`);
+    }
+    warnings.push(`the ${label} is left out: it ${why}`);
+  }
+  return out;
+}
+
+/** One array from the parts' arrays, concatenated in part order. */
+function concatRead(list: ScalarArrayInfo[]): () => NumArray {
+  return () => {
+    const vals = list.map((a) => a.read());
+    const out = new Float64Array(vals.reduce((s, v) => s + v.length, 0));
+    let o = 0;
+    for (const v of vals) {
+      out.set(v, o);
+      o += v.length;
+    }
+    return out;
+  };
+}
+
+/**
+ * Concatenates parts into one mesh: points and cells appended, point ids shifted by the
+ * points before. An id out of its part's range stays out of range (as written in the file,
+ * with the part named: badId) rather than landing on another part's point.
+ */
+export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'pieces' | 'blocks', wanted?: string): ParsedMesh {
+  let np = 0;
+  let nc = 0;
+  let nconn = 0;
+  for (const { mesh } of parts) {
+    np += mesh.points.length / 3;
+    nc += mesh.cellTypes.length;
+    nconn += mesh.connectivity.length;
+  }
+  const points = new Float64Array(np * 3);
+  const offsets = new Uint32Array(nc + 1);
+  const connectivity = new Uint32Array(nconn);
+  const cellTypes = new Uint8Array(nc);
+  const anyHidden = parts.some((p) => p.mesh.hiddenCells);
+  const hiddenCells = anyHidden ? new Uint8Array(nc) : undefined;
+  let polyhedra: Map<number, number[][]> | undefined;
+  let badId: ParsedMesh['badId'];
+  const warnings: string[] = [];
+  const conversions: string[] = [];
+  let po = 0;
+  let co = 0;
+  let wo = 0;
+  for (const { name, mesh: m } of parts) {
+    const pn = m.points.length / 3;
+    points.set(m.points, po * 3);
+    cellTypes.set(m.cellTypes, co);
+    if (m.hiddenCells) hiddenCells!.set(m.hiddenCells, co);
+    for (let c = 0; c < m.cellTypes.length; c++) offsets[co + c + 1] = wo + m.offsets[c + 1];
+    for (let i = 0; i < m.connectivity.length; i++) {
+      const v = m.connectivity[i];
+      if (v < pn) connectivity[wo + i] = v + po;
+      else {
+        connectivity[wo + i] = 0xffffffff;
+        const value = m.badId && m.badId.position === i ? m.badId.value : v;
+        badId ??= { position: wo + i, value, piece: m.badId?.piece ? `${name} ${m.badId.piece}` : name };
+      }
+    }
+    if (m.polyhedra) {
+      polyhedra ??= new Map();
+      for (const [c, faces] of m.polyhedra) {
+        for (const f of faces) {
+          for (const v of f) {
+            if (!(Number.isInteger(v) && v >= 0 && v < pn)) {
+              throw new ZSweepError('INVALID_MESH', `polyhedron cell ${c} of ${name} has a face with point id ${v}, but ${name} has ${pn} points (ids 0..${pn - 1})`);
+            }
+          }
+        }
+        polyhedra.set(co + c, faces.map((f) => f.map((v) => v + po)));
+      }
+    }
+    for (const w of m.warnings) warnings.push(`${name}: ${w}`);
+    for (const w of m.conversions) conversions.push(`${name}: ${w}`);
+    po += pn;
+    co += m.cellTypes.length;
+    wo += m.connectivity.length;
+  }
+  const arrays = commonArrays(
+    parts.map((p) => ({ name: p.name, arrays: p.mesh.arrays })),
+    warnings,
+    wanted,
+  ).map((list) => ({ ...list[0], read: concatRead(list) }));
+  conversions.push(`${parts.length} ${kind} merged into one mesh`);
+  return {
+    format,
+    points,
+    cellTypes,
+    offsets,
+    connectivity,
+    ...(badId ? { badId } : {}),
+    ...(polyhedra ? { polyhedra } : {}),
+    ...(hiddenCells ? { hiddenCells } : {}),
+    arrays,
+    blocks: parts.map((p) => p.name),
+    warnings,
+    conversions,
+  };
+}
+
+const PARALLEL: Record<'pvtu' | 'pvti' | 'pvts' | 'pvtr', { type: string; piece: 'vtu' | 'vti' | 'vts' | 'vtr' }> = {
+  pvtu: { type: 'PUnstructuredGrid', piece: 'vtu' },
+  pvti: { type: 'PImageData', piece: 'vti' },
+  pvts: { type: 'PStructuredGrid', piece: 'vts' },
+  pvtr: { type: 'PRectilinearGrid', piece: 'vtr' },
+};
+
+const ROOT_TYPE: Record<'vtm' | 'pvd', string> = { vtm: 'vtkMultiBlockDataSet', pvd: 'Collection' };
+
+interface Doc {
+  b: Uint8Array;
+  label: string;
+  /** The element under <VTKFile> holding the references. */
+  top: XmlElement;
+}
+
+function fail(d: Doc, el: XmlElement, msg: string): never {
+  throw new ZSweepError('PARSE_ERROR', `${d.label} line ${lineOf(d.b, el.start)}: ${msg}`);
+}
+
+function openDoc(bytes: Uint8Array, format: CollectionFormat): Doc {
+  const label = format.toUpperCase();
+  const { root } = parseXml(bytes, label);
+  const type = format === 'vtm' || format === 'pvd' ? ROOT_TYPE[format] : PARALLEL[format].type;
+  if (root.name !== 'VTKFile') throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(bytes, root.start)}: the root element is <${root.name}>, expected <VTKFile>`);
+  if (root.attrs.type !== type) {
+    throw new ZSweepError('UNSUPPORTED_FORMAT', `${label}: VTKFile type "${root.attrs.type ?? ''}" is not supported here; expected ${type}`);
+  }
+  const top = root.children.find((c) => c.name === type);
+  if (!top) throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(bytes, root.start)}: <VTKFile> has no <${type}>`);
+  return { b: bytes, label, top };
+}
+
+/** The Piece Source attributes of a parallel file. */
+function pieceSources(d: Doc): { el: XmlElement; source: string }[] {
+  const out = d.top.children
+    .filter((c) => c.name === 'Piece')
+    .map((el) => {
+      const source = el.attrs.Source;
+      if (!source) fail(d, el, '<Piece> has no Source attribute');
+      return { el, source };
+    });
+  if (out.length === 0) fail(d, d.top, `<${d.top.name}> names no <Piece>`);
+  return out;
+}
+
+/** The DataSet elements of a .vtm, depth first, with their block path ("outer/inner"). */
+function vtmDataSets(d: Doc): { el: XmlElement; file?: string; name: string }[] {
+  const out: { el: XmlElement; file?: string; name: string }[] = [];
+  const walk = (el: XmlElement, path: string) => {
+    el.children.forEach((c, i) => {
+      if (c.name !== 'Block' && c.name !== 'DataSet' && c.name !== 'Piece') return;
+      const own = c.attrs.name ?? `${c.name === 'DataSet' ? 'dataset' : 'block'} ${c.attrs.index ?? i}`;
+      const name = path ? `${path}/${own}` : own;
+      if (c.name === 'DataSet') out.push({ el: c, file: c.attrs.file, name });
+      else walk(c, name);
+    });
+  };
+  walk(d.top, '');
+  return out;
+}
+
+interface PvdStep {
+  time: number;
+  files: { el: XmlElement; file: string; part: string }[];
+}
+
+/** The time steps of a .pvd in ascending time (ParaView's order); parts of one step together. */
+function pvdSteps(d: Doc): PvdStep[] {
+  const byTime = new Map<number, PvdStep>();
+  for (const el of d.top.children) {
+    if (el.name !== 'DataSet') continue;
+    const file = el.attrs.file;
+    if (!file) fail(d, el, '<DataSet> has no file attribute');
+    const t = el.attrs.timestep;
+    const time = t === undefined || t.trim() === '' ? 0 : Number(t);
+    if (!Number.isFinite(time)) fail(d, el, `<DataSet> has timestep="${t}", not a number`);
+    let step = byTime.get(time);
+    if (!step) byTime.set(time, (step = { time, files: [] }));
+    step.files.push({ el, file, part: el.attrs.part ?? String(step.files.length) });
+  }
+  if (byTime.size === 0) fail(d, d.top, '<Collection> names no <DataSet>');
+  return [...byTime.values()].sort((a, b) => a.time - b.time);
+}
+
+function chosenStep(steps: PvdStep[], timeStep: number | undefined): number {
+  const i = timeStep ?? 0;
+  if (!(Number.isInteger(i) && i >= 0 && i < steps.length)) {
+    throw new ZSweepError('INVALID_ARGUMENT', `time step ${i} does not exist: the file has ${steps.length} (0..${steps.length - 1}, times ${steps[0].time} to ${steps[steps.length - 1].time})`);
+  }
+  return i;
+}
+
+/** The files the collection names directly, as written in it (for the time step chosen). */
+export function collectionReferences(bytes: Uint8Array, _key: string, format: CollectionFormat, opts: { timeStep?: number }): string[] {
+  const d = openDoc(bytes, format);
+  if (format === 'vtm') return vtmDataSets(d).flatMap((s) => (s.file ? [s.file] : []));
+  if (format === 'pvd') {
+    const steps = pvdSteps(d);
+    return steps[chosenStep(steps, opts.timeStep)].files.map((f) => f.file);
+  }
+  return pieceSources(d).map((p) => p.source);
+}
+
+/** Collections being parsed (parsing is synchronous): a file that names itself is a cycle. */
+const OPENING = new Set<string>();
+
+export function parseCollection(bytes: Uint8Array, key: string, format: CollectionFormat, opts: CollectionOptions): ParsedMesh {
+  if (OPENING.has(key)) throw new ZSweepError('PARSE_ERROR', `'${key}' names itself, directly or through other files (a cycle)`);
+  OPENING.add(key);
+  try {
+    const d = openDoc(bytes, format);
+    const open = (ref: string) => opts.open(resolveRelative(key, ref));
+    if (format === 'vtm') return parseVtm(d, open, opts.scalar);
+    if (format === 'pvd') return parsePvd(d, open, opts);
+    return parseParallel(d, format, open, opts.scalar);
+  } finally {
+    OPENING.delete(key);
+  }
+}
+
+function parseParallel(d: Doc, format: keyof typeof PARALLEL, open: (ref: string) => ParsedMesh, wanted?: string): ParsedMesh {
+  const sources = pieceSources(d);
+  const meshes = sources.map((s) => ({ name: s.source, mesh: open(s.source) }));
+  const want = PARALLEL[format].piece;
+  for (const m of meshes) {
+    if (m.mesh.format !== want) throw new ZSweepError('PARSE_ERROR', `${d.label}: piece '${m.name}' is a .${m.mesh.format} file, but a .${format} names .${want} pieces`);
+  }
+  if (want === 'vtu') return { ...mergeParts(meshes, format, 'pieces', wanted), format };
+  // Structured pieces: one grid over the parallel file's WholeExtent.
+  const pieces: GridPiece[] = [];
+  for (const m of meshes) {
+    const g = gridOf(m.mesh)!;
+    g.pieces.forEach((p) => pieces.push({ ...p, name: g.pieces.length === 1 ? m.name : `${m.name} ${p.name}` }));
+  }
+  const first = gridOf(meshes[0].mesh)!;
+  const g: GridFile = {
+    format: want,
+    whole: extentOf(d.top, 'WholeExtent', d.label, d.b),
+    ...(want === 'vti' ? { image: d.top.attrs.Origin !== undefined || d.top.attrs.Spacing !== undefined ? imageGeometry(d.top, d.label, d.b) : first.image } : {}),
+    pieces,
+  };
+  const mesh = assembleGrid(g, d.label, wanted);
+  for (const m of meshes) for (const w of m.mesh.warnings) mesh.warnings.push(`${m.name}: ${w}`);
+  return { ...mesh, format, blocks: meshes.map((m) => m.name) };
+}
+
+function parseVtm(d: Doc, open: (ref: string) => ParsedMesh, wanted?: string): ParsedMesh {
+  const sets = vtmDataSets(d);
+  const parts: Part[] = [];
+  const left: string[] = [];
+  for (const s of sets) {
+    if (!s.file) continue; // an empty block
+    try {
+      parts.push({ name: s.name, mesh: open(s.file) });
+    } catch (e) {
+      // A block of a kind zsweep does not read (e.g. a .vtp surface) is left out; anything else is an error.
+      if (!(e instanceof ZSweepError && e.code === 'UNSUPPORTED_FORMAT')) throw e;
+      left.push(`block '${s.name}' (${s.file}) left out: ${e.message}`);
+    }
+  }
+  if (parts.length === 0) {
+    throw new ZSweepError('UNSUPPORTED_FORMAT', left.length ? `no block can be read: ${left.join('; ')}` : 'the multiblock file names no dataset file');
+  }
+  const mesh = mergeParts(parts, 'vtm', 'blocks', wanted);
+  mesh.warnings.push(...left);
+  return mesh;
+}
+
+function parsePvd(d: Doc, open: (ref: string) => ParsedMesh, opts: CollectionOptions): ParsedMesh {
+  const steps = pvdSteps(d);
+  const i = chosenStep(steps, opts.timeStep);
+  const files = steps[i].files;
+  const parts = files.map((f) => ({ name: f.file, mesh: open(f.file) }));
+  const mesh = parts.length === 1 ? parts[0].mesh : mergeParts(parts, 'pvd', 'blocks', opts.scalar);
+  const timeSteps: TimeStepInfo[] = steps.map((s, k) => ({ index: k, time: s.time, file: s.files[0].file }));
+  return { ...mesh, format: 'pvd', timeSteps, timeStep: i };
 }

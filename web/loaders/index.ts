@@ -156,11 +156,11 @@ export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat
     case 'vtk':
       return parseLegacyVtk(bytes);
     case 'vtu':
-      return parseVtu(bytes);
+      return parseVtu(bytes, { scalar: options.scalar });
     case 'vti':
     case 'vts':
     case 'vtr':
-      return parseVtkXml(bytes, format);
+      return parseVtkXml(bytes, format, { scalar: options.scalar });
     case 'msh':
       return parseGmsh(bytes, { timeStep: options.timeStep });
     case 'pvtu':
@@ -171,6 +171,7 @@ export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat
     case 'pvd':
       return parseCollection(bytes, key, format, {
         timeStep: options.timeStep,
+        scalar: options.scalar,
         open: (path) => {
           const b = options.related?.get(path);
           if (!b) {
