@@ -1,19 +1,16 @@
 // The zsweep command line, run as a user runs it (node bin/zsweep.js, built by
 // npm run build): a PNG of the right size on success; for each bad argument or
 // input, exit status 2, one line on stderr and no output file.
-import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { PNG } from 'pngjs';
 import { afterEach, beforeEach, describe, expect, test } from 'vitest';
 import { rotateCamera } from '../../web/cli/main';
 import type { CameraJSON } from '../../web/core/types';
 import { sharedData } from '../wasm/scenes';
+import { SPX, errorLines, litPixels, readPng, run as runIn } from './cli-helpers';
+import type { Run } from './cli-helpers';
 
-const REPO = new URL('../../', import.meta.url).pathname;
-const BIN = join(REPO, 'bin/zsweep.js');
-const SPX = join(REPO, 'public/data/spx.off');
 const TF = { points: [[0.2, 0.2, 0.3, 0.8, 0.1], [0.6, 0.9, 0.9, 0.9, 0.6], [1, 0.8, 0.1, 0.1, 1.5]] };
 const CAM: CameraJSON = { eye: [20, 10, 14], target: [7.03, 3.47, -3.97], up: [0, 1, 0], projection: 'perspective', fovy: 40 };
 
@@ -25,16 +22,9 @@ beforeEach(() => {
 });
 afterEach(() => rmSync(dir, { recursive: true, force: true }));
 
-function run(args: string[]): { status: number | null; stdout: string; stderr: string } {
-  const p = spawnSync(process.execPath, [BIN, ...args], { cwd: dir, encoding: 'utf8', timeout: 60_000 });
-  return { status: p.status, stdout: p.stdout, stderr: p.stderr };
-}
+const run = (args: string[]): Run => runIn(dir, args);
 
 const base = (): string[] => ['render', SPX, '--tf', 'tf.json', '--camera', 'cam.json', '--size', '64', '48', '--out', 'out.png'];
-
-function readPng(path: string): PNG {
-  return PNG.sync.read(readFileSync(path));
-}
 
 describe('success', () => {
   test('--integrator table renders within its stated bound of exact (6e-4 of a piece\'s opacity: at most 1 level here)', () => {
@@ -50,23 +40,20 @@ describe('success', () => {
 
   test('renders a PNG of the requested size with one summary line per frame', () => {
     const res = run(base());
-    expect(res.stderr).toBe('');
+    // Nearly all of spx.off's tetrahedra are inverted (the core reorders them): that warning only.
+    expect(res.stderr).toMatch(/^warning: 12924 of 12936 cells have their vertices in inverted order; [^\n]*\n$/);
     expect(res.status).toBe(0);
     const png = readPng(join(dir, 'out.png'));
     expect([png.width, png.height]).toEqual([64, 48]);
-    let lit = 0;
-    for (let i = 0; i < png.data.length; i += 4) {
-      expect(png.data[i + 3]).toBe(255);
-      if (png.data[i] + png.data[i + 1] + png.data[i + 2] > 30) lit++;
-    }
-    expect(lit).toBeGreaterThan(100);
+    for (let i = 0; i < png.data.length; i += 4) expect(png.data[i + 3]).toBe(255);
+    expect(litPixels(png)).toBeGreaterThan(100);
     expect(res.stdout.split('\n').filter((l) => l.startsWith('frame ')).length).toBe(1);
     expect(readdirSync(dir).sort()).toEqual(['cam.json', 'out.png', 'tf.json']);
   });
 
   test('--frames N --rotate DEG: N stats entries, the PNG is the last frame', () => {
     const res = run([...base(), '--frames', '3', '--rotate', '15', '--stats', 'stats.json', '--integrator', 'paper', '--background', '0,0,0.2']);
-    expect(res.stderr).toBe('');
+    expect(errorLines(res.stderr)).toEqual([]);
     expect(res.status).toBe(0);
     expect(res.stdout.split('\n').filter((l) => /^frame \d\/3: /.test(l)).length).toBe(3);
     const stats = JSON.parse(readFileSync(join(dir, 'stats.json'), 'utf8'));
@@ -95,7 +82,7 @@ describe('success', () => {
     writeFileSync(join(dir, 'plate.json'), JSON.stringify({ eye: [0.2, -0.1, 0.6], target: [0.2, 0.05, 0.005], up: [0, 1, 0], projection: 'perspective', fovy: 40 }));
     const render = (scalar: string, out: string, tf: string): string => {
       const res = run(['render', notch, '--tf', tf, '--camera', 'plate.json', '--size', '48', '32', '--out', out, '--scalar', scalar, '--stats', `${out}.json`]);
-      expect(res.stderr).toBe('');
+      expect(errorLines(res.stderr)).toEqual([]);
       expect(res.status).toBe(0);
       return JSON.parse(readFileSync(join(dir, `${out}.json`), 'utf8')).loadReport.scalarName;
     };
@@ -112,7 +99,7 @@ describe('success', () => {
     expect(one.status).toBe(0);
     const args = base().map((a) => (a === 'out.png' ? 'out4.png' : a));
     const four = run([...args, '--threads', '4', '--stats', 's4.json']);
-    expect(four.stderr).toBe('');
+    expect(errorLines(four.stderr)).toEqual([]);
     expect(four.status).toBe(0);
     expect(readPng(join(dir, 'out4.png')).data).toEqual(readPng(join(dir, 'out.png')).data);
     const s4 = JSON.parse(readFileSync(join(dir, 's4.json'), 'utf8'));
@@ -123,7 +110,8 @@ describe('success', () => {
   test('--help prints the usage and exits 0', () => {
     const res = run(['--help']);
     expect(res.status).toBe(0);
-    expect(res.stdout).toMatch(/zsweep render MESH --tf TF.json --camera CAM.json --size W H --out OUT.png/);
+    expect(res.stdout).toMatch(/zsweep render MESH --out OUT.png \[--tf TF.json\] \[--camera CAM.json\] \[--size W H\]/);
+    expect(res.stdout).toMatch(/zsweep info MESH \[--json\]/);
   });
 });
 
@@ -141,7 +129,25 @@ describe('bad arguments and inputs: exit 2, one stderr line, no output file', ()
     ['no arguments', () => [], /missing command/],
     ['unknown command', () => ['draw'], /unknown command/],
     ['unknown option', () => [...base(), '--fast'], /unknown option --fast/],
-    ['missing --tf', () => base().filter((_, i, a) => a[i] !== '--tf' && a[i - 1] !== '--tf'), /needs --tf/],
+    ['missing --out', () => base().filter((_, i, a) => a[i] !== '--out' && a[i - 1] !== '--out'), /needs --out/],
+    ['--out ""', () => base().map((a) => (a === 'out.png' ? '' : a)), /--out needs a file name, got ""/],
+    ['--tf ""', () => base().map((a) => (a === 'tf.json' ? '' : a)), /--tf needs a file name/],
+    // The old order wrote stats.json before failing on the PNG.
+    ['--out a directory', () => (mkdirSync(join(dir, 'outdir')), [...base().map((a) => (a === 'out.png' ? 'outdir' : a)), '--stats', 'stats.json']), /--out "outdir" is a directory/],
+    ['--stats a directory', () => (mkdirSync(join(dir, 'sdir')), [...base(), '--stats', 'sdir']), /--stats "sdir" is a directory/],
+    ['--stats and --out the same', () => [...base(), '--stats', 'out.png'], /same file/],
+    ['--rotate 1e308', () => [...base(), '--frames', '2', '--rotate', '1e308'], /^zsweep: --rotate must be between -360 and 360/],
+    ['--rotate Infinity', () => [...base(), '--frames', '2', '--rotate', 'Infinity'], /^zsweep: --rotate needs a finite number/],
+    ['--rotate NaN', () => [...base(), '--frames', '2', '--rotate', 'NaN'], /^zsweep: --rotate needs a finite number/],
+    ['--background NaN', () => [...base(), '--background', '0,NaN,0'], /^zsweep: --background needs a finite number/],
+    ['--size Infinity', () => base().map((a) => (a === '64' ? 'Infinity' : a)), /^zsweep: --size W needs a positive integer/],
+    ['--size 1e3', () => base().map((a) => (a === '48' ? '1e3' : a)), /^zsweep: --size H needs a positive integer/],
+    ['--frames NaN', () => [...base(), '--frames', 'NaN'], /^zsweep: --frames needs a positive integer/],
+    ['--threads Infinity', () => [...base(), '--threads', 'Infinity'], /^zsweep: --threads needs a positive integer/],
+    ['--time-step -1', () => [...base(), '--time-step', '-1'], /^zsweep: --time-step needs a non-negative integer/],
+    ['--max-input-bytes 0', () => [...base(), '--max-input-bytes', '0'], /^zsweep: --max-input-bytes must be between 1 and/],
+    ['--max-input-bytes NaN', () => [...base(), '--max-input-bytes', 'NaN'], /^zsweep: --max-input-bytes needs a positive integer/],
+    ['--json is info\'s', () => [...base(), '--json'], /unknown option --json for render/],
     ['missing mesh', () => ['render', '--tf', 'tf.json', '--camera', 'cam.json', '--size', '8', '8', '--out', 'out.png'], /MESH/],
     ['mesh file not found', () => ['render', 'nope.off', ...base().slice(2)], /nope\.off.*no such file/],
     ['size zero', () => base().map((a) => (a === '64' ? '0' : a)), /--size W/],
