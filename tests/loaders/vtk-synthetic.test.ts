@@ -29,7 +29,8 @@ describe.each(Object.keys(LEGACY_VARIANTS))('legacy fixture %s', (name) => {
   });
 
   it('finds exactly the one-component arrays, skipping every other block by its size', () => {
-    expect(m.report.availableScalars).toEqual(LEGACY_SCALARS.map((s) => s.label));
+    // Multi-component arrays (vectors, tensors, colours) are offered too: tests/loaders/vtk-structured.test.ts.
+    expect(m.report.arrays.filter((a) => a.components === 1).map((a) => a.name)).toEqual(LEGACY_SCALARS.map((s) => s.label));
     expect(m.report.warnings).toEqual(["FIELD array 'wrong' has 3 tuples, not the 12 of its POINT_DATA; ignored"]);
   });
 
@@ -51,8 +52,8 @@ function toAscii(bytes: Uint8Array, version: '4.2' | '5.1'): { ascii: Uint8Array
   const block = (a: (typeof p.arrays)[number]): LegacyBlock => {
     const v = a.read();
     const type: NumType = v instanceof Float32Array ? 'float32' : v instanceof Float64Array ? 'float64' : 'int32';
-    const array: NamedArray = { name: a.name, type, ncomp: 1, values: v };
-    return { kind: 'SCALARS', array };
+    const array: NamedArray = { name: a.name, type, ncomp: a.components ?? 1, values: v };
+    return array.ncomp > 4 ? { kind: 'FIELD', name: 'FieldData', arrays: [array] } : { kind: 'SCALARS', array };
   };
   const mesh: SerialMesh = {
     points: p.points,
@@ -260,7 +261,7 @@ describe('legacy VTK: bad files', () => {
   });
 
   it('scalar choice: a missing name lists the available ones; no scalar gives 0 with a warning', () => {
-    expectZError(() => loadMesh(readFixture('blocks_binary_4.2.vtk'), { scalar: 'Density' }), 'INVALID_ARGUMENT', "no scalar named 'Density'", "available: 'temp', 'pressure', 'count', 'id64', 'my var', 'mat', 'quality'");
+    expectZError(() => loadMesh(readFixture('blocks_binary_4.2.vtk'), { scalar: 'Density' }), 'INVALID_ARGUMENT', "no scalar named 'Density'", "available: 'temp', 'vel (Magnitude)', 'vel (X)'", "'my var', 'mat'");
     const none = loadMesh(tiny({ data: '' }));
     expect(Array.from(none.scalars)).toEqual([0, 0, 0, 0]);
     expect(none.scalarRange).toEqual([0, 0]);

@@ -2,6 +2,8 @@
  * A byte-level scanner for the text parts of mesh files: whitespace-separated tokens and
  * numbers read straight from the bytes, tracking the line number for error messages.
  * No split()/regex over the whole file: large ASCII meshes stay fast and allocation-free.
+ * Tokens and lines made into strings are limited (MAX_TOKEN_LENGTH, MAX_LINE_LENGTH), so that
+ * binary or endless input gives a ZSweepError, not the engine's "Invalid string length".
  */
 import { ZSweepError } from '../core/errors';
 
@@ -16,6 +18,11 @@ const LF = 10;
 const CR = 13;
 const VT = 11;
 const FF = 12;
+
+/** Longest token (or number) the scanner reads: far above any real one. */
+export const MAX_TOKEN_LENGTH = 1 << 16;
+/** Longest line restOfLine returns (headers, titles, string values); data lines are read by token. */
+export const MAX_LINE_LENGTH = 1 << 20;
 
 export function isSpaceByte(c: number): boolean {
   return c === SPACE || c === LF || c === CR || c === TAB || c === VT || c === FF;
@@ -62,6 +69,20 @@ export class TextScanner {
    */
   byOffset = false;
 
+  /** The byte that ends a line: LF, or CR in files with CR-only line ends (old Mac). */
+  private eol = LF;
+
+  /**
+   * Takes CR as the line end if the first line ends with a CR not followed by LF (CR-only
+   * files); LF (with an optional CR before it) otherwise.
+   */
+  detectLineEnds(): void {
+    const b = this.b;
+    let p = this.pos;
+    while (p < b.length && b[p] !== LF && b[p] !== CR) p++;
+    this.eol = p < b.length && b[p] === CR && b[p + 1] !== LF ? CR : LF;
+  }
+
   /** Where the scanner is, for messages: "line 12" or "byte 3456". */
   where(): string {
     return this.byOffset ? `byte ${this.pos}` : `line ${this.line}`;
@@ -86,9 +107,10 @@ export class TextScanner {
     const n = b.length;
     let p = this.pos;
     let line = this.line;
+    const eol = this.eol;
     while (p < n) {
       const c = b[p];
-      if (c === LF) line++;
+      if (c === eol) line++;
       else if (c !== SPACE && c !== TAB && c !== CR && c !== VT && c !== FF) break;
       p++;
     }
@@ -96,14 +118,15 @@ export class TextScanner {
     this.line = line;
   }
 
-  /** Skips spaces and tabs (and a CR) but not the end of the line. */
+  /** Skips spaces and tabs (and a CR before LF) but not the end of the line. */
   skipBlank(): void {
     const b = this.b;
     const n = b.length;
+    const cr = this.eol === LF;
     let p = this.pos;
     while (p < n) {
       const c = b[p];
-      if (c !== SPACE && c !== TAB && c !== CR && c !== VT && c !== FF) break;
+      if (c !== SPACE && c !== TAB && !(c === CR && cr) && c !== VT && c !== FF) break;
       p++;
     }
     this.pos = p;
@@ -111,7 +134,7 @@ export class TextScanner {
 
   /** After skipBlank: at a newline or the end of the data. */
   atEol(): boolean {
-    return this.pos >= this.b.length || this.b[this.pos] === LF;
+    return this.pos >= this.b.length || this.b[this.pos] === this.eol;
   }
 
   /** Consumes the rest of the current line including its newline; returns it without CR/LF. */
@@ -119,10 +142,12 @@ export class TextScanner {
     const b = this.b;
     const n = b.length;
     const start = this.pos;
+    const eol = this.eol;
     let p = start;
-    while (p < n && b[p] !== LF) p++;
+    while (p < n && b[p] !== eol) p++;
     let end = p;
     if (end > start && b[end - 1] === CR) end--;
+    if (end - start > MAX_LINE_LENGTH) this.fail(`a line of more than ${MAX_LINE_LENGTH} characters (${end - start}), where a text line was expected`);
     if (p < n) {
       p++;
       this.line++;
@@ -139,6 +164,7 @@ export class TextScanner {
     const start = this.pos;
     let p = start;
     while (p < n && !isSpaceByte(b[p])) p++;
+    if (p - start > MAX_TOKEN_LENGTH) this.fail(`a word of more than ${MAX_TOKEN_LENGTH} characters (${p - start}), where a keyword or value was expected`);
     this.pos = p;
     return latin1(b, start, p);
   }
@@ -245,6 +271,7 @@ export class TextScanner {
     if (p < n && !isSpaceByte(b[p])) {
       this.fail(`expected ${what}, found ${showToken(this.tokenAt(start))}`);
     }
+    if (p - start > MAX_TOKEN_LENGTH) this.fail(`${what} has more than ${MAX_TOKEN_LENGTH} characters (${p - start})`);
     this.pos = p;
     let v: number;
     if (!slow && m === 0) {
