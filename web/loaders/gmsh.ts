@@ -427,8 +427,9 @@ function readNodes4(r: Reader): Nodes {
   if (b) r.need(4 * r.sizeT, 'the $Nodes header');
   const blocks = header('the number of node blocks');
   const n = header('the number of nodes');
-  header('the smallest node tag');
-  header('the largest node tag');
+  // The smallest and largest tags (the TagMap finds them itself).
+  if (b) r.s.pos += 2 * r.sizeT;
+  else for (let i = 0; i < 2; i++) r.int('the smallest and largest node tags');
   // A node takes at least a tag and 3 coordinates: 4 * 2 bytes of text, sizeT + 24 binary.
   if (n * (b ? r.sizeT + 24 : 8) > r.s.remaining) r.s.fail(`truncated: ${n} nodes cannot fit in the ${r.s.remaining} bytes left`);
   const tags = new Float64Array(n);
@@ -585,8 +586,8 @@ function readElements4(r: Reader, nodes: Nodes, st: FileState): Elements {
   if (b) r.need(4 * r.sizeT, 'the $Elements header');
   const blocks = header('the number of element blocks');
   const n = header('the number of elements');
-  header('the smallest element tag');
-  header('the largest element tag');
+  if (b) r.s.pos += 2 * r.sizeT;
+  else for (let i = 0; i < 2; i++) r.int('the smallest and largest element tags');
   if (n * (b ? 2 * r.sizeT : 4) > r.s.remaining) r.s.fail(`truncated: ${n} elements cannot fit in the ${r.s.remaining} bytes left`);
   const out = new ElementBuilder(n, nodes);
   for (let k = 0; k < blocks; k++) {

@@ -82,7 +82,7 @@ def node_orders():
             match = [i for i in range(n) if max(abs(a - b) for a, b in zip(gw[i], vw)) < 1e-9]
             assert len(match) == 1, (g, k, match)
             perm.append(match[0])
-        orders[g] = {"vtk": cell.GetCellType(), "perm": perm}
+        orders[g] = {"vtk": cell.GetCellType(), "perm": perm, "parametric": [round(c, 12) for c in p]}
     return orders
 
 
