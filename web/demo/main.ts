@@ -127,10 +127,13 @@ viewer.on('progress', (e) => {
 });
 
 const errorBox = $('error');
-function showError(err: unknown): void {
+const FAILED = 'Failed (see the message below)';
+/** Shows an error; `record` false for one shown already (put back after a restore). */
+function showError(err: unknown, record = true): void {
   const e = err instanceof ZSweepError ? err : new ZSweepError('INTERNAL', String(err));
   errorBox.hidden = false;
   errorBox.textContent = `${e.code}: ${e.message}`;
+  if (!record) return;
   handle.lastError = { code: e.code, message: e.message };
   handle.errors.push(handle.lastError);
 }
@@ -141,7 +144,7 @@ function clearError(): void {
 viewer.on('error', (e) => {
   showError(e.detail);
   progress.value = 0;
-  progressLabel.textContent = 'Failed (see the message below)';
+  progressLabel.textContent = FAILED;
 });
 
 const statsList = $('stats');
@@ -305,8 +308,10 @@ async function show(report: LoadReport, tf: TfMode, previous: Shown | null): Pro
     return report;
   } catch (err) {
     if (previous) {
-      // Put back what was shown (a failure there is reported too), then report the first.
+      // Put back what was shown (a failure there is reported too), then show the first error again.
       await loadSource(previous.source, { tf: previous.tf, camera: previous.camera, read: previous.read }).catch(() => {});
+      showError(err, false);
+      progressLabel.textContent = FAILED;
     }
     throw err;
   }
@@ -357,7 +362,7 @@ drop.addEventListener('drop', (e) => {
   drop.classList.remove('dragging');
   if (!e.dataTransfer) return;
   // The drop's items are read before its handler returns; folders are walked after.
-  droppedFiles(e.dataTransfer).then(openFiles, showError);
+  droppedFiles(e.dataTransfer).then(openFiles, (err) => showError(err));
 });
 
 scalarSelect.addEventListener('change', () => {

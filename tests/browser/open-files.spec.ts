@@ -1,0 +1,224 @@
+// Opening the files users have: a mesh without any data array (constant 0, with a warning),
+// the picker, a drop of one or several files, a folder, collections fetched relative to their
+// URL, a missing piece, time steps, and the demo's datasets of each kind.
+import { expect, test, type Page } from '@playwright/test';
+import fs from 'node:fs';
+import path from 'node:path';
+import { REPO, canvasImage, compare, coverage, fullFrameAfter, fullFrames, openDemo, viewerImage } from './helpers';
+
+const FORMATS = path.resolve(REPO, '../shared/data/formats');
+const FIXTURES = path.join(REPO, 'tests/browser/fixtures/series');
+
+const state = (page: Page) =>
+  page.evaluate(() => ({
+    fileName: window.__zsweep.viewer.loadReport?.fileName,
+    tf: window.__zsweep.viewer.transferFunction,
+    camera: window.__zsweep.viewer.camera,
+    loads: window.__zsweep.loads,
+  }));
+
+const errorCount = (page: Page) => page.evaluate(() => window.__zsweep.errors.length);
+const loads = (page: Page) => page.evaluate(() => window.__zsweep.loads);
+
+/** Waits for a load after `before` loads and its first full frame. */
+async function loaded(page: Page, before: number): Promise<void> {
+  const n = await fullFrames(page);
+  await page.waitForFunction((k) => window.__zsweep.loads > k || window.__zsweep.errors.length > 0, before);
+  expect(await page.evaluate(() => window.__zsweep.lastError)).toBeNull();
+  await fullFrameAfter(page, n);
+}
+
+/** A failed load: the error names `what`, and mesh, TF, camera and image are what they were. */
+async function expectRefusedKeepingState(page: Page, act: () => Promise<void>, what: RegExp): Promise<void> {
+  const before = await state(page);
+  const image = await canvasImage(page);
+  const errors = await errorCount(page);
+  await act();
+  await page.waitForFunction((n) => window.__zsweep.errors.length > n, errors);
+  await expect(page.getByRole('alert')).toHaveText(what);
+  expect(await state(page)).toEqual(before);
+  expect(compare(await canvasImage(page), image, 0).maxChannelDiff).toBe(0);
+  await page.evaluate(() => window.__zsweep.viewer.render());
+  expect(compare(await canvasImage(page), image, 0).maxChannelDiff).toBe(0);
+}
+
+test.beforeEach(async ({ page }) => {
+  await openDemo(page, 'size=160&dataset=spx');
+});
+
+test('a mesh without any data array renders its shape with the default TF and says so', async ({ page }) => {
+  const file = path.join(FORMATS, 'Cells__Pyramid.vtk');
+  const n = await loads(page);
+  await page.locator('#file').setInputFiles(file);
+  await loaded(page, n);
+  const report = await page.evaluate(() => window.__zsweep.lastLoad!);
+  expect(report.fileName).toBe('Cells__Pyramid.vtk');
+  expect(report.scalarRange).toEqual([0, 0]);
+  expect(report.mesh.warnings.join('\n')).toMatch(/no data array|constant/i);
+  await expect(page.locator('#mesh-info')).toContainText('Warning:');
+  await expect(page.locator('#mesh-info')).toContainText('Cells__Pyramid.vtk');
+  await expect(page.locator('#progress-label')).toHaveText('Done');
+  // The constant value lies inside the TF's range with some opacity: the pyramid is visible.
+  const tf = (await page.evaluate(() => window.__zsweep.viewer.transferFunction))!;
+  expect(tf.points[0][0]).toBeLessThan(0);
+  expect(tf.points[tf.points.length - 1][0]).toBeGreaterThan(0);
+  expect(coverage(await viewerImage(page))).toBeGreaterThan(0.02);
+  expect(coverage(await canvasImage(page))).toBeGreaterThan(0.02);
+});
+
+const PIECES = path.join(REPO, 'tests/browser/fixtures/pieces');
+
+/** Files as the page's File objects, then dropped on the drop zone as a DataTransfer. */
+async function dropFiles(page: Page, names: string[]): Promise<void> {
+  const files = names.map((n) => ({ name: path.basename(n), b64: fs.readFileSync(path.join(PIECES, n)).toString('base64') }));
+  await page.evaluate((list) => {
+    const dt = new DataTransfer();
+    for (const f of list) dt.items.add(new File([Uint8Array.from(atob(f.b64), (c) => c.charCodeAt(0))], f.name));
+    document.getElementById('drop-zone')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, files);
+}
+
+test('a drop of a .pvtu with its pieces loads both pieces', async ({ page }) => {
+  const n = await loads(page);
+  await dropFiles(page, ['block_1.vtu', 'block.pvtu', 'block_0.vtu']);
+  await loaded(page, n);
+  const report = await page.evaluate(() => window.__zsweep.lastLoad!);
+  expect(report.fileName).toBe('block.pvtu');
+  expect(report.mesh.format).toBe('pvtu');
+  // 4x4x4 hexahedra split in two pieces by VTK's writer.
+  expect(report.mesh.cellCounts.hexahedron).toBe(64);
+  expect(report.mesh.blocks).toHaveLength(2);
+  expect(report.mesh.scalarName).toBe('r');
+  expect(coverage(await viewerImage(page))).toBeGreaterThan(0.02);
+});
+
+test('the picker takes several files: a .pvtu and its pieces', async ({ page }) => {
+  const n = await loads(page);
+  await page.locator('#file').setInputFiles(['block.pvtu', 'block_0.vtu', 'block_1.vtu'].map((f) => path.join(PIECES, f)));
+  await loaded(page, n);
+  const report = await page.evaluate(() => window.__zsweep.lastLoad!);
+  expect([report.fileName, report.mesh.cellCounts.hexahedron]).toEqual(['block.pvtu', 64]);
+});
+
+test('a folder opens its collection, whose blocks lie in a sub-folder', async ({ page }) => {
+  expect(await page.locator('#folder').evaluate((e: HTMLInputElement) => e.webkitdirectory)).toBe(true);
+  const n = await loads(page);
+  await page.locator('#folder').setInputFiles(PIECES);
+  await loaded(page, n);
+  const report = await page.evaluate(() => window.__zsweep.lastLoad!);
+  // The .vtm ranks above the .pvtu; its blocks are blocks/blocks_0.vtu and blocks/blocks_1.vtu.
+  expect(report.fileName).toBe('blocks.vtm');
+  expect(report.mesh.format).toBe('vtm');
+  expect(report.mesh.cellCounts.hexahedron).toBe(2 * 27);
+  expect(report.mesh.blocks).toHaveLength(2);
+  expect(coverage(await viewerImage(page))).toBeGreaterThan(0.02);
+});
+
+test('a missing piece is an error naming it; what was shown stays', async ({ page }) => {
+  await expectRefusedKeepingState(page, () => dropFiles(page, ['block.pvtu', 'block_0.vtu']), /MISSING_FILE: .*block_1\.vtu/);
+  await expect(page.locator('#mesh-info')).toContainText('spx.off');
+});
+
+test('a collection loaded by URL fetches its files relative to that URL; a missing one is named', async ({ page }) => {
+  const report = await page.evaluate(() => window.__zsweep.viewer.load('data/series/pulse.pvd', { timeStep: 2 }));
+  expect(report.mesh.timeStep).toBe(2);
+  expect(report.mesh.timeSteps?.map((t) => t.time)).toEqual([0, 0.25, 0.5, 0.75, 1]);
+  // A .pvd naming a step that is not on the server.
+  const pvd = '<?xml version="1.0"?><VTKFile type="Collection" version="0.1"><Collection><DataSet timestep="0" file="nowhere_0.vtu"/></Collection></VTKFile>';
+  const err = await page.evaluate(async (text) => {
+    const url = URL.createObjectURL(new Blob([text]));
+    try {
+      await window.__zsweep.viewer.load(new File([text], 'lost.pvd'));
+      return 'loaded';
+    } catch (e) {
+      return `${(e as { code: string }).code}: ${(e as Error).message}`;
+    } finally {
+      URL.revokeObjectURL(url);
+    }
+  }, pvd);
+  expect(err).toMatch(/^MISSING_FILE: .*nowhere_0\.vtu/);
+  const err404 = await page.evaluate(() =>
+    window.__zsweep.viewer.load('data/series/pulse_0.vtu').then(
+      () => window.__zsweep.viewer.load(`data/series/${'pulse.pvd'.replace('pulse', 'nothing')}`),
+    ).then(() => 'loaded', (e: { code: string; message: string }) => `${e.code}: ${e.message}`),
+  );
+  expect(err404).toMatch(/HTTP 404/);
+});
+
+test('time steps are listed with their times; choosing one reads it, keeping camera and TF', async ({ page }) => {
+  const n = await loads(page);
+  await page.getByLabel('Dataset').selectOption('pulse');
+  await loaded(page, n);
+  const steps = page.locator('#time-step');
+  await expect(page.locator('#time-field')).toBeVisible();
+  expect(await steps.locator('option').allTextContents()).toEqual(['1 of 5: t = 0', '2 of 5: t = 0.25', '3 of 5: t = 0.5', '4 of 5: t = 0.75', '5 of 5: t = 1']);
+  const before = await state(page);
+  const step0 = await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep);
+  const image = await viewerImage(page);
+  const n2 = await loads(page);
+  await steps.selectOption('0');
+  await loaded(page, n2);
+  const after = await state(page);
+  expect(await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep)).toBe(0);
+  expect(step0).not.toBe(0);
+  expect(after.camera).toEqual(before.camera);
+  expect(after.tf).toEqual(before.tf);
+  // The pulse moved: another image.
+  expect(compare(await viewerImage(page), image, 0).maxChannelDiff).toBeGreaterThan(20);
+  await expect(steps).toHaveValue('0');
+});
+
+test('a mesh accepted whose frame then fails is replaced by what was shown, with the error', async ({ page }) => {
+  // A memory budget the SPX frame fits in and the 31k-tet pillbox's does not.
+  const peak = await page.evaluate(() => window.__zsweep.lastRender!.stats.peakMemoryBytes);
+  await page.evaluate((b) => window.__zsweep.viewer.setOptions({ memoryBudgetBytes: b } as never), Math.round(peak * 1.2));
+  await page.evaluate(() => window.__zsweep.viewer.render());
+  await expectRefusedKeepingState(
+    page,
+    () => page.getByLabel('Dataset').selectOption('slac_pillbox'),
+    /OUT_OF_MEMORY/,
+  );
+  await expect(page.locator('#mesh-info')).toContainText('spx.off');
+});
+
+const DATASETS = [
+  { id: 'multicomb', file: 'multicomb_0.vts', format: 'vts' },
+  { id: 'quadratic_sphere', file: 'quadratic_sphere.vtu', format: 'vtu' },
+  { id: 'pulse', file: 'pulse.pvd', format: 'pvd' },
+  { id: 'torus', file: 'torus.msh', format: 'msh' },
+];
+for (const d of DATASETS) {
+  test(`the demo dataset ${d.id} (${d.format}) renders`, async ({ page }) => {
+    const n = await loads(page);
+    await page.getByLabel('Dataset').selectOption(d.id);
+    await loaded(page, n);
+    const report = await page.evaluate(() => window.__zsweep.lastLoad!);
+    expect([report.fileName, report.mesh.format]).toEqual([d.file, d.format]);
+    expect(report.scalarRange[1]).toBeGreaterThan(report.scalarRange[0]);
+    const img = await viewerImage(page);
+    expect(coverage(img)).toBeGreaterThan(0.05);
+  });
+}
+
+test('a quadratic mesh offers "corners only", which reads it again as linear cells', async ({ page }) => {
+  const n = await loads(page);
+  await page.getByLabel('Dataset').selectOption('quadratic_sphere');
+  await loaded(page, n);
+  await expect(page.locator('#corners-field')).toBeVisible();
+  const sub = await page.evaluate(() => window.__zsweep.lastLoad!.mesh);
+  expect(sub.cellCounts.tetra).toBe(8 * 679);
+  const image = await viewerImage(page);
+  const before = await state(page);
+  const n2 = await loads(page);
+  await page.getByLabel(/Corners only/).check();
+  await loaded(page, n2);
+  const corners = await page.evaluate(() => window.__zsweep.lastLoad!.mesh);
+  expect(corners.cellCounts.tetra).toBe(679);
+  expect((await state(page)).camera).toEqual(before.camera);
+  expect(compare(await viewerImage(page), image, 0).maxChannelDiff).toBeGreaterThan(10);
+  // A linear mesh has no such option.
+  const n3 = await loads(page);
+  await page.getByLabel('Dataset').selectOption('disk_out_ref');
+  await loaded(page, n3);
+  await expect(page.locator('#corners-field')).toBeHidden();
+});
