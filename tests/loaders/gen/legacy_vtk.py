@@ -113,7 +113,7 @@ def rectilinear():
     rg.SetDimensions(*[len(c) for c in coords])
     arrs = []
     for c in coords:
-        a = vtk.vtkDoubleArray()
+        a = vtk.vtkFloatArray()  # vtkAppendFilter's points are float: the same values on both sides
         for v in c:
             a.InsertNextValue(v)
         arrs.append(a)
@@ -234,6 +234,38 @@ def faces_as_read(name):
     return out
 
 
+REAL = ['texThres.vtk', 'VectorAnimation__vecAnim1.vtk', 'Cells__HexagonalPrism.vtk', 'Cells__Line.vtk',
+        'Cells__Pyramid.vtk', 'Cells__TriangleStrip.vtk', 'Cells__Wedge.vtk', 'Quadratic__CylinderLinear.vtk']
+
+
+def real_reference(folder):
+    """What VTK's reader sees in the project's real legacy files (../shared/data/formats)."""
+    out = {}
+    for name in REAL:
+        r = vtk.vtkDataSetReader()
+        r.SetFileName(os.path.join(folder, name))
+        r.ReadAllScalarsOn()
+        r.ReadAllVectorsOn()
+        r.ReadAllColorScalarsOn()
+        r.ReadAllFieldsOn()
+        r.Update()
+        d = r.GetOutput()
+        types = {}
+        for c in range(d.GetNumberOfCells()):
+            t = str(d.GetCellType(c))
+            types[t] = types.get(t, 0) + 1
+        arrays = []
+        for assoc, fd in (('point', d.GetPointData()), ('cell', d.GetCellData())):
+            for a in range(fd.GetNumberOfArrays()):
+                arr = fd.GetArray(a)
+                v = vtk_to_numpy(arr).reshape(-1)
+                arrays.append({'name': arr.GetName(), 'association': assoc, 'components': arr.GetNumberOfComponents(),
+                               'first': [float(x) for x in v[:8]], 'min': float(v.min()), 'max': float(v.max())})
+        out[name] = {'dataset': d.GetClassName(), 'points': d.GetNumberOfPoints(), 'cellTypes': types,
+                     'bounds': list(d.GetBounds()), 'arrays': arrays}
+    return out
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     structured = {'image': image(), 'rectilinear': rectilinear(), 'curvilinear': curvilinear(), 'blanked': blanked()}
@@ -277,6 +309,9 @@ def main():
         ref[name] = arrays
     with open(os.path.join(OUT, 'arrays.json'), 'w') as f:
         json.dump(ref, f)
+    real = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', '..', 'shared', 'data', 'formats')
+    with open(os.path.join(OUT, 'real.json'), 'w') as f:
+        json.dump(real_reference(real), f, indent=1)
 
 
 if __name__ == '__main__':
