@@ -329,17 +329,24 @@ class VtuReader {
     return fmt;
   }
 
+  /** Ascii values as the declared type holds them (VTK reads Float32 text into floats). */
+  private asciiTyped(el: XmlElement, count: number | undefined, type: DType, what: string): Float64Array {
+    const v = this.asciiValues(el, count, what);
+    if (type === 'float32') for (let i = 0; i < v.length; i++) v[i] = Math.fround(v[i]);
+    return v;
+  }
+
   /** All values of a numeric array, in their natural typed array (ascii: Float64Array); count undefined: as many as it holds. */
   values(el: XmlElement, count: number | undefined): NumArray {
     const type = this.dtype(el);
-    if (this.format(el) === 'ascii') return this.asciiValues(el, count, this.describe(el));
+    if (this.format(el) === 'ascii') return this.asciiTyped(el, count, type, this.describe(el));
     const bytes = this.binaryBytes(el, count, type);
     return decodeArray(bytes, 0, bytes.length / DTYPE_SIZE[type], type, this.f.little);
   }
 
   points(el: XmlElement, count: number): Float64Array {
     const type = this.dtype(el);
-    if (this.format(el) === 'ascii') return this.asciiValues(el, count, 'Points');
+    if (this.format(el) === 'ascii') return this.asciiTyped(el, count, type, 'Points');
     return decodeFloat64(this.binaryBytes(el, count, type), 0, count, type, this.f.little);
   }
 
