@@ -238,6 +238,17 @@ describe('Gmsh hand-written files', () => {
     expect(Array.from(p.cellTypes)).toEqual([10]);
   });
 
+  it('a mesh written twice (gmsh.view.write appends it again) is read once; a different one replaces it', () => {
+    const one = tet41([1, 2, 3, 4]);
+    const mesh = one.slice(one.indexOf('$Nodes'));
+    const twice = parseGmsh(enc(one + mesh), {});
+    expect(Array.from(twice.connectivity)).toEqual([0, 1, 2, 3]);
+    expect(twice.warnings).toEqual([]);
+    const other = parseGmsh(enc(one + mesh.replace('1 1 2 3 4', '1 4 3 2 1')), {});
+    expect(Array.from(other.connectivity)).toEqual([3, 2, 1, 0]);
+    expect(other.warnings).toEqual(['the file holds more than one set of elements ($Elements sections); the last one is read']);
+  });
+
   it('an element naming a missing node tag is INVALID_MESH naming both tags', () => {
     expectZError(() => parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 9])), {}), 'INVALID_MESH', 'element 1 refers to node 9');
   });

@@ -299,6 +299,15 @@ interface FileState {
   entityPhysical: Map<number, number>;
   physicalNames: string[];
   views: View[];
+  warnings: string[];
+}
+
+function sameArrays(a: ArrayLike<number>[], b: ArrayLike<number>[]): boolean {
+  for (let k = 0; k < a.length; k++) {
+    if (a[k].length !== b[k].length) return false;
+    for (let i = 0; i < a[k].length; i++) if (!Object.is(a[k][i], b[k][i])) return false;
+  }
+  return true;
 }
 
 const entityKey = (dim: number, tag: number): number => dim * 4294967296 + (tag >>> 0);
@@ -346,6 +355,7 @@ function readQuoted(r: Reader, what: string): string {
 
 function readPhysicalNames(r: Reader, st: FileState): void {
   const n = r.count('the number of physical names', r.s.remaining / 6);
+  st.physicalNames = [];
   for (let i = 0; i < n; i++) {
     const dim = r.int('the dimension of a physical name');
     const tag = r.int('the tag of a physical name');
@@ -676,7 +686,7 @@ function readSections(bytes: Uint8Array): FileState {
     throw new ZSweepError('PARSE_ERROR', `Gmsh: the file starts with ${showToken(first)}, not $MeshFormat${hint}`);
   }
   r.section('$MeshFormat');
-  const st: FileState = { version: readMeshFormat(r), entityPhysical: new Map(), physicalNames: [], views: [] };
+  const st: FileState = { version: readMeshFormat(r), entityPhysical: new Map(), physicalNames: [], views: [], warnings: [] };
   r.end('MeshFormat');
   for (;;) {
     r.s.skipWs();
@@ -694,15 +704,24 @@ function readSections(bytes: Uint8Array): FileState {
         if (st.version === 4) readEntities(r, st);
         else r.skip(name);
         break;
-      case 'Nodes':
-        if (st.nodes) r.s.fail('a second $Nodes section');
-        st.nodes = st.version === 2 ? readNodes2(r) : readNodes4(r);
+      case 'Nodes': {
+        // gmsh.view.write appends the mesh again to a file that has it: the same mesh is read once
+        const next = st.version === 2 ? readNodes2(r) : readNodes4(r);
+        if (nodes && sameArrays([nodes.tags, nodes.points], [next.tags, next.points])) break;
+        if (nodes) st.warnings.push('the file holds more than one mesh ($Nodes sections); the last one is read');
+        st.nodes = next;
+        st.elements = undefined;
         break;
-      case 'Elements':
+      }
+      case 'Elements': {
         if (!nodes) throw new ZSweepError('PARSE_ERROR', `Gmsh ${r.s.where()}: $Elements comes before $Nodes`);
-        if (st.elements) r.s.fail('a second $Elements section');
-        st.elements = st.version === 2 ? readElements2(r, nodes) : readElements4(r, nodes, st);
+        const next = st.version === 2 ? readElements2(r, nodes) : readElements4(r, nodes, st);
+        const old = st.elements;
+        if (old && sameArrays([old.tags, old.gmshTypes, old.connectivity], [next.tags, next.gmshTypes, next.connectivity])) break;
+        if (old) st.warnings.push('the file holds more than one set of elements ($Elements sections); the last one is read');
+        st.elements = next;
         break;
+      }
       case 'NodeData':
       case 'ElementData':
       case 'ElementNodeData':
@@ -811,7 +830,7 @@ export function parseGmsh(bytes: Uint8Array, opts: { timeStep?: number }): Parse
   if (!st.nodes) throw new ZSweepError('PARSE_ERROR', 'Gmsh: the file has no $Nodes section');
   if (!st.elements) throw new ZSweepError('PARSE_ERROR', 'Gmsh: the file has no $Elements section');
   const e = st.elements;
-  const warnings: string[] = [];
+  const warnings = st.warnings;
   const all = timeStepsOf(st.views);
   const timeSteps = all.length > 1 ? all : undefined;
   let stepNumber: number | undefined;
