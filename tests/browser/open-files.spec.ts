@@ -85,10 +85,10 @@ test('a drop of a .pvtu with its pieces loads both pieces', async ({ page }) => 
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);
   expect(report.fileName).toBe('block.pvtu');
   expect(report.mesh.format).toBe('pvtu');
-  // 4x4x4 hexahedra split in two pieces by VTK's writer.
+  // 4x4x4 voxels (hexahedra for the core) split in two pieces by VTK's writer.
   expect(report.mesh.cellCounts.hexahedron).toBe(64);
   expect(report.mesh.blocks).toHaveLength(2);
-  expect(report.mesh.scalarName).toBe('r');
+  expect(report.mesh.scalarName).toBe('RTData');
   expect(coverage(await viewerImage(page))).toBeGreaterThan(0.02);
 });
 
@@ -142,7 +142,8 @@ test('a collection loaded by URL fetches its files relative to that URL; a missi
       () => window.__zsweep.viewer.load(`data/series/${'pulse.pvd'.replace('pulse', 'nothing')}`),
     ).then(() => 'loaded', (e: { code: string; message: string }) => `${e.code}: ${e.message}`),
   );
-  expect(err404).toMatch(/HTTP 404/);
+  // The preview server answers a missing file with its HTML page and status 200.
+  expect(err404).toMatch(/^INVALID_ARGUMENT: cannot fetch .*nothing\.pvd: .*HTML/);
 });
 
 test('time steps are listed with their times; choosing one reads it, keeping camera and TF', async ({ page }) => {
@@ -153,29 +154,41 @@ test('time steps are listed with their times; choosing one reads it, keeping cam
   await expect(page.locator('#time-field')).toBeVisible();
   expect(await steps.locator('option').allTextContents()).toEqual(['1 of 5: t = 0', '2 of 5: t = 0.25', '3 of 5: t = 0.5', '4 of 5: t = 0.75', '5 of 5: t = 1']);
   const before = await state(page);
-  const step0 = await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep);
+  const step0 = await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep!);
+  await expect(steps).toHaveValue(String(step0));
+  const other = step0 === 4 ? 0 : 4;
   const image = await viewerImage(page);
   const n2 = await loads(page);
-  await steps.selectOption('0');
+  await steps.selectOption(String(other));
   await loaded(page, n2);
   const after = await state(page);
-  expect(await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep)).toBe(0);
-  expect(step0).not.toBe(0);
+  expect(await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep)).toBe(other);
+  expect(after.fileName).toBe('pulse.pvd');
   expect(after.camera).toEqual(before.camera);
   expect(after.tf).toEqual(before.tf);
   // The pulse moved: another image.
   expect(compare(await viewerImage(page), image, 0).maxChannelDiff).toBeGreaterThan(20);
-  await expect(steps).toHaveValue('0');
+  await expect(steps).toHaveValue(String(other));
 });
 
 test('a mesh accepted whose frame then fails is replaced by what was shown, with the error', async ({ page }) => {
-  // A memory budget the SPX frame fits in and the 31k-tet pillbox's does not.
-  const peak = await page.evaluate(() => window.__zsweep.lastRender!.stats.peakMemoryBytes);
-  await page.evaluate((b) => window.__zsweep.viewer.setOptions({ memoryBudgetBytes: b } as never), Math.round(peak * 1.2));
+  // A memory budget the SPX frame fits in and the 31k-tet pillbox's does not: the core's
+  // estimate for SPX, read from its refusal of a tiny budget, plus 1 MiB.
+  const refusal = await page.evaluate(() =>
+    window.__zsweep.viewer
+      .setOptions({ memoryBudgetBytes: 1 } as never)
+      .then(() => window.__zsweep.viewer.render())
+      .then(() => 'rendered', (e: Error) => e.message),
+  );
+  const need = Number(/needs about (\d+) MiB/.exec(refusal)?.[1]);
+  expect(need).toBeGreaterThan(0);
+  await page.evaluate((b) => window.__zsweep.viewer.setOptions({ memoryBudgetBytes: b } as never), (need + 1) * 2 ** 20);
   await page.evaluate(() => window.__zsweep.viewer.render());
   await expectRefusedKeepingState(
     page,
-    () => page.getByLabel('Dataset').selectOption('slac_pillbox'),
+    async () => {
+      await page.getByLabel('Dataset').selectOption('slac_pillbox');
+    },
     /OUT_OF_MEMORY/,
   );
   await expect(page.locator('#mesh-info')).toContainText('spx.off');

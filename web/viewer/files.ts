@@ -2,6 +2,14 @@
  *  others keyed as the loaders look them up (relative to the opened file's folder). */
 import { COLLECTION_FORMATS, FORMATS, detectFormat } from '../loaders';
 
+/** Why a fetched response is no mesh file, or null: a failed status, or an HTML page (what a
+ *  server with a fallback page, such as Vite's, answers for a file it does not have). */
+export function responseProblem(res: Response): string | null {
+  if (!res.ok) return `HTTP ${res.status}`;
+  if (/^text\/html\b/i.test(res.headers.get('content-type') ?? '')) return 'the server sent an HTML page, not a mesh file (is the path right?)';
+  return null;
+}
+
 /** A file with its path inside what the user gave ('/'-separated, no leading '/'). */
 export interface PathFile {
   path: string;

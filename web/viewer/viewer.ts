@@ -7,7 +7,7 @@ import type { CameraJSON, IntegratorName, RenderStats, TransferFunctionJSON } fr
 import { frameBounds, type FrameOptions } from './camera';
 import { defaultTransferFunction } from './defaults';
 import { InteractionController } from './interaction';
-import { pathOfFile, relatedFiles } from './files';
+import { pathOfFile, relatedFiles, responseProblem } from './files';
 import type { MeshFormat } from '../loaders';
 import type { CoreOptions, FromWorker, LoadReport, Phase, RenderReply, SerializedError, ToWorker, WorkerLoadOptions } from './protocol';
 
@@ -627,7 +627,8 @@ async function readBytes(source: MeshSource, progress: (f: number) => void): Pro
     } catch (err) {
       throw new ZSweepError('INVALID_ARGUMENT', `cannot fetch ${String(source)}: ${(err as Error).message}`);
     }
-    if (!response.ok) throw new ZSweepError('INVALID_ARGUMENT', `cannot fetch ${String(source)}: HTTP ${response.status}`);
+    const problem = responseProblem(response);
+    if (problem) throw new ZSweepError('INVALID_ARGUMENT', `cannot fetch ${String(source)}: ${problem}`);
     // A compressed transfer makes content-length the compressed size: no progress then.
     const encoded = response.headers.get('content-encoding');
     total = encoded ? 0 : Number(response.headers.get('content-length') ?? 0);

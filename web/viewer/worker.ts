@@ -7,6 +7,7 @@ import { displayRange } from '../core/defaults';
 import { ZSweepError, type ZSweepErrorCode } from '../core/errors';
 import type { CoreOptions, FromWorker, LoadReport, RenderReply, SerializedError, ToWorker } from './protocol';
 import { histogram } from './histogram';
+import { responseProblem } from './files';
 
 declare const self: DedicatedWorkerGlobalScope;
 
@@ -43,7 +44,8 @@ function openedFile(src: NonNullable<Extract<ToWorker, { type: 'load' }>['source
     } catch (err) {
       throw new Error(`cannot fetch ${target.href}: ${(err as Error).message}`);
     }
-    if (!res.ok) throw new Error(`HTTP ${res.status} for ${target.href}`);
+    const problem = responseProblem(res);
+    if (problem) throw new Error(`${target.href}: ${problem}`);
     return new Uint8Array(await res.arrayBuffer());
   };
   // Each file is read once per source: a time step read again needs no second fetch.

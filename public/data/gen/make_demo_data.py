@@ -9,7 +9,7 @@ Outputs (each small, so the demo can be served from the repository):
   public/data/series/pulse.pvd + pulse_0..4.vtu  time series: a Gaussian pulse moving through a hexahedral block
   public/data/quadratic_sphere.vtu               quadratic tetrahedra (VTK 24) of a ball, scalar cos(3x) cos(3y) cos(3z)
   public/data/torus.msh                          Gmsh MSH 4.1 ASCII tetrahedra of a torus with a $NodeData field
-  tests/browser/fixtures/pieces/block.pvtu + block_0.vtu, block_1.vtu    a .pvtu of two pieces
+  tests/browser/fixtures/pieces/block.pvtu + block_0.vtu, block_1.vtu    a .pvtu of two pieces (64 voxels)
   tests/browser/fixtures/pieces/blocks.vtm + blocks/*.vtu                 a .vtm of two blocks in a sub-folder
 """
 import math
@@ -150,6 +150,7 @@ def torus_msh():
     gmsh.option.setNumber('Mesh.Binary', 0)
     path = os.path.join(PUBLIC, 'torus.msh')
     gmsh.write(path)
+    gmsh.option.setNumber('PostProcessing.SaveMesh', 0)
     gmsh.view.write(view, path, True)  # appends the $NodeData section
     torus_scene(xyz, values)
     ntets = sum(len(n) // 4 for t, n in zip(*gmsh.model.mesh.getElements(3)[::2]) if t == 4)
@@ -207,11 +208,15 @@ def torus_scene(xyz, values):
 
 def pieces():
     os.makedirs(os.path.join(FIXTURES, 'blocks'), exist_ok=True)
-    grid = hex_block(4)
-    point_array(grid, 'r', lambda x, y, z: math.sqrt(x * x + y * y + z * z))
+    # Pieces as VTK's parallel writer makes them: it asks the pipeline for each piece, and the
+    # wavelet source answers with half of its extent (4x4x4 voxels in all, 'RTData').
+    source = vtk.vtkRTAnalyticSource()
+    source.SetWholeExtent(0, 4, 0, 4, 0, 4)
+    to_grid = vtk.vtkAppendFilter()
+    to_grid.SetInputConnection(source.GetOutputPort())
     w = vtk.vtkXMLPUnstructuredGridWriter()
     w.SetFileName(os.path.join(FIXTURES, 'block.pvtu'))
-    w.SetInputData(grid)
+    w.SetInputConnection(to_grid.GetOutputPort())
     w.SetNumberOfPieces(2)
     w.SetStartPiece(0)
     w.SetEndPiece(1)
