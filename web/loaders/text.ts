@@ -101,6 +101,15 @@ export class TextScanner {
     return this.pos >= this.b.length;
   }
 
+  /** Whether at most one word is left (after whitespace): where a cut-short file fails. */
+  atLastWord(): boolean {
+    const b = this.b;
+    let p = this.pos;
+    while (p < b.length && isSpaceByte(b[p])) p++;
+    while (p < b.length && !isSpaceByte(b[p])) p++;
+    return p >= b.length;
+  }
+
   /** Skips all whitespace, newlines included. */
   skipWs(): void {
     const b = this.b;

@@ -63,20 +63,25 @@ function decodeName(s: string): string {
   return s.replace(/%([0-9A-Fa-f]{2})/g, (_, h: string) => String.fromCharCode(parseInt(h, 16)));
 }
 
-/**
- * Fails on a token that is not the one expected: `phrase` says what was ("expected DATASET").
- * A token the end of the file cuts short is called what it is, a truncated file.
- */
+/** Fails on a token that is not the one expected: `phrase` says what was ("expected DATASET"). */
 function unexpected(s: TextScanner, token: string, phrase: string): never {
   if (token === '') s.fail(`unexpected end of file, ${phrase}`);
-  if (s.atEnd()) s.fail(`the file is truncated: ${phrase}, found ${showToken(token)} at the end of the file`);
   s.fail(`${phrase}, found ${showToken(token)}`);
 }
 
 /** Fails on a keyword the section does not have (`where`: " in POINT_DATA" or ""). */
 function unknownKeyword(s: TextScanner, key: string, where: string): never {
-  const msg = `unknown keyword ${showToken(key)}${where}`;
-  s.fail(s.atEnd() ? `the file is truncated: ${msg} at the end of the file` : msg);
+  s.fail(`unknown keyword ${showToken(key)}${where}`);
+}
+
+/**
+ * A reading error at the very end of the file (a keyword, count or type cut short) says that
+ * the file is truncated, which is what it nearly always is.
+ */
+function truncation(e: unknown, s: TextScanner): unknown {
+  if (!(e instanceof ZSweepError) || e.code !== 'PARSE_ERROR' || !s.atLastWord() || /truncated|end of file/.test(e.message)) return e;
+  const at = e.message.indexOf(': ') + 2;
+  return new ZSweepError(e.code, `${e.message.slice(0, at)}the file is truncated: ${e.message.slice(at)}`);
 }
 
 class LegacyReader {
@@ -609,7 +614,7 @@ function field(r: LegacyReader, assoc: Assoc | undefined, n: number, out: Sectio
 
 /** Points and cells of a structured dataset (gridCells: voxels where axis-aligned). */
 function structuredMesh(dataset: Dataset, g: Geometry, fail: (m: string) => never, fileBytes: number) {
-  if (!g.dims) fail(`DATASET ${dataset} has no DIMENSIONS`);
+  if (!g.dims) fail(`DATASET ${dataset} has no DIMENSIONS (truncated?)`);
   const dims = g.dims;
   const npts = gridPointCount(dims);
   if (dataset === 'STRUCTURED_GRID' && !g.points) fail('DATASET STRUCTURED_GRID has no POINTS section (truncated?)');
@@ -630,10 +635,20 @@ function structuredMesh(dataset: Dataset, g: Geometry, fail: (m: string) => neve
 
 export function parseLegacyVtk(bytes: Uint8Array): ParsedMesh {
   const s: TextScanner = new TextScanner(bytes, 'VTK');
+  let read: Sections & { r: LegacyReader; dataset: Dataset; g: Geometry };
+  try {
+    read = readSections(s);
+  } catch (e) {
+    throw truncation(e, s);
+  }
+  return datasetMesh(s, read, bytes.length);
+}
+
+/** Reads the header and every section, checking counts as they come. */
+function readSections(s: TextScanner): Sections & { r: LegacyReader; dataset: Dataset; g: Geometry } {
   const { reader: r, dataset, warnings } = readHeader(s);
   const g: Geometry = { origin: [0, 0, 0], spacing: [1, 1, 1], axes: [undefined, undefined, undefined] };
   const out: Sections = { arrays: [], ghost: {}, declared: {}, warnings };
-  const structured = dataset !== 'UNSTRUCTURED_GRID';
   const nPoints = () => (g.dims ? gridPointCount(g.dims) : g.points ? g.points.length / 3 : undefined);
   const nCells = () => (g.dims ? gridCellCount(g.dims) : g.offsets ? g.offsets.length - 1 : undefined);
   let section: Assoc | undefined;
@@ -663,11 +678,16 @@ export function parseLegacyVtk(bytes: Uint8Array): ParsedMesh {
       attribute(k, section, out.declared[section]!, r, out);
     }
   }
+  return { ...out, r, dataset, g };
+}
 
+/** The mesh of what was read: cells and points of the dataset, counts cross-checked, hidden cells. */
+function datasetMesh(s: TextScanner, read: Sections & { r: LegacyReader; dataset: Dataset; g: Geometry }, fileBytes: number): ParsedMesh {
+  const { r, dataset, g } = read;
   const fail = (m: string): never => s.fail(m);
   let mesh: Pick<ParsedMesh, 'points' | 'cellTypes' | 'offsets' | 'connectivity' | 'badId' | 'polyhedra'>;
-  if (structured) {
-    mesh = structuredMesh(dataset, g, fail, bytes.length);
+  if (dataset !== 'UNSTRUCTURED_GRID') {
+    mesh = structuredMesh(dataset, g, fail, fileBytes);
   } else {
     if (!g.points) s.fail('the file has no POINTS section (truncated?)');
     if (!g.offsets || !g.connectivity) s.fail('the file has no CELLS section (truncated?)');
@@ -678,15 +698,15 @@ export function parseLegacyVtk(bytes: Uint8Array): ParsedMesh {
   }
   const npoints = mesh.points.length / 3;
   const ncells = mesh.cellTypes.length;
-  if (out.declared.point !== undefined && out.declared.point !== npoints) fail(`POINT_DATA declares ${out.declared.point} values, but POINTS has ${npoints} points`);
-  if (out.declared.cell !== undefined && out.declared.cell !== ncells) fail(`CELL_DATA declares ${out.declared.cell} values, but CELLS has ${ncells} cells`);
-  const hiddenCells = hiddenGridCells(mesh, out.ghost.cell?.(), out.ghost.point?.());
+  if (read.declared.point !== undefined && read.declared.point !== npoints) fail(`POINT_DATA declares ${read.declared.point} values, but POINTS has ${npoints} points`);
+  if (read.declared.cell !== undefined && read.declared.cell !== ncells) fail(`CELL_DATA declares ${read.declared.cell} values, but CELLS has ${ncells} cells`);
+  const hiddenCells = hiddenGridCells(mesh, read.ghost.cell?.(), read.ghost.point?.());
   return {
     format: r.binary ? 'vtk-binary' : 'vtk-ascii',
     ...mesh,
     ...(hiddenCells ? { hiddenCells } : {}),
-    arrays: out.arrays,
-    warnings: out.warnings,
+    arrays: read.arrays,
+    warnings: read.warnings,
     conversions: [],
   };
 }
