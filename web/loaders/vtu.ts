@@ -470,12 +470,12 @@ function cellArray(cellsEl: XmlElement | undefined, ...names: string[]): XmlElem
 }
 
 /** The ends of consecutive runs (VTK's offsets arrays, a leading 0 allowed): ascending integers. */
-function ends(r: VtuReader, el: XmlElement, n: number | undefined, where: string): NumArray {
+function ends(r: VtuReader, el: XmlElement, n: number | undefined, where: () => string): NumArray {
   let v = r.values(el, n);
   if (n !== undefined && v.length === n + 1 && v[0] === 0) v = v.subarray(1);
   for (let i = 0; i < v.length; i++) {
     if (!Number.isInteger(v[i]) || v[i] < (i > 0 ? v[i - 1] : 0)) {
-      throw new ZSweepError('PARSE_ERROR', `${where}: ${r.describe(el)} value ${i} (${v[i]}) is not an integer at least the previous one`);
+      throw new ZSweepError('PARSE_ERROR', `${where()}: ${r.describe(el)} value ${i} (${v[i]}) is not an integer at least the previous one`);
     }
   }
   return v;
@@ -487,7 +487,7 @@ function ends(r: VtuReader, el: XmlElement, n: number | undefined, where: string
  * stream [nfaces, n0, ids..., n1, ids...], faceoffsets the end of each cell's stream, -1 for
  * other cells).
  */
-function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes: Uint8Array, where: string): Map<number, number[][]> | undefined {
+function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes: Uint8Array, where: () => string): Map<number, number[][]> | undefined {
   const nc = cellTypes.length;
   const polyCells: number[] = [];
   for (let c = 0; c < nc; c++) if (cellTypes[c] === 42) polyCells.push(c);
@@ -498,18 +498,18 @@ function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes:
     const foffEl = cellArray(cellsEl, 'face_offsets', 'FaceOffsets');
     const p2fEl = cellArray(cellsEl, 'polyhedron_to_faces', 'PolyhedronToFaces');
     const poffEl = cellArray(cellsEl, 'polyhedron_offsets', 'PolyhedronOffsets');
-    if (!foffEl || !p2fEl || !poffEl) throw new ZSweepError('PARSE_ERROR', `${where}: polyhedra need face_connectivity, face_offsets, polyhedron_to_faces and polyhedron_offsets`);
+    if (!foffEl || !p2fEl || !poffEl) throw new ZSweepError('PARSE_ERROR', `${where()}: polyhedra need face_connectivity, face_offsets, polyhedron_to_faces and polyhedron_offsets`);
     const foff = ends(r, foffEl, undefined, where);
     const nfaces = foff.length;
     const conn = r.values(fconn, nfaces > 0 ? foff[nfaces - 1] : 0);
     const poff = ends(r, poffEl, undefined, where);
-    if (poff.length !== nc) throw new ZSweepError('PARSE_ERROR', `${where}: ${r.describe(poffEl)} has ${poff.length} values for ${nc} cells`);
+    if (poff.length !== nc) throw new ZSweepError('PARSE_ERROR', `${where()}: ${r.describe(poffEl)} has ${poff.length} values for ${nc} cells`);
     const p2f = r.values(p2fEl, nc > 0 ? poff[nc - 1] : 0);
     for (const c of polyCells) {
       const faces: number[][] = [];
       for (let k = c > 0 ? poff[c - 1] : 0; k < poff[c]; k++) {
         const fi = p2f[k];
-        if (!(Number.isInteger(fi) && fi >= 0 && fi < nfaces)) throw new ZSweepError('PARSE_ERROR', `${where}: polyhedron cell ${c} names face ${fi}, but the file has ${nfaces} faces`);
+        if (!(Number.isInteger(fi) && fi >= 0 && fi < nfaces)) throw new ZSweepError('PARSE_ERROR', `${where()}: polyhedron cell ${c} names face ${fi}, but the file has ${nfaces} faces`);
         faces.push(Array.from(conn.subarray(fi > 0 ? foff[fi - 1] : 0, foff[fi])));
       }
       out.set(c, faces);
@@ -518,14 +518,14 @@ function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes:
   }
   const facesEl = cellArray(cellsEl, 'faces');
   const offEl = cellArray(cellsEl, 'faceoffsets');
-  if (!facesEl || !offEl) throw new ZSweepError('PARSE_ERROR', `${where}: the piece has polyhedron cells (VTK 42) but no face arrays (faces/faceoffsets or face_connectivity/...)`);
+  if (!facesEl || !offEl) throw new ZSweepError('PARSE_ERROR', `${where()}: the piece has polyhedron cells (VTK 42) but no face arrays (faces/faceoffsets or face_connectivity/...)`);
   const offs = r.values(offEl, nc);
   const stream = r.values(facesEl, undefined);
   let start = 0;
   for (let c = 0; c < nc; c++) {
     const end = offs[c];
     if (end < 0) continue;
-    if (!(Number.isInteger(end) && end >= start && end <= stream.length)) throw new ZSweepError('PARSE_ERROR', `${where}: faceoffsets value ${c} (${end}) is not between ${start} and the ${stream.length} values of faces`);
+    if (!(Number.isInteger(end) && end >= start && end <= stream.length)) throw new ZSweepError('PARSE_ERROR', `${where()}: faceoffsets value ${c} (${end}) is not between ${start} and the ${stream.length} values of faces`);
     if (cellTypes[c] === 42) {
       const faces: number[][] = [];
       let p = start;
@@ -536,12 +536,12 @@ function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes:
         faces.push(Array.from(stream.subarray(p, p + n)));
         p += n;
       }
-      if (faces.length !== nf || p !== end) throw new ZSweepError('PARSE_ERROR', `${where}: the face stream of polyhedron cell ${c} (faces ${start}..${end}) is malformed`);
+      if (faces.length !== nf || p !== end) throw new ZSweepError('PARSE_ERROR', `${where()}: the face stream of polyhedron cell ${c} (faces ${start}..${end}) is malformed`);
       out.set(c, faces);
     }
     start = end;
   }
-  for (const c of polyCells) if (!out.has(c)) throw new ZSweepError('PARSE_ERROR', `${where}: polyhedron cell ${c} has no faces (faceoffsets is -1)`);
+  for (const c of polyCells) if (!out.has(c)) throw new ZSweepError('PARSE_ERROR', `${where()}: polyhedron cell ${c} has no faces (faceoffsets is -1)`);
   return out;
 }
 
@@ -585,7 +585,7 @@ function readPiece(piece: XmlElement, r: VtuReader, f: FileInfo): ParsedMesh {
       checkCellTypeValue(c, types[c]);
       cellTypes[c] = types[c];
     }
-    polyhedra = readPolyhedra(cellsEl, r, cellTypes, where(cellsEl!));
+    polyhedra = readPolyhedra(cellsEl, r, cellTypes, () => where(cellsEl!));
   }
   const data = pieceData(piece, r, np, nc);
   const hiddenCells = hiddenOf({ cellTypes, offsets, connectivity }, data);
@@ -707,15 +707,15 @@ function readGridPiece(el: XmlElement, format: StructuredFormat, r: VtuReader, f
   const cd = cellDims(dims);
   const nc = dims.some((n) => n > 1) ? cd[0] * cd[1] * cd[2] : 0;
   const piece: GridPiece = { name, extent, data: pieceData(el, r, np, nc) };
-  const where = `${f.label} line ${lineOf(f.b, el.start)}`;
+  const where = () => `${f.label} line ${lineOf(f.b, el.start)}`;
   if (format === 'vts') {
     const pa = child(el, 'Points') && child(child(el, 'Points')!, 'DataArray');
-    if (!pa) throw new ZSweepError('PARSE_ERROR', `${where}: <Piece> has no <Points> DataArray`);
-    if (r.components(pa) !== 3) throw new ZSweepError('PARSE_ERROR', `${where}: Points must have 3 components, found ${r.components(pa)}`);
+    if (!pa) throw new ZSweepError('PARSE_ERROR', `${where()}: <Piece> has no <Points> DataArray`);
+    if (r.components(pa) !== 3) throw new ZSweepError('PARSE_ERROR', `${where()}: Points must have 3 components, found ${r.components(pa)}`);
     piece.points = r.points(pa, np * 3);
   } else if (format === 'vtr') {
     const arrs = child(el, 'Coordinates')?.children.filter((c) => c.name === 'DataArray') ?? [];
-    if (arrs.length !== 3) throw new ZSweepError('PARSE_ERROR', `${where}: <Coordinates> needs 3 DataArrays (x, y, z), found ${arrs.length}`);
+    if (arrs.length !== 3) throw new ZSweepError('PARSE_ERROR', `${where()}: <Coordinates> needs 3 DataArrays (x, y, z), found ${arrs.length}`);
     piece.coords = [r.points(arrs[0], dims[0]), r.points(arrs[1], dims[1]), r.points(arrs[2], dims[2])];
   }
   return piece;

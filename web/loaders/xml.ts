@@ -24,10 +24,18 @@ export interface XmlDocument {
   appendedEncoding?: string;
 }
 
-/** 1-based line of a byte offset, for messages (computed only when an error is thrown). */
+/** Bytes lineOf has scanned, for the test that reading many pieces never counts lines. */
+export const lineOfStats = { scanned: 0 };
+
+/**
+ * 1-based line of a byte offset, for messages only: it scans from the file's start, so it
+ * is called when an error is thrown, never on the success path (that made many pieces
+ * quadratic, issue 17).
+ */
 export function lineOf(b: Uint8Array, pos: number): number {
   let line = 1;
   const end = Math.min(pos, b.length);
+  lineOfStats.scanned += end;
   for (let i = 0; i < end; i++) if (b[i] === 10) line++;
   return line;
 }
@@ -48,6 +56,13 @@ function decodeEntities(s: string): string {
 function isNameByte(c: number): boolean {
   return (c >= 65 && c <= 90) || (c >= 97 && c <= 122) || (c >= 48 && c <= 57) || c === 95 || c === 45 || c === 46 || c === 58;
 }
+
+/**
+ * Longest element or attribute name, and attribute value, read (VTK's are short): a longer
+ * one is a corrupt file, refused before it becomes a string (strings stop near 2^29).
+ */
+export const MAX_XML_NAME = 1024;
+export const MAX_XML_VALUE = 1 << 20;
 
 function isWs(c: number): boolean {
   return c === 32 || c === 10 || c === 13 || c === 9;
@@ -123,6 +138,7 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
     if (startsAt('</', p)) {
       let q = p + 2;
       while (q < n && isNameByte(b[q])) q++;
+      if (q - p - 2 > MAX_XML_NAME) fail(`an end tag's name is longer than ${MAX_XML_NAME} bytes`);
       const name = latin1(b, p + 2, q);
       while (q < n && isWs(b[q])) q++;
       if (b[q] !== 62) fail(`malformed end tag </${name}`);
@@ -137,6 +153,7 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
     const start = p;
     let q = p + 1;
     while (q < n && isNameByte(b[q])) q++;
+    if (q - p - 1 > MAX_XML_NAME) fail(`an element name is longer than ${MAX_XML_NAME} bytes`);
     const name = latin1(b, p + 1, q);
     if (name === '') fail(`malformed tag: ${showToken(latin1(b, p, Math.min(n, p + 20)))}`);
     const attrs: Record<string, string> = {};
@@ -156,6 +173,7 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
       const a0 = q;
       while (q < n && isNameByte(b[q])) q++;
       if (q === a0) fail(`malformed attribute in <${name}>: ${showToken(latin1(b, q, Math.min(n, q + 20)))}`, q);
+      if (q - a0 > MAX_XML_NAME) fail(`an attribute name in <${name}> is longer than ${MAX_XML_NAME} bytes`, a0);
       const aname = latin1(b, a0, q);
       while (q < n && isWs(b[q])) q++;
       if (b[q] !== 61) fail(`attribute ${aname} of <${name}> has no value`, q);
@@ -167,6 +185,7 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
       q = v0;
       while (q < n && b[q] !== quote) q++;
       if (q >= n) fail(`unterminated value of attribute ${aname} in <${name}>`, v0);
+      if (q - v0 > MAX_XML_VALUE) fail(`attribute ${aname} of <${name}> is ${q - v0} bytes long, more than ${MAX_XML_VALUE}`, v0);
       attrs[aname] = decodeEntities(latin1(b, v0, q));
       q++;
     }
