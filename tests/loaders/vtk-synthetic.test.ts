@@ -217,17 +217,17 @@ describe('legacy VTK: bad files', () => {
     expect(m.report.scalarName).toBe('s');
   });
 
-  it('unsupported cell types are named', () => {
-    expectZError(
-      () => loadMesh(tinyBinary({ type: 24, conn: [0, 1, 2, 3, 0, 1, 2, 3, 0, 1] })),
-      'UNSUPPORTED_FORMAT',
-      'cell 0 has VTK type 24 (quadratic tetra), which zsweep does not render; supported: 10, 12, 13, 14',
-      'linearizeQuadratic',
-    );
-    expectZError(() => loadMesh(tiny({ types: 'CELL_TYPES 1\n11\n', cells: 'CELLS 1 9\n8 0 1 2 3 0 1 2 3\n' })), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 11 (voxel)');
-    expectZError(() => loadMesh(tiny({ types: 'CELL_TYPES 1\n5\n', cells: 'CELLS 1 4\n3 0 1 2\n' })), 'UNSUPPORTED_FORMAT', 'VTK type 5 (triangle)');
+  it('cell types: a quadratic tet subdivides, a voxel converts, a triangle alone is no volume, wrong counts are named', () => {
+    const q = loadMesh(tinyBinary({ type: 24, conn: [0, 1, 2, 3, 0, 1, 2, 3, 0, 1] }));
+    expect(q.report.conversions[0]).toBe('1 quadratic tetra cells (VTK 24) subdivided at their nodes into 8 tetra');
+    expect(q.report.cellCounts.tetra).toBe(8);
+    const v = loadMesh(tiny({ types: 'CELL_TYPES 1\n11\n', cells: 'CELLS 1 9\n8 0 1 2 3 0 1 2 3\n' }));
+    expect(Array.from(v.connectivity)).toEqual([0, 1, 3, 2, 0, 1, 3, 2]);
+    expect(v.report.conversions[0]).toBe('1 voxel cells (VTK 11) converted to 1 hexahedron');
+    expectZError(() => loadMesh(tiny({ types: 'CELL_TYPES 1\n5\n', cells: 'CELLS 1 4\n3 0 1 2\n' })), 'UNSUPPORTED_FORMAT', 'the file has no 3D cells (1 triangle)');
     expectZError(() => loadMesh(tiny({ types: 'CELL_TYPES 1\n300\n' })), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 300, which is not a VTK cell type');
     expectZError(() => loadMesh(tiny({ types: 'CELL_TYPES 1\n12\n' })), 'INVALID_MESH', 'cell 0 has VTK type 12 (hexahedron) with 4 point ids; a hexahedron has 8');
+    expectZError(() => loadMesh(tiny({ types: 'CELL_TYPES 1\n24\n' })), 'INVALID_MESH', 'cell 0 has VTK type 24 (quadratic tetra) with 4 point ids; a quadratic tetra has 10');
   });
 
   it('linearizeQuadratic keeps the corners of a quadratic tet in a legacy file', () => {
@@ -237,7 +237,7 @@ describe('legacy VTK: bad files', () => {
     );
     expect(Array.from(m.cellTypes)).toEqual([10]);
     expect(Array.from(m.connectivity)).toEqual([0, 1, 2, 3]);
-    expect(m.report.conversions).toEqual(['1 cells of VTK type 24 (quadratic tetra) reduced to their corner nodes as type 10 (tetra)']);
+    expect(m.report.conversions).toEqual(['1 quadratic tetra cells (VTK 24) reduced to their corner nodes: 1 tetra']);
   });
 
   it('an empty mesh is INVALID_MESH', () => {

@@ -41,17 +41,25 @@ describe.each(Object.keys(VTU_VARIANTS))('VTU fixture %s', (name) => {
 describe('VTU: the FEA bracket (quadratic tetrahedra, compressed, cell scalar only)', () => {
   const bytes = readShared('fea_bracket/original/dataset.vtu');
 
-  it('is rejected by default, naming the cell type and the option', () => {
-    expectZError(
-      () => loadMesh(bytes, { fileName: 'dataset.vtu' }),
-      'UNSUPPORTED_FORMAT',
-      'cell 0 has VTK type 24 (quadratic tetra), which zsweep does not render; supported: 10, 12, 13, 14',
-      'linearizeQuadratic: true',
-    );
+  it('subdivides by default: 8 tetras per quadratic tetra at its nodes, every file point kept', () => {
+    const m = loadMesh(bytes, { fileName: 'dataset.vtu' });
+    expect(m.report.points).toBe(102578);
+    expect(m.report.cellCounts).toEqual({ tetra: 8 * 56786, pyramid: 0, wedge: 0, hexahedron: 0 });
+    expect(m.report.conversions).toEqual([
+      '56786 quadratic tetra cells (VTK 24) subdivided at their nodes into 454288 tetra',
+      "cell scalar 'Equivalent (von-Mises) Stress (psi)' averaged to points (mean of the cells around each point, as ParaView's Cell Data to Point Data)",
+    ]);
+    // Every node is a vertex of some piece; the corners' positions are the file's.
+    const used = new Uint8Array(m.report.points);
+    for (const v of m.connectivity) used[v] = 1;
+    expect(used.every((u) => u === 1)).toBe(true);
+    const p = parseVtu(bytes);
+    expectSameArray(m.points, p.points, 'points');
+    ['-2', '2', '-2', '2', '0', '3.25'].forEach((b, i) => expectReadme(m.bounds[i], b));
   });
 
-  it('with linearizeQuadratic equals the README derivation, fea_bracket_tet.vtk, exactly', () => {
-    const m = loadMesh(bytes, { linearizeQuadratic: true });
+  it('with higherOrder: corners equals the README derivation, fea_bracket_tet.vtk, exactly (linearizeQuadratic the same)', () => {
+    const m = loadMesh(bytes, { higherOrder: 'corners' });
     const ref = loadMesh(readShared('fea_bracket/fea_bracket_tet.vtk'));
     expect(m.report.points).toBe(16468);
     expect(m.report.cellCounts).toEqual({ tetra: 56786, pyramid: 0, wedge: 0, hexahedron: 0 });
@@ -61,13 +69,16 @@ describe('VTU: the FEA bracket (quadratic tetrahedra, compressed, cell scalar on
     expectSameArray(m.scalars, ref.scalars, 'scalars');
     expect(m.report.scalarName).toBe('Equivalent (von-Mises) Stress (psi)');
     expect(m.report.conversions).toEqual([
-      '56786 cells of VTK type 24 (quadratic tetra) reduced to their corner nodes as type 10 (tetra)',
-      'dropped 86110 points that no cell uses after linearisation; points renumbered in file order',
+      '56786 quadratic tetra cells (VTK 24) reduced to their corner nodes: 56786 tetra',
+      'dropped 86110 points that no rendered cell uses; points renumbered in file order',
       "cell scalar 'Equivalent (von-Mises) Stress (psi)' averaged to points (mean of the cells around each point, as ParaView's Cell Data to Point Data)",
     ]);
     // 102,578 file points - 86,110 mid-edge nodes = 16,468, as the README says.
     expect(102578 - 86110).toBe(16468);
     ['-2', '2', '-2', '2', '0', '3.25'].forEach((b, i) => expectReadme(m.bounds[i], b));
+    const old = loadMesh(bytes, { linearizeQuadratic: true });
+    expectSameArray(old.connectivity, m.connectivity, 'connectivity (linearizeQuadratic)');
+    expectSameArray(old.scalars, m.scalars, 'scalars (linearizeQuadratic)');
   });
 
   it('holds the README counts and cell-scalar range before linearisation', () => {
@@ -199,13 +210,14 @@ describe('VTU: bad files', () => {
     }
   });
 
-  it('unsupported cell types are named', () => {
-    expectZError(load(writeVtu({ ...tet, cellTypes: [5], cells: [[0, 1, 2]] }, { format: 'binary' })), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 5 (triangle), which zsweep does not render; supported: 10, 12, 13, 14');
-    expectZError(load(writeVtu({ ...tet, cellTypes: [42] }, { format: 'ascii' })), 'UNSUPPORTED_FORMAT', 'VTK type 42 (polyhedron)');
+  it('cells zsweep does not render: lower-dimensional alone, a polyhedron without faces, a short wedge', () => {
+    expectZError(load(writeVtu({ ...tet, cellTypes: [5], cells: [[0, 1, 2]] }, { format: 'binary' })), 'UNSUPPORTED_FORMAT', 'the file has no 3D cells (1 triangle)');
+    expectZError(load(writeVtu({ ...tet, cellTypes: [42] }, { format: 'ascii' })), 'PARSE_ERROR', /polyhedr/);
     expectZError(load(writeVtu({ ...tet, cellTypes: [13] }, { format: 'ascii' })), 'INVALID_MESH', 'cell 0 has VTK type 13 (wedge) with 4 point ids; a wedge has 6');
+    expectZError(load(writeVtu({ ...tet, cellTypes: [80], cells: [[0, 1, 2, 3, 0, 1]] }, { format: 'ascii' })), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 80 (Bezier wedge), which zsweep does not render');
   });
 
-  it('linearizeQuadratic: 24 -> 10 and 25 -> 12, unused mid-edge nodes dropped', () => {
+  it('quadratic cells: 25 -> 8 hexahedra (7 derived centres), 24 -> 8 tetras; corners: 24 -> 10, 25 -> 12, unused mid-edge nodes dropped', () => {
     const pts = Array.from({ length: 20 * 3 }, (_, i) => i / 10);
     const q: VtuMesh = {
       points: pts,
@@ -214,16 +226,27 @@ describe('VTU: bad files', () => {
       pointData: [{ name: 's', type: 'float32', ncomp: 1, values: Array.from({ length: 20 }, (_, i) => i) }],
     };
     const bytes = writeVtu(q, { format: 'binary', compressed: true });
-    expectZError(load(bytes), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 25 (quadratic hexahedron)', 'keep its corner nodes as a hexahedron');
+    const d = load(bytes)();
+    expect(Array.from(d.cellTypes)).toEqual([...new Array(8).fill(12), ...new Array(8).fill(10)]);
+    expect(d.report.points).toBe(27);
+    expect(d.report.conversions).toEqual([
+      '1 quadratic hexahedron cells (VTK 25) subdivided at their nodes into 8 hexahedron',
+      '1 quadratic tetra cells (VTK 24) subdivided at their nodes into 8 tetra',
+    ]);
+    // The first piece: corner 0, mid-edges 8 and 11, the -z face centre (derived), and above them
+    // mid-edge 16, the -y and -x face centres and the body centre.
+    expect(Array.from(d.connectivity.subarray(0, 8))).toEqual([0, 8, 24, 11, 16, 22, 26, 20]);
+    // The -z face centre: -1/4 of corners 0..3 and 1/2 of mid-edges 8..11 (serendipity).
+    expect(d.scalars[24]).toBeCloseTo(-0.25 * (0 + 1 + 2 + 3) + 0.5 * (8 + 9 + 10 + 11), 5);
     const m = loadMesh(bytes, { linearizeQuadratic: true });
     expect(Array.from(m.cellTypes)).toEqual([12, 10]);
     expect(Array.from(m.connectivity)).toEqual([0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 4]);
     expect(Array.from(m.scalars)).toEqual([0, 1, 2, 3, 4, 5, 6, 7]);
     expect(m.points.length).toBe(24);
     expect(m.report.conversions).toEqual([
-      '1 cells of VTK type 25 (quadratic hexahedron) reduced to their corner nodes as type 12 (hexahedron)',
-      '1 cells of VTK type 24 (quadratic tetra) reduced to their corner nodes as type 10 (tetra)',
-      'dropped 12 points that no cell uses after linearisation; points renumbered in file order',
+      '1 quadratic hexahedron cells (VTK 25) reduced to their corner nodes: 1 hexahedron',
+      '1 quadratic tetra cells (VTK 24) reduced to their corner nodes: 1 tetra',
+      'dropped 12 points that no rendered cell uses; points renumbered in file order',
     ]);
   });
 
