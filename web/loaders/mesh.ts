@@ -4,7 +4,7 @@
  * the points they use, the scalar (scalars.ts), bounds and ranges.
  */
 import { ZSweepError } from '../core/errors';
-import type { CellTypeId, MeshData, MeshLoadReport } from '../core/types';
+import type { MeshData, MeshLoadReport } from '../core/types';
 import { cellTypeName } from './celltypes';
 import { toLinearCells } from './cells';
 import type { LinearCells } from './cells';
@@ -167,6 +167,12 @@ function compactPoints(
   const nFile = filePoints.length / 3;
   const nDerived = lin.derived.offsets.length - 1;
   const total = nFile + nDerived;
+  if (nDerived === 0 && !dropUnused) {
+    // Linear cells only: the file's points and ids as they are.
+    const map = new Int32Array(nFile);
+    for (let i = 0; i < nFile; i++) map[i] = i;
+    return { points: filePoints, map, used: nFile };
+  }
   const usedFlag = new Uint8Array(total);
   const conn = lin.connectivity;
   if (!dropUnused) usedFlag.fill(1, 0, nFile);
@@ -252,20 +258,10 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
     }
   }
 
-  const cellCounts = { tetra: 0, pyramid: 0, wedge: 0, hexahedron: 0 };
-  for (let c = 0; c < ncells; c++) {
-    switch (lin.cellTypes[c] as CellTypeId) {
-      case 10: cellCounts.tetra++; break;
-      case 12: cellCounts.hexahedron++; break;
-      case 13: cellCounts.wedge++; break;
-      case 14: cellCounts.pyramid++; break;
-    }
-  }
+  const byType = new Map(countTypes(lin.cellTypes));
+  const cellCounts = { tetra: byType.get(10) ?? 0, pyramid: byType.get(14) ?? 0, wedge: byType.get(13) ?? 0, hexahedron: byType.get(12) ?? 0 };
   const fileCellCounts: Record<string, number> = {};
-  for (let c = 0; c < p.cellTypes.length; c++) {
-    const name = cellTypeName(p.cellTypes[c]);
-    fileCellCounts[name] = (fileCellCounts[name] ?? 0) + 1;
-  }
+  for (const [t, n] of countTypes(p.cellTypes)) fileCellCounts[cellTypeName(t)] = n;
 
   return {
     points,
@@ -292,8 +288,17 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
   };
 }
 
+/** [VTK type, count] of the types present, in type order. */
+function countTypes(types: Uint8Array): [number, number][] {
+  const n = new Uint32Array(256);
+  for (let c = 0; c < types.length; c++) n[types[c]]++;
+  const out: [number, number][] = [];
+  for (let t = 0; t < 256; t++) if (n[t] > 0) out.push([t, n[t]]);
+  return out;
+}
+
 function describeCellTypes(types: Uint8Array): string {
-  const n = new Map<number, number>();
-  for (let c = 0; c < types.length; c++) n.set(types[c], (n.get(types[c]) ?? 0) + 1);
-  return [...n].map(([t, k]) => `${k} ${cellTypeName(t)}`).join(', ');
+  return countTypes(types)
+    .map(([t, k]) => `${k} ${cellTypeName(t)}`)
+    .join(', ');
 }
