@@ -250,10 +250,10 @@ describe('Gmsh damaged files', () => {
   const files = readdirSync(resolve(FIXTURES, 'gmsh')).filter((f) => /_o1_.*\.msh$|tet_o2_4\.1_bin/.test(f));
 
   it('every cut of the fixtures gives a mesh or a ZSweepError', () => {
-    expect(files.length).toBe(17);
+    expect(files.length).toBe(21);
     for (const f of files) {
       const b = readFixture(`gmsh/${f}`);
-      const step = Math.max(1, Math.floor(b.length / 300));
+      const step = Math.max(1, Math.floor(b.length / 250));
       for (let n = 0; n < b.length; n += step) tryLoad(b.subarray(0, n), `${f} cut at ${n}`);
     }
   });

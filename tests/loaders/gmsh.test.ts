@@ -10,7 +10,7 @@ import { ZSweepError } from '../../web/core/errors';
 import { gmshElementKind, parseGmsh } from '../../web/loaders/gmsh';
 import { loadMesh } from '../../web/loaders/index';
 import type { ParsedMesh } from '../../web/loaders/mesh';
-import { enc, expectZError, FIXTURES, readFixture } from './helpers';
+import { enc, expectZError, FIXTURES, readFixture, readPublic } from './helpers';
 
 const KINDS = ['tet', 'hex', 'prism', 'pyr'] as const;
 const ORDERS = ['o1', 'o2', 'o2i'] as const;
@@ -98,7 +98,7 @@ describe('Gmsh node orders', () => {
 });
 
 describe('Gmsh fixtures', () => {
-  for (const v of VARIANTS) {
+  for (const v of [...VARIANTS, 'pyr_o1_part2']) {
     it(`${v}: the four encodings read to the same mesh and arrays`, () => {
       const ps = ENCODINGS.map((e) => parse(`${v}_${e}`));
       const ref = ps[0];
@@ -123,7 +123,7 @@ describe('Gmsh fixtures', () => {
     });
   }
 
-  for (const v of VARIANTS) {
+  for (const v of [...VARIANTS, 'pyr_o1_part2']) {
     for (const e of ['2.2_ascii', '4.1_bin']) {
       it(`${v}_${e}: node data is f at the nodes in both steps, the vector is the position`, () => {
         for (const step of [0, 1]) {
@@ -142,8 +142,8 @@ describe('Gmsh fixtures', () => {
     }
   }
 
-  it('element data and physical groups are per cell; 2D cells carry their own groups', () => {
-    for (const e of ENCODINGS) {
+  it('element data and physical groups are per cell; 2D cells carry their own groups (also in 2 partitions)', () => {
+    for (const e of [...ENCODINGS, ...ENCODINGS.map((x) => `part2_${x}`)]) {
       const p = parse(`pyr_o1_${e}`);
       const half = array(p, 'tag/2');
       const phys = array(p, 'gmsh:physical');
@@ -215,6 +215,17 @@ describe('Gmsh fixtures', () => {
       }
     });
   }
+});
+
+describe('Gmsh demo file', () => {
+  it('public/data/torus.msh (gmsh 4.1 ASCII with an appended view) loads as its README says', () => {
+    const d = loadMesh(readPublic('torus.msh'), { fileName: 'torus.msh' });
+    expect(d.report.cellCounts.tetra).toBe(1603);
+    expect(d.report.points).toBe(499);
+    expect(d.report.scalarName).toBe('swirl');
+    expect(d.report.blocks).toEqual(['physical 1 (3D) "ring"']);
+    expect(d.report.timeSteps).toBeUndefined();
+  });
 });
 
 const HEAD41 = '$MeshFormat\n4.1 0 8\n$EndMeshFormat\n';

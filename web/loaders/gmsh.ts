@@ -297,6 +297,8 @@ interface FileState {
   elements?: Elements;
   /** dim * 2^32 + entity tag -> its first physical tag (4.1 $Entities). */
   entityPhysical: Map<number, number>;
+  /** Partitioned entity -> the model entity it is part of ($PartitionedEntities). */
+  entityParent: Map<number, number>;
   physicalNames: string[];
   views: View[];
   warnings: string[];
@@ -363,48 +365,65 @@ function readPhysicalNames(r: Reader, st: FileState): void {
   }
 }
 
-function readEntities(r: Reader, st: FileState): void {
-  const counts: number[] = [];
-  for (let d = 0; d < 4; d++) {
-    if (r.binary) {
-      r.need(r.sizeT, 'the entity counts');
-      counts.push(r.sizeCount('entities', 4));
-    } else counts.push(r.count('the number of entities', r.s.remaining / 2));
+/** An int (int32 in binary). */
+function entityInt(r: Reader, what: string): number {
+  if (!r.binary) return r.int(what);
+  r.need(4, what);
+  return r.i32();
+}
+
+/** A size_t count (text or binary) followed by that many ints; returns the first, or 0. */
+function intList(r: Reader, what: string): { n: number; first: number } {
+  let n: number;
+  if (r.binary) {
+    r.need(r.sizeT, `the number of ${what}`);
+    n = r.sizeCount(what, 4);
+  } else n = r.count(`the number of ${what}`, r.s.remaining / 2);
+  let first = 0;
+  for (let k = 0; k < n; k++) {
+    const v = r.binary ? r.i32() : r.int(`one of the ${what}`);
+    if (k === 0) first = v;
   }
+  return { n, first };
+}
+
+/** A size_t count in text or binary, bounded by the bytes left. */
+function sizeCount(r: Reader, what: string): number {
+  if (!r.binary) return r.count(`the number of ${what}`, r.s.remaining / 2);
+  r.need(r.sizeT, `the number of ${what}`);
+  return r.sizeCount(what, 4);
+}
+
+/**
+ * $Entities, or with `partitioned` $PartitionedEntities (whose entities name their parent
+ * and partitions first): each entity's first physical tag, for its elements' "gmsh:physical",
+ * and a partitioned entity's parent, their "gmsh:geometrical".
+ */
+function readEntities(r: Reader, st: FileState, partitioned: boolean): void {
+  if (partitioned) {
+    sizeCount(r, 'partitions');
+    const ghosts = sizeCount(r, 'ghost entities');
+    for (let k = 0; k < 2 * ghosts; k++) entityInt(r, 'a ghost entity');
+  }
+  const counts: number[] = [];
+  for (let d = 0; d < 4; d++) counts.push(sizeCount(r, 'entities'));
   for (let dim = 0; dim < 4; dim++) {
     for (let e = 0; e < counts[dim]; e++) {
-      const coords = dim === 0 ? 3 : 6;
-      let tag: number;
-      let nphys: number;
-      let first = 0;
-      if (r.binary) {
-        r.need(4 + 8 * coords + r.sizeT, 'an entity');
-        tag = r.i32();
-        r.s.pos += 8 * coords;
-        nphys = r.sizeCount('physical tags', 4);
-        for (let k = 0; k < nphys; k++) {
-          const p = r.i32();
-          if (k === 0) first = p;
-        }
-        if (dim > 0) {
-          r.need(r.sizeT, 'an entity');
-          const nb = r.sizeCount('bounding entities', 4);
-          r.s.pos += 4 * nb;
-        }
-      } else {
-        tag = r.int('an entity tag');
-        for (let k = 0; k < coords; k++) r.s.number('an entity coordinate');
-        nphys = r.count('the number of physical tags', r.s.remaining / 2);
-        for (let k = 0; k < nphys; k++) {
-          const p = r.int('a physical tag');
-          if (k === 0) first = p;
-        }
-        if (dim > 0) {
-          const nb = r.count('the number of bounding entities', r.s.remaining / 2);
-          for (let k = 0; k < nb; k++) r.int('a bounding entity tag');
-        }
+      const tag = entityInt(r, 'an entity tag');
+      if (partitioned) {
+        const parentDim = entityInt(r, 'the parent dimension');
+        const parent = entityInt(r, 'the parent tag');
+        if (parentDim === dim) st.entityParent.set(entityKey(dim, tag), parent);
+        intList(r, 'partition tags');
       }
-      if (nphys > 0) st.entityPhysical.set(entityKey(dim, tag), first);
+      const coords = dim === 0 ? 3 : 6;
+      if (r.binary) {
+        r.need(8 * coords, 'an entity');
+        r.s.pos += 8 * coords;
+      } else for (let k = 0; k < coords; k++) r.s.number('an entity coordinate');
+      const phys = intList(r, 'physical tags');
+      if (dim > 0) intList(r, 'bounding entities');
+      if (phys.n > 0) st.entityPhysical.set(entityKey(dim, tag), phys.first);
     }
   }
 }
@@ -619,7 +638,9 @@ function readElements4(r: Reader, nodes: Nodes, st: FileState): Elements {
     }
     const kind = gmshElementKind(type);
     if (m > n - out.count) r.s.fail(`element block ${k + 1} has ${m} elements; ${n - out.count} are left of the ${n} the header announces`);
-    const physical = st.entityPhysical.get(entityKey(dim, entity)) ?? 0;
+    const key = entityKey(dim, entity);
+    const physical = st.entityPhysical.get(key) ?? 0;
+    entity = st.entityParent.get(key) ?? entity;
     if (b) {
       r.need(m * r.sizeT * (1 + kind.nodes), `element block ${k + 1}`);
       for (let i = 0; i < m; i++) out.add(r.size(), type, kind, physical, entity, () => r.size());
@@ -686,7 +707,7 @@ function readSections(bytes: Uint8Array): FileState {
     throw new ZSweepError('PARSE_ERROR', `Gmsh: the file starts with ${showToken(first)}, not $MeshFormat${hint}`);
   }
   r.section('$MeshFormat');
-  const st: FileState = { version: readMeshFormat(r), entityPhysical: new Map(), physicalNames: [], views: [], warnings: [] };
+  const st: FileState = { version: readMeshFormat(r), entityPhysical: new Map(), entityParent: new Map(), physicalNames: [], views: [], warnings: [] };
   r.end('MeshFormat');
   for (;;) {
     r.s.skipWs();
@@ -701,7 +722,8 @@ function readSections(bytes: Uint8Array): FileState {
         readPhysicalNames(r, st);
         break;
       case 'Entities':
-        if (st.version === 4) readEntities(r, st);
+      case 'PartitionedEntities':
+        if (st.version === 4) readEntities(r, st, name === 'PartitionedEntities');
         else r.skip(name);
         break;
       case 'Nodes': {

@@ -10,7 +10,8 @@ with the gmsh Python API (pip install gmsh vtk; gmsh 4.15.2 and vtk 9.7.2 were u
   against gmsh and VTK, not against itself.
 - one small mesh of each kind (tet, hex, prism, pyr: a hex layer under a free volume, where
   gmsh makes pyramids), each in order 1, order 2 and order 2 incomplete (serendipity), each
-  written as MSH 2.2 and 4.1, ASCII and binary: <kind>_o<order>[i]_<version>_<ascii|bin>.msh.
+  written as MSH 2.2 and 4.1, ASCII and binary: <kind>_o<order>[i]_<version>_<ascii|bin>.msh;
+  and the pyramid mesh of order 1 in 2 partitions (pyr_o1_part2_*: $PartitionedEntities).
   Every file has the views below appended (gmsh.view.write), in the same encoding:
   NodeData "f" = 1 + 2x - 3y + 0.5z at time 0 and 2f at time 0.5 (two time steps),
   NodeData "v" = (x, y, z), ElementData "tag/2" = element tag / 2 on the volume elements,
@@ -151,13 +152,15 @@ def add_views(kind):
     return [f, v, e, T]
 
 
-def write_all(kind, order, incomplete):
-    name = f"{kind}_o{order}{'i' if incomplete else ''}"
+def write_all(kind, order, incomplete, partitions=0):
+    name = f"{kind}_o{order}{'i' if incomplete else ''}{f'_part{partitions}' if partitions else ''}"
     gmsh.option.setNumber("Mesh.SecondOrderIncomplete", 1 if incomplete else 0)
     build(kind)
     gmsh.model.mesh.generate(3)
     if order > 1:
         gmsh.model.mesh.setOrder(order)
+    if partitions:
+        gmsh.model.mesh.partition(partitions)
     views = add_views(kind)
     for version in (2.2, 4.1):
         for binary in (0, 1):
@@ -185,6 +188,7 @@ def main():
         write_all(kind, 2, False)
         if kind != "tet":  # a 10-node tetrahedron is complete already
             write_all(kind, 2, True)
+    write_all("pyr", 1, False, partitions=2)
     gmsh.finalize()
 
 
