@@ -79,7 +79,8 @@ export class TextScanner {
   detectLineEnds(): void {
     const b = this.b;
     let p = this.pos;
-    while (p < b.length && b[p] !== LF && b[p] !== CR) p++;
+    const end = Math.min(b.length, p + MAX_LINE_LENGTH);
+    while (p < end && b[p] !== LF && b[p] !== CR) p++;
     this.eol = p < b.length && b[p] === CR && b[p + 1] !== LF ? CR : LF;
   }
 
@@ -101,12 +102,13 @@ export class TextScanner {
     return this.pos >= this.b.length;
   }
 
-  /** Whether at most one word is left (after whitespace): where a cut-short file fails. */
+  /** Whether at most one word (of a length words have) is left: where a cut-short file fails. */
   atLastWord(): boolean {
     const b = this.b;
     let p = this.pos;
     while (p < b.length && isSpaceByte(b[p])) p++;
-    while (p < b.length && !isSpaceByte(b[p])) p++;
+    const end = Math.min(b.length, p + MAX_TOKEN_LENGTH + 1);
+    while (p < end && !isSpaceByte(b[p])) p++;
     return p >= b.length;
   }
 
@@ -153,10 +155,12 @@ export class TextScanner {
     const start = this.pos;
     const eol = this.eol;
     let p = start;
-    while (p < n && b[p] !== eol) p++;
+    // Stops at the limit: an endless line costs no more than a long one.
+    const stop = Math.min(n, start + MAX_LINE_LENGTH + 2);
+    while (p < stop && b[p] !== eol) p++;
     let end = p;
     if (end > start && b[end - 1] === CR) end--;
-    if (end - start > MAX_LINE_LENGTH) this.fail(`a line of more than ${MAX_LINE_LENGTH} characters (${end - start}), where a text line was expected`);
+    if (end - start > MAX_LINE_LENGTH) this.fail(`a line of more than ${MAX_LINE_LENGTH} characters, where a text line was expected`);
     if (p < n) {
       p++;
       this.line++;
@@ -172,8 +176,9 @@ export class TextScanner {
     const n = b.length;
     const start = this.pos;
     let p = start;
-    while (p < n && !isSpaceByte(b[p])) p++;
-    if (p - start > MAX_TOKEN_LENGTH) this.fail(`a word of more than ${MAX_TOKEN_LENGTH} characters (${p - start}), where a keyword or value was expected`);
+    const stop = Math.min(n, start + MAX_TOKEN_LENGTH + 1);
+    while (p < stop && !isSpaceByte(b[p])) p++;
+    if (p - start > MAX_TOKEN_LENGTH) this.fail(`a word of more than ${MAX_TOKEN_LENGTH} characters, where a keyword or value was expected`);
     this.pos = p;
     return latin1(b, start, p);
   }
