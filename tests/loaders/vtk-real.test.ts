@@ -138,7 +138,7 @@ describe.each(FILES)('legacy VTK $file', (e) => {
   it('lists every one-component array and loads each with its README range', () => {
     const names = [...e.scalars.map((s) => s[0]), ...(e.otherNames ?? []), ...(e.cellScalars ?? []).map((s) => s[0])];
     // One-component arrays only; vectors and tensors are offered too (tests/loaders/vtk-structured.test.ts).
-    expect(m.report.arrays.filter((a) => a.components === 1).map((a) => a.name)).toEqual(names);
+    expect(m.report.arrays!.filter((a) => a.components === 1).map((a) => a.name)).toEqual(names);
     for (const [name, lo, hi] of e.scalars.slice(1)) {
       const other = loadMesh(bytes, { format: 'vtk', scalar: name });
       expect(other.report.scalarName).toBe(name);

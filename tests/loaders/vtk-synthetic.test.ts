@@ -30,7 +30,7 @@ describe.each(Object.keys(LEGACY_VARIANTS))('legacy fixture %s', (name) => {
 
   it('finds exactly the one-component arrays, skipping every other block by its size', () => {
     // Multi-component arrays (vectors, tensors, colours) are offered too: tests/loaders/vtk-structured.test.ts.
-    expect(m.report.arrays.filter((a) => a.components === 1).map((a) => a.name)).toEqual(LEGACY_SCALARS.map((s) => s.label));
+    expect(m.report.arrays!.filter((a) => a.components === 1).map((a) => a.name)).toEqual(LEGACY_SCALARS.map((s) => s.label));
     expect(m.report.warnings).toEqual(["FIELD array 'wrong' has 3 tuples, not the 12 of its POINT_DATA; ignored"]);
   });
 
