@@ -28,9 +28,11 @@ async function loaded(page: Page, before: number): Promise<void> {
   await fullFrameAfter(page, n);
 }
 
-/** A failed load: the error names `what`, and mesh, TF, camera and image are what they were. */
-async function expectRefusedKeepingState(page: Page, act: () => Promise<void>, what: RegExp): Promise<void> {
+/** A failed load: the error names `what`, and mesh, TF, camera and image are what they were.
+ *  `restored`: the demo took the mesh and then put the previous one back (two more loads). */
+async function expectRefusedKeepingState(page: Page, act: () => Promise<void>, what: RegExp, restored = false): Promise<void> {
   const before = await state(page);
+  if (restored) before.loads += 2;
   const image = await canvasImage(page);
   const errors = await errorCount(page);
   await act();
@@ -189,7 +191,8 @@ test('a mesh accepted whose frame then fails is replaced by what was shown, with
     async () => {
       await page.getByLabel('Dataset').selectOption('slac_pillbox');
     },
-    /OUT_OF_MEMORY/,
+    /OUT_OF_MEMORY: .*memory budget/,
+    true,
   );
   await expect(page.locator('#mesh-info')).toContainText('spx.off');
 });
