@@ -186,7 +186,7 @@ describe('Gmsh fixtures', () => {
         expect(t[9 * i + 5]).toBeCloseTo(3, 12);
         expect(t[9 * i + 8]).toBeCloseTo(6 + x, 12);
       }
-      expect(p.warnings).toContain("ElementNodeData 'T' averaged at each node over the elements around it");
+      expect(p.conversions).toContain("ElementNodeData 'T' averaged at each node over the elements around it");
     }
   });
 
@@ -313,9 +313,11 @@ describe('Gmsh hand-written files', () => {
     expectZError(() => parseGmsh(enc(s), { timeStep: 3 }), 'INVALID_ARGUMENT', 'time step 3: the file has 3 (0..2)');
   });
 
-  it('a view value for a node the mesh does not have is INVALID_MESH; missing values are 0 with a warning', () => {
-    const bad = '$NodeData\n1\n"s"\n1\n0\n3\n0\n1\n1\n8 1\n$EndNodeData\n';
-    expectZError(() => parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], bad)), {}), 'INVALID_MESH', "NodeData 's' has a value for node 8");
+  it('view values for nodes the file does not have are ignored, missing values are 0, each with a warning', () => {
+    const extra = '$NodeData\n1\n"s"\n1\n0\n3\n0\n1\n4\n1 1\n2 2\n3 3\n8 1\n$EndNodeData\n';
+    const q = parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], extra)), {});
+    expect(Array.from(q.arrays[0].read())).toEqual([1, 2, 3, 0]);
+    expect(q.warnings).toEqual(["NodeData 's': 1 values for nodes the file does not have were ignored", "NodeData 's' has no value for 1 nodes: they get 0"]);
     const part = '$NodeData\n1\n"s"\n1\n0\n3\n0\n1\n1\n2 5\n$EndNodeData\n';
     const p = parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], part)), {});
     expect(Array.from(p.arrays[0].read())).toEqual([0, 5, 0, 0]);

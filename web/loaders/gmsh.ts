@@ -15,7 +15,7 @@
  * Counts are checked against the bytes left before anything is allocated from them.
  */
 import { ZSweepError } from '../core/errors';
-import type { ParsedMesh, ScalarArrayInfo, TimeStepInfo } from './mesh';
+import type { ParsedMesh, ScalarArrayInfo } from './mesh';
 import { showToken, TextScanner } from './text';
 
 interface ElementKind {
@@ -98,7 +98,7 @@ function invalid(msg: string): never {
 }
 
 /** Tags (integers, any order) to dense indices: a table when they are dense enough, else a Map. */
-export class TagMap {
+class TagMap {
   private table?: Int32Array;
   private base = 0;
   private map?: Map<number, number>;
@@ -758,21 +758,83 @@ function readSections(bytes: Uint8Array): FileState {
   return st;
 }
 
-/** The distinct time steps of the views, by step number. */
-function timeStepsOf(views: View[]): TimeStepInfo[] {
+/** The distinct step numbers of the views, ascending, with the time of each. */
+function stepsOf(views: View[]): { step: number; time: number }[] {
   const byStep = new Map<number, number>();
   for (const v of views) if (!byStep.has(v.step)) byStep.set(v.step, v.time);
-  return [...byStep]
-    .sort((a, b) => a[0] - b[0])
-    .map(([, time], index) => ({ index, time }));
+  return [...byStep].sort((a, b) => a[0] - b[0]).map(([step, time]) => ({ step, time }));
 }
 
-/**
- * One array per view name and kind, at the chosen step: a view with no entry at that step
- * uses its latest earlier one (or its first). Partitions of one step are merged.
- */
-function viewArrays(st: FileState, stepNumber: number | undefined, warnings: string[]): ScalarArrayInfo[] {
-  const { nodes, elements } = st as Required<FileState>;
+/** The views of one kind and name at one step: at `step`, else the latest before it, else the first. */
+function partsAt(group: View[], step: number | undefined): View[] {
+  const steps = [...new Set(group.map((v) => v.step))].sort((a, b) => a - b);
+  let at = steps[0];
+  if (step !== undefined) for (const s of steps) if (s <= step) at = s;
+  return group.filter((v) => v.step === at);
+}
+
+interface Filled {
+  values: Float64Array;
+  /** Values summed into each tuple. */
+  hits: Uint32Array;
+  /** Entries for tags the mesh does not have. */
+  unknown: number;
+}
+
+/** Node or element values of a view, by tag, into the mesh's tuples (partitions merged). */
+function fillByTag(parts: View[], map: TagMap, tuples: number): Filled {
+  const ncomp = parts[0].ncomp;
+  const values = new Float64Array(tuples * ncomp);
+  const hits = new Uint32Array(tuples);
+  let unknown = 0;
+  for (const p of parts) {
+    for (let i = 0; i < p.n; i++) {
+      const j = map.get(p.tags[i]);
+      if (j < 0) {
+        unknown++;
+        continue;
+      }
+      for (let c = 0; c < ncomp; c++) values[j * ncomp + c] = p.values[i * ncomp + c];
+      hits[j] = 1;
+    }
+  }
+  return { values, hits, unknown };
+}
+
+/** ElementNodeData summed at the nodes of each element (in VTK order; a dropped node skipped). */
+function fillAtNodes(parts: View[], elements: Elements, map: TagMap, nodes: number): Filled {
+  const ncomp = parts[0].ncomp;
+  const values = new Float64Array(nodes * ncomp);
+  const hits = new Uint32Array(nodes);
+  let unknown = 0;
+  for (const v of parts) {
+    const start = v.valueStart!;
+    for (let i = 0; i < v.n; i++) {
+      const c = map.get(v.tags[i]);
+      if (c < 0) {
+        unknown++;
+        continue;
+      }
+      const kind = GMSH_TO_VTK[elements.gmshTypes[c]];
+      const m = (start[i + 1] - start[i]) / ncomp;
+      if (m !== kind.nodes) invalid(`ElementNodeData '${v.name}' has ${m} node values for element ${v.tags[i]}, which has ${kind.nodes} nodes`);
+      const perm = kind.perm;
+      const first = elements.offsets[c];
+      const used = elements.offsets[c + 1] - first;
+      for (let k = 0; k < used; k++) {
+        const node = elements.connectivity[first + k];
+        const src = start[i] + (perm ? perm[k] : k) * ncomp;
+        for (let q = 0; q < ncomp; q++) values[node * ncomp + q] += v.values[src + q];
+        hits[node]++;
+      }
+    }
+  }
+  for (let j = 0; j < nodes; j++) if (hits[j] > 1) for (let q = 0; q < ncomp; q++) values[j * ncomp + q] /= hits[j];
+  return { values, hits, unknown };
+}
+
+/** One array per view kind and name, at step number `step` (see partsAt). */
+function viewArrays(st: FileState, nodes: Nodes, elements: Elements, step: number | undefined, out: Pick<ParsedMesh, 'warnings' | 'conversions'>): ScalarArrayInfo[] {
   const groups = new Map<string, View[]>();
   for (const v of st.views) {
     const key = `${v.kind}\u0000${v.name}`;
@@ -780,71 +842,31 @@ function viewArrays(st: FileState, stepNumber: number | undefined, warnings: str
     if (g) g.push(v);
     else groups.set(key, [v]);
   }
+  let elementMap: TagMap | undefined;
+  const elementsByTag = (): TagMap => (elementMap ??= new TagMap(elements.tags, elements.n, 'element'));
   const arrays: ScalarArrayInfo[] = [];
-  for (const g of groups.values()) {
-    const steps = [...new Set(g.map((v) => v.step))].sort((a, b) => a - b);
-    let step = steps[0];
-    if (stepNumber !== undefined) for (const s of steps) if (s <= stepNumber) step = s;
-    const parts = g.filter((v) => v.step === step);
+  for (const group of groups.values()) {
+    const parts = partsAt(group, step);
     const { kind, name, ncomp } = parts[0];
     if (parts.some((p) => p.ncomp !== ncomp)) invalid(`the parts of ${kind} '${name}' have different component counts`);
-    const isNode = kind !== 'ElementData';
-    const tuples = isNode ? nodes.tags.length : elements.n;
-    const values = new Float64Array(tuples * ncomp);
-    const hits = new Uint32Array(tuples);
-    for (const p of parts) {
-      if (kind === 'ElementNodeData') addElementNodeValues(p, elements, values, hits);
-      else {
-        const map = kind === 'NodeData' ? nodes.map : elementMap(elements);
-        for (let i = 0; i < p.n; i++) {
-          const j = map.get(p.tags[i]);
-          if (j < 0) invalid(`${kind} '${name}' has a value for ${kind === 'NodeData' ? 'node' : 'element'} ${p.tags[i]}, which the mesh does not have`);
-          for (let c = 0; c < ncomp; c++) values[j * ncomp + c] = p.values[i * ncomp + c];
-          hits[j] = 1;
-        }
-      }
-    }
+    const onNodes = kind !== 'ElementData';
+    const filled =
+      kind === 'NodeData'
+        ? fillByTag(parts, nodes.map, nodes.tags.length)
+        : kind === 'ElementData'
+          ? fillByTag(parts, elementsByTag(), elements.n)
+          : fillAtNodes(parts, elements, elementsByTag(), nodes.tags.length);
+    const what = onNodes ? 'node' : 'element';
+    if (filled.unknown > 0) out.warnings.push(`${kind} '${name}': ${filled.unknown} values for ${what}s the file does not have were ignored`);
     let missing = 0;
-    for (let j = 0; j < tuples; j++) {
-      if (hits[j] > 1) for (let c = 0; c < ncomp; c++) values[j * ncomp + c] /= hits[j];
-      if (hits[j] === 0 && (isNode || GMSH_TO_VTK[elements.gmshTypes[j]].dim === 3)) missing++;
+    for (let j = 0; j < filled.hits.length; j++) {
+      if (filled.hits[j] === 0 && (onNodes || GMSH_TO_VTK[elements.gmshTypes[j]].dim === 3)) missing++;
     }
-    if (missing > 0) {
-      warnings.push(`${kind} '${name}' has no value for ${missing} ${isNode ? 'nodes' : 'volume elements'}: they get 0`);
-    }
-    if (kind === 'ElementNodeData') warnings.push(`ElementNodeData '${name}' averaged at each node over the elements around it`);
-    arrays.push({ name, association: isNode ? 'point' : 'cell', components: ncomp, read: () => values });
+    if (missing > 0) out.warnings.push(`${kind} '${name}' has no value for ${missing} ${onNodes ? 'nodes' : 'volume elements'}: they get 0`);
+    if (kind === 'ElementNodeData') out.conversions.push(`ElementNodeData '${name}' averaged at each node over the elements around it`);
+    arrays.push({ name, association: onNodes ? 'point' : 'cell', components: ncomp, read: () => filled.values });
   }
   return arrays;
-}
-
-const elementMaps = new WeakMap<Elements, TagMap>();
-function elementMap(e: Elements): TagMap {
-  let m = elementMaps.get(e);
-  if (!m) elementMaps.set(e, (m = new TagMap(e.tags, e.n, 'element')));
-  return m;
-}
-
-/** Sums an ElementNodeData view's values at the nodes of each element (hits counts them). */
-function addElementNodeValues(v: View, e: Elements, values: Float64Array, hits: Uint32Array): void {
-  const map = elementMap(e);
-  const { ncomp, valueStart } = v;
-  for (let i = 0; i < v.n; i++) {
-    const c = map.get(v.tags[i]);
-    if (c < 0) invalid(`ElementNodeData '${v.name}' has values for element ${v.tags[i]}, which the mesh does not have`);
-    const kind = GMSH_TO_VTK[e.gmshTypes[c]];
-    const m = (valueStart![i + 1] - valueStart![i]) / ncomp;
-    if (m !== kind.nodes) invalid(`ElementNodeData '${v.name}' has ${m} node values for element ${v.tags[i]}, which has ${kind.nodes} nodes`);
-    const start = e.offsets[c];
-    const out = kind.perm ?? null;
-    const used = out ? out.length : kind.nodes;
-    for (let k = 0; k < used; k++) {
-      const node = e.connectivity[start + k];
-      const src = valueStart![i] + (out ? out[k] : k) * ncomp;
-      for (let q = 0; q < ncomp; q++) values[node * ncomp + q] += v.values[src + q];
-      hits[node]++;
-    }
-  }
 }
 
 export function parseGmsh(bytes: Uint8Array, opts: { timeStep?: number }): ParsedMesh {
@@ -852,30 +874,26 @@ export function parseGmsh(bytes: Uint8Array, opts: { timeStep?: number }): Parse
   if (!st.nodes) throw new ZSweepError('PARSE_ERROR', 'Gmsh: the file has no $Nodes section');
   if (!st.elements) throw new ZSweepError('PARSE_ERROR', 'Gmsh: the file has no $Elements section');
   const e = st.elements;
-  const warnings = st.warnings;
-  const all = timeStepsOf(st.views);
-  const timeSteps = all.length > 1 ? all : undefined;
-  let stepNumber: number | undefined;
+  const out = { warnings: st.warnings, conversions: [] as string[] };
+  const steps = stepsOf(st.views);
   let timeStep: number | undefined;
-  if (timeSteps) {
-    timeStep = opts.timeStep ?? timeSteps.length - 1;
-    if (!(Number.isInteger(timeStep) && timeStep >= 0 && timeStep < timeSteps.length)) {
-      throw new ZSweepError('INVALID_ARGUMENT', `time step ${timeStep}: the file has ${timeSteps.length} (0..${timeSteps.length - 1})`);
+  if (steps.length > 1) {
+    timeStep = opts.timeStep ?? steps.length - 1;
+    if (!(Number.isInteger(timeStep) && timeStep >= 0 && timeStep < steps.length)) {
+      throw new ZSweepError('INVALID_ARGUMENT', `time step ${timeStep}: the file has ${steps.length} (0..${steps.length - 1})`);
     }
-    stepNumber = [...new Set(st.views.map((v) => v.step))].sort((a, b) => a - b)[timeStep];
   } else if (opts.timeStep !== undefined && opts.timeStep !== 0) {
     throw new ZSweepError('INVALID_ARGUMENT', `time step ${opts.timeStep}: the file has one (0)`);
   }
   const cellTypes = new Uint8Array(e.n);
   for (let c = 0; c < e.n; c++) cellTypes[c] = GMSH_TO_VTK[e.gmshTypes[c]].vtk;
-  const arrays = viewArrays(st, stepNumber, warnings);
+  const arrays = viewArrays(st, st.nodes, e, timeStep === undefined ? undefined : steps[timeStep].step, out);
   arrays.push(
     { name: 'gmsh:physical', association: 'cell', read: () => e.physical },
     { name: 'gmsh:geometrical', association: 'cell', read: () => e.entity },
   );
-  const conversions: string[] = [];
   const pyr14 = e.gmshTypes.reduce((k, t) => (t === 14 ? k + 1 : k), 0);
-  if (pyr14 > 0) conversions.push(`${pyr14} 14-node pyramids read as 13-node ones (VTK has no 14-node pyramid; the base-centre node is unused)`);
+  if (pyr14 > 0) out.conversions.push(`${pyr14} 14-node pyramids read as 13-node ones (VTK has no 14-node pyramid; the base-centre node is unused)`);
   return {
     format: 'msh',
     points: st.nodes.points,
@@ -884,8 +902,7 @@ export function parseGmsh(bytes: Uint8Array, opts: { timeStep?: number }): Parse
     connectivity: e.connectivity,
     arrays,
     ...(st.physicalNames.length ? { blocks: st.physicalNames } : {}),
-    ...(timeSteps ? { timeSteps, timeStep } : {}),
-    warnings,
-    conversions,
+    ...(timeStep !== undefined ? { timeSteps: steps.map((x, index) => ({ index, time: x.time })), timeStep } : {}),
+    ...out,
   };
 }
