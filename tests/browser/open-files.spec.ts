@@ -37,6 +37,7 @@ async function expectRefusedKeepingState(page: Page, act: () => Promise<void>, w
   const errors = await errorCount(page);
   await act();
   await page.waitForFunction((n) => window.__zsweep.errors.length > n, errors);
+  if (restored) await page.waitForFunction((n) => window.__zsweep.loads >= n, before.loads);
   await expect(page.getByRole('alert')).toHaveText(what);
   expect(await state(page)).toEqual(before);
   expect(compare(await canvasImage(page), image, 0).maxChannelDiff).toBe(0);
