@@ -67,7 +67,13 @@ describe('many ascii Pieces (issue 17 item 1)', () => {
 
 describe('ids out of range inside a Piece (issue 17 item 7)', () => {
   it('are reported as written, with the piece', () => {
-    expectZError(() => loadMesh(manyPieces(3, 1), { fileName: 'p.vtu' }), 'INVALID_MESH', 'p.vtu: cell 1 of piece 1 (tetra) refers to point 7 at vertex 3');
+    expectZError(() => loadMesh(manyPieces(3, 1), { fileName: 'p.vtu' }), 'INVALID_MESH', 'p.vtu: cell 0 of piece 1 (tetra) refers to point 7 at vertex 3, but piece 1 has 4 points (ids 0..3)');
+    // A negative id, and one past 2^32, as written.
+    const t = new TextDecoder().decode(manyPieces(3, 2));
+    const neg = enc(t.replace('0 1 2 7', '0 1 -5 3'));
+    expectZError(() => loadMesh(neg, { fileName: 'p.vtu' }), 'INVALID_MESH', 'p.vtu: cell 0 of piece 2 (tetra) has a negative point id -5 at vertex 2');
+    const huge = enc(t.replace('0 1 2 7', '0 1 2 4294967297'));
+    expectZError(() => loadMesh(huge, { fileName: 'p.vtu' }), 'INVALID_MESH', 'p.vtu: cell 0 of piece 2 (tetra) refers to point 4294967297 at vertex 3, but piece 2 has 4 points');
   });
 });
 

@@ -21,7 +21,7 @@ beforeEach(async () => {
 });
 afterEach(() => r.dispose());
 
-function render(m: MeshData, tf: TransferFunctionJSON, view: [number, number, number]): { rgba: Uint8Array; f: Float32Array } {
+function render(m: MeshData, tf: TransferFunctionJSON, view: [number, number, number]): { rgba: Uint8ClampedArray; f: Float32Array } {
   r.setMesh(m);
   r.setTransferFunction(tf);
   r.setCamera(frame(m.bounds, view, 'perspective'));

@@ -9,6 +9,7 @@
  * asked for, an error does.
  */
 import { ZSweepError } from '../core/errors';
+import { cellTypeName } from './celltypes';
 import { resolveRelative } from './index';
 import type { NumArray, ParsedMesh, ScalarArrayInfo, TimeStepInfo } from './mesh';
 import { assembleGrid, extentOf, gridOf, imageGeometry } from './vtu';
@@ -90,10 +91,19 @@ function concatRead(list: ScalarArrayInfo[]): () => NumArray {
 }
 
 /**
- * Concatenates parts into one mesh: points and cells appended, point ids shifted by the
- * points before. An id out of its part's range stays out of range (as written in the file,
- * with the part named: badId) rather than landing on another part's point.
+ * An id out of its part's range, reported as written in the file (badId keeps a value that
+ * did not fit uint32) against the part's own points: after merging it could land on another
+ * part's point, and the merged count would make it look valid (issue 17 item 7).
  */
+function badPointId(m: ParsedMesh, name: string, c: number, i: number, pn: number): never {
+  const v = m.badId && m.badId.position === i ? m.badId.value : m.connectivity[i];
+  const what = `cell ${c} of ${name} (${cellTypeName(m.cellTypes[c])})`;
+  const j = i - m.offsets[c];
+  if (v < 0) throw new ZSweepError('INVALID_MESH', `${what} has a negative point id ${v} at vertex ${j}`);
+  throw new ZSweepError('INVALID_MESH', `${what} refers to point ${v} at vertex ${j}, but ${name} has ${pn} points (ids 0..${pn - 1})`);
+}
+
+/** Concatenates parts into one mesh: points and cells appended, point ids shifted by the points before. */
 export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'pieces' | 'blocks', wanted?: string): ParsedMesh {
   let np = 0;
   let nc = 0;
@@ -110,7 +120,6 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
   const anyHidden = parts.some((p) => p.mesh.hiddenCells);
   const hiddenCells = anyHidden ? new Uint8Array(nc) : undefined;
   let polyhedra: Map<number, number[][]> | undefined;
-  let badId: ParsedMesh['badId'];
   const warnings: string[] = [];
   const conversions: string[] = [];
   let po = 0;
@@ -121,14 +130,12 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     points.set(m.points, po * 3);
     cellTypes.set(m.cellTypes, co);
     if (m.hiddenCells) hiddenCells!.set(m.hiddenCells, co);
-    for (let c = 0; c < m.cellTypes.length; c++) offsets[co + c + 1] = wo + m.offsets[c + 1];
-    for (let i = 0; i < m.connectivity.length; i++) {
-      const v = m.connectivity[i];
-      if (v < pn) connectivity[wo + i] = v + po;
-      else {
-        connectivity[wo + i] = 0xffffffff;
-        const value = m.badId && m.badId.position === i ? m.badId.value : v;
-        badId ??= { position: wo + i, value, piece: m.badId?.piece ? `${name} ${m.badId.piece}` : name };
+    for (let c = 0; c < m.cellTypes.length; c++) {
+      offsets[co + c + 1] = wo + m.offsets[c + 1];
+      for (let i = m.offsets[c]; i < m.offsets[c + 1]; i++) {
+        const v = m.connectivity[i];
+        if (v >= pn) badPointId(m, name, c, i, pn);
+        connectivity[wo + i] = v + po;
       }
     }
     if (m.polyhedra) {
@@ -162,7 +169,6 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     cellTypes,
     offsets,
     connectivity,
-    ...(badId ? { badId } : {}),
     ...(polyhedra ? { polyhedra } : {}),
     ...(hiddenCells ? { hiddenCells } : {}),
     arrays,
