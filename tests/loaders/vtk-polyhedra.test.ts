@@ -5,7 +5,7 @@
  * VTK's own reader sees in each (<name>.faces.json).
  */
 import { describe, expect, it } from 'vitest';
-import { parseLegacyVtk } from '../../web/loaders/index';
+import { loadMesh, parseLegacyVtk } from '../../web/loaders/index';
 import { enc, expectSameArray, expectZError, readFixture } from './helpers';
 
 const FILES = ['poly_ascii_4.2.vtk', 'poly_binary_4.2.vtk', 'poly_ascii_5.1.vtk', 'poly_binary_5.1.vtk'];
@@ -71,5 +71,27 @@ describe('polyhedra: bad face streams', () => {
     // The distinct-points list holds the bad id where badId says, so the range check names -7.
     expect(p.badId?.value).toBe(-7);
     expect(p.connectivity[p.badId!.position]).toBe(0xffffffff);
+  });
+});
+
+describe('polyhedra: loadMesh', () => {
+  it('every encoding loads to the same mesh, with the polyhedra decomposed (cells.ts)', () => {
+    const [a, ...rest] = FILES.map((f) => loadMesh(readFixture(`legacy/${f}`), { fileName: f }));
+    expect(a.report.fileCellCounts).toEqual({ polyhedron: 5, tetra: 1 });
+    expect(a.report.cells).toBeGreaterThan(6);
+    expect(a.report.scalarName).toBe('height');
+    // legacy_vtk.py polyhedra(): 27 grid points and the apex, in 0..2 x 0..2 x 0..2.4.
+    expect(a.bounds).toEqual([0, 2, 0, 2, 0, 2.4]);
+    for (const b of rest) {
+      expectSameArray(b.cellTypes, a.cellTypes, 'cellTypes');
+      expectSameArray(b.connectivity, a.connectivity, 'connectivity');
+    }
+    // Values: exactly equal within ASCII (4.2, 5.1) and within binary; ASCII prints 6 digits.
+    const [asc42, bin42, asc51, bin51] = [a, ...rest];
+    for (const [x, y] of [[asc42, asc51], [bin42, bin51]]) {
+      expectSameArray(x.points, y.points, 'points');
+      expectSameArray(x.scalars, y.scalars, 'scalars');
+    }
+    asc42.points.forEach((v, i) => expect(Math.abs(v - bin42.points[i])).toBeLessThan(1e-6));
   });
 });
