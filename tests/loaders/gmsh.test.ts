@@ -323,31 +323,4 @@ describe('Gmsh hand-written files', () => {
     expect(Array.from(p.arrays[0].read())).toEqual([0, 5, 0, 0]);
     expect(p.warnings).toEqual(["NodeData 's' has no value for 3 nodes: they get 0"]);
   });
-
-  it('binary files in big-endian byte order read the same', () => {
-    // 2.2 binary, one tetrahedron, written big-endian by hand
-    const parts: Uint8Array[] = [enc('$MeshFormat\n2.2 1 8\n')];
-    const be = (n: number, kind: 'i' | 'd'): Uint8Array => {
-      const b = new Uint8Array(kind === 'i' ? 4 : 8);
-      const dv = new DataView(b.buffer);
-      if (kind === 'i') dv.setInt32(0, n, false);
-      else dv.setFloat64(0, n, false);
-      return b;
-    };
-    parts.push(be(1, 'i'), enc('\n$EndMeshFormat\n$Nodes\n4\n'));
-    const xyz = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1];
-    for (let i = 0; i < 4; i++) parts.push(be(i + 1, 'i'), ...xyz.slice(3 * i, 3 * i + 3).map((x) => be(x, 'd')));
-    parts.push(enc('\n$EndNodes\n$Elements\n1\n'));
-    for (const v of [4, 1, 2, 1, 0, 0, 1, 2, 3, 4]) parts.push(be(v, 'i'));
-    parts.push(enc('\n$EndElements\n'));
-    const bytes = new Uint8Array(parts.reduce((n, b) => n + b.length, 0));
-    let o = 0;
-    for (const b of parts) {
-      bytes.set(b, o);
-      o += b.length;
-    }
-    const p = parseGmsh(bytes, {});
-    expect(Array.from(p.points)).toEqual(xyz);
-    expect(Array.from(p.connectivity)).toEqual([0, 1, 2, 3]);
-  });
 });

@@ -435,70 +435,62 @@ function readNodes2(r: Reader): Nodes {
   const points = new Float64Array(3 * n);
   if (r.binary) r.need(28 * n, `${n} nodes`);
   for (let i = 0; i < n; i++) {
-    if (r.binary) {
-      tags[i] = r.i32();
-      points[3 * i] = r.f64();
-      points[3 * i + 1] = r.f64();
-      points[3 * i + 2] = r.f64();
-    } else {
-      tags[i] = r.int('a node tag');
-      points[3 * i] = r.s.number('a node x');
-      points[3 * i + 1] = r.s.number('a node y');
-      points[3 * i + 2] = r.s.number('a node z');
-    }
+    tags[i] = r.binary ? r.i32() : r.int('a node tag');
+    readXyz(r, points, 3 * i);
   }
   return { points, tags, map: new TagMap(tags, n, 'node') };
 }
 
+/** A 4.1 $Nodes or $Elements header: block count, item count, smallest and largest tag. */
+function sectionHeader4(r: Reader, item: 'node' | 'element'): { blocks: number; n: number } {
+  const b = r.binary;
+  if (b) r.need(4 * r.sizeT, 'the section header');
+  const count = (what: string): number => (b ? r.size() : r.count(what, r.s.remaining / 2));
+  const blocks = count(`the number of ${item} blocks`);
+  const n = count(`the number of ${item}s`);
+  // The smallest and largest tags: the TagMap finds them itself.
+  if (b) r.s.pos += 2 * r.sizeT;
+  else for (let i = 0; i < 2; i++) r.int(`the smallest and largest ${item} tags`);
+  return { blocks, n };
+}
+
+/** Node coordinates x y z into points[q..q+2]. */
+function readXyz(r: Reader, points: Float64Array, q: number): void {
+  for (let a = 0; a < 3; a++) points[q + a] = r.binary ? r.f64() : r.s.number(`a node ${'xyz'[a]}`);
+}
+
+/** A 4.1 block header: three ints (entity dimension and tag, then parametric or element type) and a count. */
+function blockHeader4(r: Reader, what: string, max: number): [number, number, number, number] {
+  if (r.binary) {
+    r.need(12 + r.sizeT, `a ${what} block header`);
+    return [r.i32(), r.i32(), r.i32(), r.size()];
+  }
+  return [r.int(`the dimension of a ${what} block`), r.int(`the entity tag of a ${what} block`), r.int(`the third number of a ${what} block`), r.count(`the number of ${what}s in a block`, max)];
+}
+
 function readNodes4(r: Reader): Nodes {
   const b = r.binary;
-  const header = (what: string): number => (b ? r.size() : r.count(what, r.s.remaining / 2));
-  if (b) r.need(4 * r.sizeT, 'the $Nodes header');
-  const blocks = header('the number of node blocks');
-  const n = header('the number of nodes');
-  // The smallest and largest tags (the TagMap finds them itself).
-  if (b) r.s.pos += 2 * r.sizeT;
-  else for (let i = 0; i < 2; i++) r.int('the smallest and largest node tags');
+  const { blocks, n } = sectionHeader4(r, 'node');
   // A node takes at least a tag and 3 coordinates: 4 * 2 bytes of text, sizeT + 24 binary.
   if (n * (b ? r.sizeT + 24 : 8) > r.s.remaining) r.s.fail(`truncated: ${n} nodes cannot fit in the ${r.s.remaining} bytes left`);
   const tags = new Float64Array(n);
   const points = new Float64Array(3 * n);
   let at = 0;
   for (let k = 0; k < blocks; k++) {
-    let dim: number;
-    let parametric: number;
-    let m: number;
-    if (b) {
-      r.need(12 + r.sizeT, 'a node block header');
-      dim = r.i32();
-      r.i32();
-      parametric = r.i32();
-      m = r.size();
-    } else {
-      dim = r.int('the dimension of a node block');
-      r.int('the entity tag of a node block');
-      parametric = r.int('the parametric flag of a node block');
-      m = r.count('the number of nodes in a block', n);
-    }
+    const [dim, , parametric, m] = blockHeader4(r, 'node', n);
     if (m > n - at) r.s.fail(`node block ${k + 1} has ${m} nodes, more than the ${n} the header announces`);
     const per = 3 + (parametric ? Math.max(0, Math.min(3, dim)) : 0);
     if (b) {
       r.need(m * (r.sizeT + 8 * per), `node block ${k + 1}`);
       for (let i = 0; i < m; i++) tags[at + i] = r.size();
       for (let i = 0; i < m; i++) {
-        const q = 3 * (at + i);
-        points[q] = r.f64();
-        points[q + 1] = r.f64();
-        points[q + 2] = r.f64();
+        readXyz(r, points, 3 * (at + i));
         r.s.pos += 8 * (per - 3);
       }
     } else {
       for (let i = 0; i < m; i++) tags[at + i] = r.int('a node tag');
       for (let i = 0; i < m; i++) {
-        const q = 3 * (at + i);
-        points[q] = r.s.number('a node x');
-        points[q + 1] = r.s.number('a node y');
-        points[q + 2] = r.s.number('a node z');
+        readXyz(r, points, 3 * (at + i));
         for (let j = 3; j < per; j++) r.s.number('a parametric coordinate');
       }
     }
@@ -611,36 +603,16 @@ function readElements2(r: Reader, nodes: Nodes): Elements {
 
 function readElements4(r: Reader, nodes: Nodes, st: FileState): Elements {
   const b = r.binary;
-  const header = (what: string): number => (b ? r.size() : r.count(what, r.s.remaining / 2));
-  if (b) r.need(4 * r.sizeT, 'the $Elements header');
-  const blocks = header('the number of element blocks');
-  const n = header('the number of elements');
-  if (b) r.s.pos += 2 * r.sizeT;
-  else for (let i = 0; i < 2; i++) r.int('the smallest and largest element tags');
+  const { blocks, n } = sectionHeader4(r, 'element');
   if (n * (b ? 2 * r.sizeT : 4) > r.s.remaining) r.s.fail(`truncated: ${n} elements cannot fit in the ${r.s.remaining} bytes left`);
   const out = new ElementBuilder(n, nodes);
   for (let k = 0; k < blocks; k++) {
-    let dim: number;
-    let entity: number;
-    let type: number;
-    let m: number;
-    if (b) {
-      r.need(12 + r.sizeT, 'an element block header');
-      dim = r.i32();
-      entity = r.i32();
-      type = r.i32();
-      m = r.size();
-    } else {
-      dim = r.int('the dimension of an element block');
-      entity = r.int('the entity tag of an element block');
-      type = r.int('the element type of a block');
-      m = r.count('the number of elements in a block', n);
-    }
+    const [dim, entityTag, type, m] = blockHeader4(r, 'element', n);
     const kind = gmshElementKind(type);
     if (m > n - out.count) r.s.fail(`element block ${k + 1} has ${m} elements; ${n - out.count} are left of the ${n} the header announces`);
-    const key = entityKey(dim, entity);
+    const key = entityKey(dim, entityTag);
     const physical = st.entityPhysical.get(key) ?? 0;
-    entity = st.entityParent.get(key) ?? entity;
+    const entity = st.entityParent.get(key) ?? entityTag;
     if (b) {
       r.need(m * r.sizeT * (1 + kind.nodes), `element block ${k + 1}`);
       for (let i = 0; i < m; i++) out.add(r.size(), type, kind, physical, entity, () => r.size());
