@@ -133,6 +133,8 @@ interface FileInfo {
   compressor?: string;
   appendedStart?: number;
   appendedEncoding?: string;
+  /** End of base64 appended data (the '<' of </AppendedData>), found on first use. */
+  appendedEnd?: number;
 }
 
 /** Header word i; `what` names the array for the message when a UInt64 word passes 2^53. */
@@ -223,9 +225,12 @@ class VtuReader {
       if (at > f.b.length) this.fail(el, `${this.describe(el)}: offset ${off} lies past the end of the file`);
       if (f.appendedEncoding === 'raw') src = new RawSource(f.b, at, what, f.label);
       else if (f.appendedEncoding === 'base64') {
-        let end = f.b.indexOf(60 /* < */, at);
-        if (end < 0) end = f.b.length;
-        src = new Base64Reader(f.b, at, end, what, f.label);
+        // Found once per file: searching from each array's offset made many arrays quadratic.
+        if (f.appendedEnd === undefined) {
+          const end = f.b.indexOf(60 /* < */, f.appendedStart);
+          f.appendedEnd = end < 0 ? f.b.length : end;
+        }
+        src = new Base64Reader(f.b, at, f.appendedEnd, what, f.label);
       } else {
         throw new ZSweepError('UNSUPPORTED_FORMAT', `${f.label}: AppendedData encoding "${f.appendedEncoding}" is not supported (raw or base64)`);
       }
