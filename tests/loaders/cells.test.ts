@@ -237,7 +237,7 @@ describe('real files', () => {
     expect(Math.abs(sum(v) / sum(volumes(corners)) - 1)).toBeLessThan(0.01);
     const faces = checkFaces(m);
     expect(faces.interior + faces.boundary).toBeGreaterThan(8 * 56786 * 2);
-  });
+  }, 120_000);
 
   it.each([
     ['Cells__HexagonalPrism.vtk', 16, 6],
@@ -285,4 +285,68 @@ describe('bad higher-order cells', () => {
     expectZError(() => finalizeMesh(one(42, 4), {}), 'INVALID_MESH', 'polyhedron cell 0 has 0 faces; a polyhedron has at least 4');
     expectZError(() => finalizeMesh(one(79, 8), {}), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 79 (Bezier hexahedron), which zsweep does not render');
   });
+});
+
+describe('cells with nodes off the lattice, and high orders', () => {
+  const vtk: Record<string, number[][]> = json('node_orders.json');
+  /** One cell of `type` whose points are VTK's parametric coordinates of its nodes, f linear. */
+  const oneCell = (type: number, pcoords: number[][]) => {
+    const points = Float64Array.from(pcoords.flat());
+    const k = pcoords.length;
+    const fv = Float64Array.from(pcoords, ([x, y, z]) => f(x, y, z));
+    return {
+      format: 'vtu' as const,
+      points,
+      cellTypes: Uint8Array.of(type),
+      offsets: Uint32Array.of(0, k),
+      connectivity: Uint32Array.from({ length: k }, (_, i) => i),
+      arrays: [{ name: 'f', association: 'point' as const, read: () => fv }],
+      warnings: [],
+      conversions: [],
+    };
+  };
+  const check = (m: MeshData, volume: number) => {
+    const v = volumes(m);
+    expect(minOf(v)).toBeGreaterThan(0);
+    expect(Math.abs(v.reduce((a, b) => a + b, 0) - volume)).toBeLessThan(1e-12);
+    for (let i = 0; i < m.report.points; i++) {
+      const [x, y, z] = m.points.subarray(3 * i, 3 * i + 3);
+      expect(Math.abs(m.scalars[i] - f(x, y, z))).toBeLessThan(1e-6);
+    }
+    checkFaces(m);
+  };
+
+  it('the 15-node Lagrange tetra: 8 tetras at its order-2 nodes, its 5 face and body nodes unused', () => {
+    const m = finalizeMesh(oneCell(71, vtk['71_n15']), {});
+    expect(m.report.cellCounts.tetra).toBe(8);
+    check(m, 1 / 6);
+    expect(m.report.conversions[0]).toBe('1 Lagrange tetrahedron cells (VTK 71) subdivided at their nodes into 8 tetra (5 face and body nodes of each left unused)');
+  });
+
+  it('the 21-node Lagrange wedge: 8 wedges at its order-2 nodes (its quad-face nodes are 17-19)', () => {
+    const m = finalizeMesh(oneCell(73, vtk['73_n21']), {});
+    expect(m.report.cellCounts.wedge).toBe(8);
+    check(m, 1 / 2);
+    expect(m.report.conversions[0]).toMatch(/into 8 wedge \(3 face and body nodes of each left unused\)$/);
+  });
+
+  it('a Lagrange tetra of order 64 (47905 nodes) gives its 64^3 tetras', () => {
+    const n = 64;
+    const m = finalizeMesh(oneCell(71, tetNodes(n).map((p) => p.map((x) => x / n))), {});
+    expect(m.report.cellCounts.tetra).toBe(n ** 3);
+    const v = volumes(m);
+    expect(minOf(v)).toBeGreaterThan(0);
+    expect(Math.abs(v.reduce((a, b) => a + b, 0) - 1 / 6)).toBeLessThan(1e-12);
+  }, 60_000);
+
+  it('a polygon face of 100000 points fans without recursion limits', () => {
+    const k = 100000;
+    const ring = (z: number) => Array.from({ length: k }, (_, i) => [Math.cos((2 * Math.PI * i) / k), Math.sin((2 * Math.PI * i) / k), z]);
+    const cell = oneCell(42, [...ring(0), ...ring(1)]);
+    const ids = Array.from({ length: k }, (_, i) => i);
+    const faces = [[...ids].reverse(), ids.map((i) => i + k), ...ids.map((i) => [i, (i + 1) % k, k + ((i + 1) % k), k + i])];
+    const m = finalizeMesh({ ...cell, polyhedra: new Map([[0, faces]]) }, {});
+    expect(m.report.cellCounts).toEqual({ tetra: 2 * (k - 2), pyramid: k, wedge: 0, hexahedron: 0 });
+    expect(minOf(volumes(m))).toBeGreaterThan(0);
+  }, 60_000);
 });

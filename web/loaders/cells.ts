@@ -84,8 +84,8 @@ interface Subdivision {
   nodes: number;
   types: Uint8Array;
   /** Start of each piece in `verts`; types.length + 1 entries. */
-  starts: Uint16Array;
-  verts: Uint16Array;
+  starts: Uint32Array;
+  verts: Uint32Array;
   derived: { ids: number[]; weights: number[] }[];
   /** For the report: file nodes the pieces do not use. */
   unused: number;
@@ -186,7 +186,7 @@ const PYRAMID_BASE_CENTRE = { ids: [0, 1, 2, 3, 5, 6, 7, 8], weights: [-0.25, -0
  */
 function pack(nodes: number, pieces: { type: number; v: number[] }[], ref: Vec[], volume: number, derived: Subdivision['derived']): Subdivision {
   const types = new Uint8Array(pieces.length);
-  const starts = new Uint16Array(pieces.length + 1);
+  const starts = new Uint32Array(pieces.length + 1);
   const verts: number[] = [];
   const used = new Uint8Array(nodes);
   let total = 0;
@@ -204,7 +204,7 @@ function pack(nodes: number, pieces: { type: number; v: number[] }[], ref: Vec[]
   });
   if (Math.abs(total - volume) > 1e-9 * volume) throw new ZSweepError('INTERNAL', `subdivision of ${nodes}-node cells covers ${total} of ${volume}`);
   const unused = nodes - used.reduce((x, y) => x + y, 0);
-  return { nodes, types, starts, verts: Uint16Array.from(verts), derived, unused };
+  return { nodes, types, starts, verts: Uint32Array.from(verts), derived, unused };
 }
 
 /** VTK's 21-node wedge puts its 2 triangle-centre nodes before the quad-face nodes of order 2. */
@@ -221,7 +221,7 @@ function buildSubdivision(type: number, h: HigherOrderType, k: number): Subdivis
   const n = h.order ?? orderOf(h.family, k);
   const nk = h.orderK ?? n;
   const lattice = h.family === 'tet' ? tetNodes(n) : h.family === 'hex' ? hexNodes(n) : wedgeNodes(n, nk);
-  const key = (p: number[]) => (p[2] * 64 + p[1]) * 64 + p[0];
+  const key = (p: number[]) => (p[2] * (n + 1) + p[1]) * (n + 1) + p[0];
   // Local id of each lattice point: the file's node, or a derived point past the file's nodes
   // for the lattice points the file does not give (face and body centres of 25, 26, 33).
   // The 15-node tetra's and 21-node wedge's extra face and body nodes lie off the lattice and
@@ -412,7 +412,8 @@ function fanToCentroid(faces: number[][], c: number, t: number, pts: Float64Arra
       emit(14, [...f, centre]);
       continue;
     }
-    const s = f.indexOf(Math.min(...f));
+    let s = 0;
+    for (let i = 1; i < f.length; i++) if (f[i] < f[s]) s = i;
     const r = [...f.slice(s), ...f.slice(0, s)];
     for (let m = 1; m + 1 < r.length; m++) emit(10, [r[0], r[m], r[m + 1], centre]);
   }

@@ -3,7 +3,8 @@
 Writes the fixtures of tests/loaders/cells*.test.ts into tests/loaders/fixtures/cells/, with
 VTK's own classes (pip install vtk; vtk 9.7.2 was used):
 
-- node_orders.json: for each higher-order cell type (and Lagrange order) zsweep subdivides,
+- node_orders.json: for each higher-order cell type (and Lagrange order; and the 15-node
+  Lagrange tetra and 21-node Lagrange wedge, keys 71_n15 and 73_n21) zsweep subdivides,
   VTK's parametric coordinates of its nodes in VTK's order (vtkCell.GetParametricCoords), so
   the node orders in web/loaders/celltypes.ts are checked against VTK, not against itself.
 - ho_<type>[_o<order>].vtu: a small block of cells of that type made by vtkCellTypeSource
@@ -73,6 +74,8 @@ def node_orders():
         out[f"73_o{o}"] = parametric(vtk.vtkLagrangeWedge, (o + 1) * (o + 1) * (o + 2) // 2)
     for o in range(1, 6):
         out[f"72_o{o}"] = parametric(vtk.vtkLagrangeHexahedron, (o + 1) ** 3)
+    out["71_n15"] = parametric(vtk.vtkLagrangeTetra, 15)
+    out["73_n21"] = parametric(vtk.vtkLagrangeWedge, 21)
     return out
 
 
