@@ -617,11 +617,17 @@ function structuredMesh(dataset: Dataset, g: Geometry, fail: (m: string) => neve
   if (!g.dims) fail(`DATASET ${dataset} has no DIMENSIONS (truncated?)`);
   const dims = g.dims;
   const npts = gridPointCount(dims);
-  if (dataset === 'STRUCTURED_GRID' && !g.points) fail('DATASET STRUCTURED_GRID has no POINTS section (truncated?)');
+  // Sections may come in any order: DIMENSIONS after the coordinates is checked here.
+  if (dataset === 'STRUCTURED_GRID') {
+    if (!g.points) fail('DATASET STRUCTURED_GRID has no POINTS section (truncated?)');
+    if (g.points.length / 3 !== npts) fail(`POINTS has ${g.points.length / 3} points, but DIMENSIONS ${dims.join(' x ')} make ${npts}`);
+  }
   if (dataset === 'RECTILINEAR_GRID') {
-    const missing = g.axes.findIndex((a) => !a);
-    if (missing >= 0) fail(`DATASET RECTILINEAR_GRID has no ${'XYZ'[missing]}_COORDINATES section (truncated?)`);
-    g.axes.forEach((a, i) => a!.length !== dims[i] && fail(`${'XYZ'[i]}_COORDINATES has ${a!.length} values, but DIMENSIONS has ${dims[i]} in ${'xyz'[i]}`));
+    for (let i = 0; i < 3; i++) {
+      const a = g.axes[i];
+      if (!a) fail(`DATASET RECTILINEAR_GRID has no ${'XYZ'[i]}_COORDINATES section (truncated?)`);
+      if (a.length !== dims[i]) fail(`${'XYZ'[i]}_COORDINATES has ${a.length} values, but DIMENSIONS has ${dims[i]} in ${'xyz'[i]}`);
+    }
   }
   if (npts > Math.max(MAX_EMPTY_GRID_POINTS, fileBytes)) {
     fail(`DIMENSIONS ${dims.join(' x ')} make ${npts} points, more than the file's ${fileBytes} bytes hold data for`);

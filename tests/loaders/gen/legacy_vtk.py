@@ -40,23 +40,21 @@ def to_unstructured(data):
     return f.GetOutput()
 
 
+def named(cls, name, ncomp=1):
+    a = cls()
+    a.SetName(name)
+    a.SetNumberOfComponents(ncomp)
+    return a
+
+
 def add_point_arrays(data, f):
     """A scalar, a vector, a 9-component tensor, a normal and a 2-component field array, from f(x, y, z)."""
     n = data.GetNumberOfPoints()
-    s = vtk.vtkFloatArray()
-    s.SetName('temperature')
-    v = vtk.vtkDoubleArray()
-    v.SetName('velocity')
-    v.SetNumberOfComponents(3)
-    t = vtk.vtkFloatArray()
-    t.SetName('stress')
-    t.SetNumberOfComponents(9)
-    nrm = vtk.vtkFloatArray()
-    nrm.SetName('normal')
-    nrm.SetNumberOfComponents(3)
-    two = vtk.vtkFloatArray()
-    two.SetName('pair')
-    two.SetNumberOfComponents(2)
+    s = named(vtk.vtkFloatArray, 'temperature')
+    v = named(vtk.vtkDoubleArray, 'velocity', 3)
+    t = named(vtk.vtkFloatArray, 'stress', 9)
+    nrm = named(vtk.vtkFloatArray, 'normal', 3)
+    two = named(vtk.vtkFloatArray, 'pair', 2)
     for i in range(n):
         x, y, z = data.GetPoint(i)
         s.InsertNextValue(f(x, y, z))
@@ -75,17 +73,12 @@ def add_point_arrays(data, f):
 
 def add_cell_arrays(data):
     n = data.GetNumberOfCells()
-    c = vtk.vtkIntArray()
-    c.SetName('material')
-    cv = vtk.vtkFloatArray()
-    cv.SetName('flux')
-    cv.SetNumberOfComponents(3)
+    c = named(vtk.vtkIntArray, 'material')
+    cv = named(vtk.vtkFloatArray, 'flux', 3)
     for i in range(n):
         c.InsertNextValue(1 + i % 3)
         cv.InsertNextTuple3(i, -i * 0.5, 2.0)
-    strain = vtk.vtkFloatArray()
-    strain.SetName('strain')
-    strain.SetNumberOfComponents(6)  # a symmetric tensor: the writer's TENSORS6
+    strain = named(vtk.vtkFloatArray, 'strain', 6)  # a symmetric tensor: the writer's TENSORS6
     for i in range(n):
         strain.InsertNextTuple([i, 1, 2, 0.5 * i, -1, 3])
     data.GetCellData().SetScalars(c)
@@ -164,9 +157,7 @@ def colors():
     """uint8 RGB scalars: the writer's COLOR_SCALARS (floats in [0, 1] in ASCII, bytes in binary)."""
     im = vtk.vtkImageData()
     im.SetDimensions(3, 3, 2)
-    c = vtk.vtkUnsignedCharArray()
-    c.SetName('rgb')
-    c.SetNumberOfComponents(3)
+    c = named(vtk.vtkUnsignedCharArray, 'rgb', 3)
     for i in range(im.GetNumberOfPoints()):
         c.InsertNextTuple3(i * 13 % 256, 255 - i * 7, 100 + i)
     im.GetPointData().SetScalars(c)
@@ -209,8 +200,7 @@ def polyhedra():
     b = [pid(0, 0, 1), pid(1, 0, 1), pid(1, 1, 1), pid(0, 1, 1)]
     add_poly([[b[0], b[3], b[2], b[1]]] + [[b[q], b[(q + 1) % 4], apex] for q in range(4)])
     ug.InsertNextCell(vtk.VTK_TETRA, 4, [pid(1, 1, 1), pid(2, 1, 1), pid(1, 2, 1), apex])
-    s = vtk.vtkFloatArray()
-    s.SetName('height')
+    s = named(vtk.vtkFloatArray, 'height')
     for i in range(ug.GetNumberOfPoints()):
         x, y, z = ug.GetPoint(i)
         s.InsertNextValue(z + 0.1 * x)
@@ -218,12 +208,23 @@ def polyhedra():
     return ug
 
 
+def read_back(path):
+    """The dataset as VTK's reader reads it, every attribute as an array."""
+    r = vtk.vtkDataSetReader()
+    r.SetFileName(path)
+    r.ReadAllScalarsOn()
+    r.ReadAllVectorsOn()
+    r.ReadAllTensorsOn()
+    r.ReadAllNormalsOn()
+    r.ReadAllColorScalarsOn()
+    r.ReadAllFieldsOn()
+    r.Update()
+    return r.GetOutput()
+
+
 def faces_as_read(name):
     """The faces of each polyhedron cell as VTK's reader sees them: {cell: [[ids...], ...]}."""
-    r = vtk.vtkUnstructuredGridReader()
-    r.SetFileName(os.path.join(OUT, name))
-    r.Update()
-    ug = r.GetOutput()
+    ug = read_back(os.path.join(OUT, name))
     out = {}
     for c in range(ug.GetNumberOfCells()):
         if ug.GetCellType(c) != vtk.VTK_POLYHEDRON:
@@ -242,14 +243,7 @@ def real_reference(folder):
     """What VTK's reader sees in the project's real legacy files (../shared/data/formats)."""
     out = {}
     for name in REAL:
-        r = vtk.vtkDataSetReader()
-        r.SetFileName(os.path.join(folder, name))
-        r.ReadAllScalarsOn()
-        r.ReadAllVectorsOn()
-        r.ReadAllColorScalarsOn()
-        r.ReadAllFieldsOn()
-        r.Update()
-        d = r.GetOutput()
+        d = read_back(os.path.join(folder, name))
         types = {}
         for c in range(d.GetNumberOfCells()):
             t = str(d.GetCellType(c))
@@ -289,15 +283,7 @@ def main():
     # The arrays as VTK's reader reads them back, for the tests' reference values.
     ref = {}
     for name in ['image_ascii.vtk', 'curvilinear_binary.vtk']:
-        r = vtk.vtkDataSetReader()
-        r.SetFileName(os.path.join(OUT, name))
-        r.ReadAllScalarsOn()
-        r.ReadAllVectorsOn()
-        r.ReadAllTensorsOn()
-        r.ReadAllNormalsOn()
-        r.ReadAllFieldsOn()
-        r.Update()
-        d = r.GetOutput()
+        d = read_back(os.path.join(OUT, name))
         arrays = {}
         for assoc, fd in (('point', d.GetPointData()), ('cell', d.GetCellData())):
             for a in range(fd.GetNumberOfArrays()):
