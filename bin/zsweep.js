@@ -9,4 +9,9 @@ if (!existsSync(cli)) {
   process.exit(1);
 }
 const { main } = await import(cli.href);
-process.exitCode = await main(process.argv.slice(2));
+const status = await main(process.argv.slice(2));
+// Exit even when something still holds the event loop (seen: the pthread module's workers after
+// the module failed to start kept the process alive), once stdout and stderr are flushed.
+const flushed = (stream) => new Promise((done) => stream.write('', done));
+await Promise.all([flushed(process.stdout), flushed(process.stderr)]);
+process.exit(status);

@@ -149,7 +149,7 @@ export async function readMesh(args: MeshArgs, extra: { arrayRanges?: boolean } 
     } catch (e) {
       // The limit holds for the mesh and its files together; openMesh names a file it cannot read.
       if (e instanceof ReadFailure && e.tooLarge) {
-        throw new ZSweepError('INVALID_ARGUMENT', `'${ref}' takes the mesh and the files it names past ${limitText(limit)}`);
+        throw new ZSweepError('INVALID_ARGUMENT', `'${ref}': the mesh and the files it names have ${limitText(limit)}`);
       }
       throw new Error(e instanceof ReadFailure ? e.reason : why(e));
     }
