@@ -157,22 +157,20 @@ describe('reading is linear in the input', () => {
     return enc(parts.join(''));
   }
 
-  function bestOf3(f: () => void): number {
-    let best = Infinity;
-    for (let r = 0; r < 3; r++) {
-      const t = performance.now();
-      f();
-      best = Math.min(best, performance.now() - t);
-    }
-    return best;
-  }
-
-  it('4x the arrays take well under 16x the time (quadratic would be 16x)', () => {
-    const small = manyArrays(5000);
+  it('8x the arrays take well under 64x the time (quadratic); best of alternating runs, for a loaded machine', () => {
+    const small = manyArrays(2500);
     const big = manyArrays(20000);
     expect(parseLegacyVtk(big).arrays.length).toBe(20000);
-    const ts = bestOf3(() => parseLegacyVtk(small));
-    const tb = bestOf3(() => parseLegacyVtk(big));
-    expect(tb / ts, `${ts.toFixed(1)} ms for ${small.length} bytes, ${tb.toFixed(1)} ms for ${big.length} bytes`).toBeLessThan(8);
+    let ts = Infinity;
+    let tb = Infinity;
+    for (let r = 0; r < 5; r++) {
+      let t = performance.now();
+      parseLegacyVtk(small);
+      ts = Math.min(ts, performance.now() - t);
+      t = performance.now();
+      parseLegacyVtk(big);
+      tb = Math.min(tb, performance.now() - t);
+    }
+    expect(tb / ts, `${ts.toFixed(1)} ms for ${small.length} bytes, ${tb.toFixed(1)} ms for ${big.length} bytes`).toBeLessThan(24);
   });
 });
