@@ -4,15 +4,7 @@
 import { expect, test, type Page } from '@playwright/test';
 import fs from 'node:fs';
 import path from 'node:path';
-import { REPO, canvasImage, compare, fullFrameAfter, fullFrames, openDemo } from './helpers';
-
-const state = (page: Page) =>
-  page.evaluate(() => ({
-    fileName: window.__zsweep.viewer.loadReport?.fileName,
-    tf: window.__zsweep.viewer.transferFunction,
-    camera: window.__zsweep.viewer.camera,
-    loads: window.__zsweep.loads,
-  }));
+import { REPO, canvasImage, compare, fullFrameAfter, fullFrames, openDemo, shownState as state } from './helpers';
 
 test.beforeEach(async ({ page }) => {
   await openDemo(page, 'size=160&dataset=spx');

@@ -44,6 +44,15 @@ export async function openDemo(page: Page, query: string): Promise<void> {
   await waitForFullFrames(page, 1);
 }
 
+/** What a failed load must leave as it was: the mesh, TF and camera shown, and the load count. */
+export const shownState = (page: Page) =>
+  page.evaluate(() => ({
+    fileName: window.__zsweep.viewer.loadReport?.fileName,
+    tf: window.__zsweep.viewer.transferFunction,
+    camera: window.__zsweep.viewer.camera,
+    loads: window.__zsweep.loads,
+  }));
+
 /** Waits until the demo has drawn at least n full-resolution frames in total. */
 export async function waitForFullFrames(page: Page, n: number): Promise<void> {
   await page.waitForFunction((k) => window.__zsweep.fullFrames >= k, n);

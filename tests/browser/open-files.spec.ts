@@ -4,18 +4,9 @@
 import { expect, test, type Page } from '@playwright/test';
 import fs from 'node:fs';
 import path from 'node:path';
-import { REPO, canvasImage, compare, coverage, fullFrameAfter, fullFrames, openDemo, viewerImage } from './helpers';
+import { REPO, canvasImage, compare, coverage, fullFrameAfter, fullFrames, openDemo, shownState as state, viewerImage } from './helpers';
 
 const FORMATS = path.resolve(REPO, '../shared/data/formats');
-const FIXTURES = path.join(REPO, 'tests/browser/fixtures/series');
-
-const state = (page: Page) =>
-  page.evaluate(() => ({
-    fileName: window.__zsweep.viewer.loadReport?.fileName,
-    tf: window.__zsweep.viewer.transferFunction,
-    camera: window.__zsweep.viewer.camera,
-    loads: window.__zsweep.loads,
-  }));
 
 const errorCount = (page: Page) => page.evaluate(() => window.__zsweep.errors.length);
 const loads = (page: Page) => page.evaluate(() => window.__zsweep.loads);
