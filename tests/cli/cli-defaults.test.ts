@@ -48,6 +48,25 @@ LOOKUP_TABLE default
 0 1 2 3 4
 `;
 
+/** A tetrahedron and a flat one on its base (zero volume: the core's warning). */
+const FLAT_VTK = `# vtk DataFile Version 3.0
+a tet and a flat tet
+ASCII
+DATASET UNSTRUCTURED_GRID
+POINTS 5 float
+0 0 0  1 0 0  0 1 0  0 0 1  1 1 0
+CELLS 2 10
+4 0 1 2 3
+4 0 1 2 4
+CELL_TYPES 2
+10
+10
+POINT_DATA 5
+SCALARS t float 1
+LOOKUP_TABLE default
+0 1 2 3 4
+`;
+
 /** One quadratic tetrahedron (VTK 24) with a vector array. */
 const QUADRATIC_VTK = `# vtk DataFile Version 3.0
 quadratic tetra
@@ -190,5 +209,15 @@ describe('warnings on stderr', () => {
     expect(info.status).toBe(0);
     expect(info.stderr.split('\n').filter((l) => l.startsWith('warning: '))).toEqual(expected);
     for (const w of mesh.report.warnings) expect(info.stdout).toContain(`  ${w}`);
+  });
+
+  test('the core\'s report: a zero-volume cell is a "warning:" line of render', () => {
+    writeFileSync(join(dir, 'flat.vtk'), FLAT_VTK);
+    const res = run(['render', 'flat.vtk', '--out', 'f.png', '--size', '16', '16', '--stats', 'stats.json']);
+    expect(res.status).toBe(0);
+    const stats = JSON.parse(readFileSync(join(dir, 'stats.json'), 'utf8'));
+    expect(stats.coreLoadReport.zeroVolumeCells).toBe(1);
+    expect(res.stderr).toMatch(/^warning: 1 of 2 cells have zero volume and add nothing to the image$/m);
+    expect(errorLines(res.stderr).filter((l) => !l.startsWith('default --'))).toEqual([]);
   });
 });

@@ -70,8 +70,10 @@ function toPng(rgba: Uint8ClampedArray, width: number, height: number): Buffer {
 
 /** The core's findings that change the picture, as warnings (the loaders' come with the mesh). */
 function coreWarnings(r: CoreLoadReport): string[] {
-  const w: string[] = [];
-  if (r.zeroVolumeCells > 0) w.push(`${r.zeroVolumeCells} of ${r.cells} cells have zero volume and add nothing to the image`);
+  // The wrapper's own warnings (zero volume, cells that cancel) where it gives them (`warnings` is new in its report).
+  const given = (r as CoreLoadReport & { warnings?: string[] }).warnings;
+  const w = given ? [...given] : [];
+  if (!given && r.zeroVolumeCells > 0) w.push(`${r.zeroVolumeCells} of ${r.cells} cells have zero volume and add nothing to the image`);
   if (r.invertedCellsReordered > 0) w.push(`${r.invertedCellsReordered} of ${r.cells} cells have their vertices in inverted order; the core reordered them (the image is unaffected)`);
   return w;
 }
