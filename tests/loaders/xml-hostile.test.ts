@@ -4,12 +4,14 @@
  * before allocating, an out-of-range id in a Piece is reported as written with its piece,
  * NumberOfPoints="" and huge UInt64 header words are clear errors.
  */
+import { readdirSync, readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
 import { zlibSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { ZSweepError } from '../../web/core/errors';
 import { loadMesh } from '../../web/loaders/index';
 import { lineOfStats } from '../../web/loaders/xml';
-import { enc, expectZError } from './helpers';
+import { enc, expectZError, FIXTURES } from './helpers';
 
 /** An ascii .vtu of `n` Pieces, one tetrahedron each, with a point scalar. */
 function manyPieces(n: number, badPiece = -1): Uint8Array {
@@ -132,5 +134,35 @@ describe('smaller findings', () => {
   it('loadMesh(null) and loadMesh(bytes, null) are ZSweepErrors or load', () => {
     expect(() => loadMesh(null as unknown as Uint8Array)).toThrow(ZSweepError);
     expect(loadMesh(manyPieces(1), null).report.cells).toBe(1);
+  });
+});
+
+describe('fuzz: cut and corrupted VTK-written files give a mesh or a ZSweepError, nothing else', () => {
+  const dir = resolve(FIXTURES, 'xml');
+  const files = readdirSync(dir).filter((f) => /\.(vtu|vti|vts|vtr)$/.test(f));
+  /** A small deterministic generator (xorshift32), so a failure can be replayed. */
+  const rng = (seed: number) => () => ((seed ^= seed << 13), (seed ^= seed >>> 17), (seed ^= seed << 5), (seed >>> 0) / 2 ** 32);
+
+  it.each(files)('%s', (name) => {
+    const good = new Uint8Array(readFileSync(resolve(dir, name)));
+    const rand = rng(0x9e3779b9 ^ good.length);
+    const cases: Uint8Array[] = [];
+    for (let k = 1; k <= 24; k++) cases.push(good.subarray(0, Math.floor((good.length * k) / 25)));
+    for (let k = 0; k < 40; k++) {
+      const b = good.slice();
+      for (let n = 1 + Math.floor(rand() * 4); n > 0; n--) b[Math.floor(rand() * b.length)] = Math.floor(rand() * 256);
+      cases.push(b);
+    }
+    let errors = 0;
+    for (const b of cases) {
+      try {
+        loadMesh(b, { fileName: name });
+      } catch (e) {
+        if (!(e instanceof ZSweepError)) throw new Error(`${name}: not a ZSweepError: ${String(e)}`);
+        expect(e.message.length).toBeLessThan(600);
+        errors++;
+      }
+    }
+    expect(errors).toBeGreaterThanOrEqual(20); // the cut files at least
   });
 });
