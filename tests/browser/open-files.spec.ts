@@ -230,3 +230,63 @@ test('a quadratic mesh offers "corners only", which reads it again as linear cel
   await loaded(page, n3);
   await expect(page.locator('#corners-field')).toBeHidden();
 });
+
+test('a dropped folder is walked (webkitGetAsEntry, readEntries in batches) and its collection opens', async ({ page }) => {
+  // Chromium gives entries only for drops from the system; this drop carries stand-in entries
+  // with the FileSystemEntry interface the demo walks, over the real fixture files.
+  const names = ['blocks.vtm', 'blocks/blocks_0.vtu', 'blocks/blocks_1.vtu', 'block.pvtu', 'block_0.vtu', 'block_1.vtu'];
+  const files = names.map((n) => ({ path: n, b64: fs.readFileSync(path.join(PIECES, n)).toString('base64') }));
+  const n = await loads(page);
+  await page.evaluate((list) => {
+    type Node = { name: string; children?: Map<string, Node>; file?: File };
+    const root: Node = { name: 'pieces', children: new Map() };
+    for (const f of list) {
+      const parts = f.path.split('/');
+      let dir = root;
+      for (const p of parts.slice(0, -1)) {
+        if (!dir.children!.has(p)) dir.children!.set(p, { name: p, children: new Map() });
+        dir = dir.children!.get(p)!;
+      }
+      const name = parts[parts.length - 1];
+      dir.children!.set(name, { name, file: new File([Uint8Array.from(atob(f.b64), (c) => c.charCodeAt(0))], name) });
+    }
+    const entry = (node: Node, parent: string): unknown => {
+      const fullPath = `${parent}/${node.name}`;
+      if (node.file) return { isFile: true, isDirectory: false, name: node.name, fullPath, file: (ok: (f: File) => void) => setTimeout(() => ok(node.file!)) };
+      const kids = [...node.children!.values()].map((c) => entry(c, fullPath));
+      return {
+        isFile: false,
+        isDirectory: true,
+        name: node.name,
+        fullPath,
+        // Two entries a batch, then an empty batch, as browsers hand out large folders.
+        createReader: () => {
+          let at = 0;
+          return { readEntries: (ok: (e: unknown[]) => void) => setTimeout(() => ok(kids.slice(at, (at += 2)))) };
+        },
+      };
+    };
+    const dt = new DataTransfer();
+    const fakeItems = [{ kind: 'file', webkitGetAsEntry: () => entry(root, '') }];
+    Object.defineProperty(dt, 'items', { value: fakeItems });
+    document.getElementById('drop-zone')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, files);
+  await loaded(page, n);
+  const report = await page.evaluate(() => window.__zsweep.lastLoad!);
+  expect([report.fileName, report.mesh.format, report.mesh.cellCounts.hexahedron]).toEqual(['blocks.vtm', 'vtm', 54]);
+});
+
+test('the scalar menu offers a vector as its magnitude and components; picking one reads it', async ({ page }) => {
+  const n = await loads(page);
+  await page.getByLabel('Dataset').selectOption('multicomb');
+  await loaded(page, n);
+  const labels = await page.locator('#scalar option').allTextContents();
+  expect(labels).toEqual(expect.arrayContaining(['Density', 'Momentum (Magnitude)', 'Momentum (X)', 'Momentum (Y)', 'Momentum (Z)', 'StagnationEnergy']));
+  const n2 = await loads(page);
+  await page.locator('#scalar').selectOption('Momentum (Magnitude)');
+  await loaded(page, n2);
+  const report = await page.evaluate(() => window.__zsweep.lastLoad!);
+  expect(report.mesh.scalarName).toBe('Momentum (Magnitude)');
+  expect(report.scalarRange[1]).toBeGreaterThan(report.scalarRange[0]);
+  expect(coverage(await viewerImage(page))).toBeGreaterThan(0.05);
+});
