@@ -14,7 +14,13 @@ import { parseGmsh } from '../../web/loaders/gmsh';
 import { FIXTURES, readFixture } from './helpers';
 
 /** Gmsh type -> [node count, dimension, VTK type] for the types the random meshes use. */
-const TYPES: Record<number, [number, number, number]> = { 4: [4, 3, 10], 5: [8, 3, 12], 6: [6, 3, 13], 7: [5, 3, 14], 2: [3, 2, 5] };
+const TYPES: Record<number, [number, number, number]> = {
+  4: [4, 3, 10],
+  5: [8, 3, 12],
+  6: [6, 3, 13],
+  7: [5, 3, 14],
+  2: [3, 2, 5],
+};
 
 interface Mesh {
   tags: number[];
@@ -153,7 +159,12 @@ function writeGmsh(m: Mesh, e: Encoding): Uint8Array {
     o.text(`${b ? '\n' : ''}$End${kind}\n`);
   };
   view('NodeData', 'p', m.tags, m.nodeData);
-  view('ElementData', 'c', m.cells.map((c) => c.tag), m.cellData);
+  view(
+    'ElementData',
+    'c',
+    m.cells.map((c) => c.tag),
+    m.cellData,
+  );
   return o.bytes();
 }
 
@@ -173,24 +184,30 @@ const meshArb = (maxTag: number): fc.Arbitrary<Mesh> =>
         points: fc.array(value, { minLength: 3 * np, maxLength: 3 * np }),
         nodeData: fc.array(value, { minLength: np, maxLength: np }),
         cellList: fc.array(
-          fc.constantFrom(4, 5, 6, 7, 2).chain((type) =>
-            fc.array(fc.integer({ min: 0, max: np - 1 }), { minLength: TYPES[type][0], maxLength: TYPES[type][0] }).map((nodes) => ({ type, nodes })),
-          ),
+          fc
+            .constantFrom(4, 5, 6, 7, 2)
+            .chain((type) =>
+              fc
+                .array(fc.integer({ min: 0, max: np - 1 }), { minLength: TYPES[type][0], maxLength: TYPES[type][0] })
+                .map((nodes) => ({ type, nodes })),
+            ),
           { minLength: 1, maxLength: 12 },
         ),
       }),
     )
     .chain((r) =>
-      fc.record({
-        cellTags: tagsArb(r.cellList.length, 2 ** 31 - 1),
-        cellData: fc.array(value, { minLength: r.cellList.length, maxLength: r.cellList.length }),
-      }).map(({ cellTags, cellData }) => ({
-        tags: r.tags,
-        points: r.points,
-        nodeData: r.nodeData,
-        cells: r.cellList.map((c, i) => ({ ...c, tag: cellTags[i] })),
-        cellData,
-      })),
+      fc
+        .record({
+          cellTags: tagsArb(r.cellList.length, 2 ** 31 - 1),
+          cellData: fc.array(value, { minLength: r.cellList.length, maxLength: r.cellList.length }),
+        })
+        .map(({ cellTags, cellData }) => ({
+          tags: r.tags,
+          points: r.points,
+          nodeData: r.nodeData,
+          cells: r.cellList.map((c, i) => ({ ...c, tag: cellTags[i] })),
+          cellData,
+        })),
     );
 
 const ENCODINGS: Encoding[] = [
@@ -214,7 +231,9 @@ describe('Gmsh round trip', () => {
           expect(Array.from(p.connectivity)).toEqual(m.cells.flatMap((c) => c.nodes));
           expect(Array.from(p.arrays.find((a) => a.name === 'p')!.read())).toEqual(m.nodeData);
           expect(Array.from(p.arrays.find((a) => a.name === 'c')!.read())).toEqual(m.cellData);
-          expect(Array.from(p.arrays.find((a) => a.name === 'gmsh:geometrical')!.read())).toEqual(m.cells.map((c) => TYPES[c.type][1]));
+          expect(Array.from(p.arrays.find((a) => a.name === 'gmsh:geometrical')!.read())).toEqual(
+            m.cells.map((c) => TYPES[c.type][1]),
+          );
           expect(p.warnings).toEqual([]);
         }),
         { numRuns: 150 },
@@ -241,7 +260,7 @@ function tryLoad(bytes: Uint8Array, what: string): void {
     const p = parseGmsh(bytes, {});
     for (const a of p.arrays) a.read();
   } catch (e) {
-    if (!(e instanceof ZSweepError)) throw new Error(`${what}: ${String(e)}`);
+    if (!(e instanceof ZSweepError)) throw new Error(`${what}: ${String(e)}`, { cause: e });
   }
   expect(performance.now() - t0, what).toBeLessThan(2000);
 }
@@ -262,7 +281,10 @@ describe('Gmsh damaged files', () => {
     fc.assert(
       fc.property(
         fc.constantFrom(...files),
-        fc.array(fc.tuple(fc.double({ min: 0, max: 1, maxExcluded: true, noNaN: true }), fc.integer({ min: 0, max: 255 })), { minLength: 1, maxLength: 8 }),
+        fc.array(fc.tuple(fc.double({ min: 0, max: 1, maxExcluded: true, noNaN: true }), fc.integer({ min: 0, max: 255 })), {
+          minLength: 1,
+          maxLength: 8,
+        }),
         (f, flips) => {
           const b = readFixture(`gmsh/${f}`).slice();
           for (const [where, v] of flips) b[Math.floor(where * b.length)] = v;

@@ -14,6 +14,8 @@ import { enc, expectZError, FIXTURES, readFixture, readPublic } from './helpers'
 
 const KINDS = ['tet', 'hex', 'prism', 'pyr'] as const;
 const ORDERS = ['o1', 'o2', 'o2i'] as const;
+/** Complete third and fourth orders: VTK's Lagrange cells. */
+const HIGHER = ['tet_o3', 'tet_o4', 'hex_o3'];
 const ENCODINGS = ['2.2_ascii', '2.2_bin', '4.1_ascii', '4.1_bin'] as const;
 const VARIANTS = KINDS.flatMap((k) => ORDERS.filter((o) => !(k === 'tet' && o === 'o2i')).map((o) => `${k}_${o}`));
 
@@ -46,7 +48,16 @@ function vtkWeights(corners: number, r: number, s: number, t: number): number[] 
     case 6:
       return [(1 - r - s) * (1 - t), r * (1 - t), s * (1 - t), (1 - r - s) * t, r * t, s * t];
     default:
-      return [(1 - r) * (1 - s) * (1 - t), r * (1 - s) * (1 - t), r * s * (1 - t), (1 - r) * s * (1 - t), (1 - r) * (1 - s) * t, r * (1 - s) * t, r * s * t, (1 - r) * s * t];
+      return [
+        (1 - r) * (1 - s) * (1 - t),
+        r * (1 - s) * (1 - t),
+        r * s * (1 - t),
+        (1 - r) * s * (1 - t),
+        (1 - r) * (1 - s) * t,
+        r * (1 - s) * t,
+        r * s * t,
+        (1 - r) * s * t,
+      ];
   }
 }
 
@@ -57,11 +68,11 @@ function expectClose(a: ArrayLike<number>, b: ArrayLike<number>, what: string): 
   expect(worst, what).toBeLessThan(1e-14);
 }
 
-const CORNERS: Record<number, number> = { 10: 4, 24: 4, 12: 8, 25: 8, 29: 8, 13: 6, 26: 6, 32: 6, 14: 5, 27: 5 };
+const CORNERS: Record<number, number> = { 10: 4, 24: 4, 71: 4, 12: 8, 25: 8, 29: 8, 72: 8, 13: 6, 26: 6, 32: 6, 14: 5, 27: 5 };
 
 describe('Gmsh node orders', () => {
   it('equal the permutations derived from gmsh and VTK reference elements', () => {
-    expect(Object.keys(ORDERS_JSON).length).toBe(11);
+    expect(Object.keys(ORDERS_JSON).length).toBe(14);
     for (const [type, o] of Object.entries(ORDERS_JSON)) {
       const k = gmshElementKind(Number(type));
       expect(k.vtk, `VTK type of Gmsh ${type}`).toBe(o.vtk);
@@ -71,13 +82,14 @@ describe('Gmsh node orders', () => {
 
   // The boxes have flat faces and straight edges, so every node of a second-order cell lies at
   // the trilinear (collapsed, for pyramids) interpolation of its corners at VTK's parametric point.
-  for (const v of VARIANTS.filter((x) => !x.endsWith('o1'))) {
+  for (const v of [...VARIANTS.filter((x) => !x.endsWith('o1')), ...HIGHER]) {
     it(`${v}: every node of every volume cell is where VTK places it`, () => {
       const p = parse(`${v}_4.1_bin`);
-      const byVtk = new Map(Object.values(ORDERS_JSON).map((o) => [o.vtk, o]));
+      // by VTK type and node count (the Lagrange tetrahedra of orders 3 and 4 share a type)
+      const byVtk = new Map(Object.values(ORDERS_JSON).map((o) => [`${o.vtk}:${o.perm.length}`, o]));
       let checked = 0;
       for (let c = 0; c < p.cellTypes.length; c++) {
-        const o = byVtk.get(p.cellTypes[c]);
+        const o = byVtk.get(`${p.cellTypes[c]}:${p.offsets[c + 1] - p.offsets[c]}`);
         if (!o || o.perm.length === CORNERS[o.vtk]) continue;
         const ids = p.connectivity.subarray(p.offsets[c], p.offsets[c + 1]);
         expect(ids.length).toBe(o.perm.length);
@@ -98,7 +110,7 @@ describe('Gmsh node orders', () => {
 });
 
 describe('Gmsh fixtures', () => {
-  for (const v of [...VARIANTS, 'pyr_o1_part2']) {
+  for (const v of [...VARIANTS, ...HIGHER, 'pyr_o1_part2']) {
     it(`${v}: the four encodings read to the same mesh and arrays`, () => {
       const ps = ENCODINGS.map((e) => parse(`${v}_${e}`));
       const ref = ps[0];
@@ -110,26 +122,35 @@ describe('Gmsh fixtures', () => {
         expectClose(p.points, ref.points, `${what} points`);
         // 4.1 lists elements by entity, 2.2 by tag: compare cells as sets of (type, nodes)
         const cells = (q: ParsedMesh): string[] =>
-          Array.from(q.cellTypes, (t, c) => `${t}:${Array.from(q.connectivity.subarray(q.offsets[c], q.offsets[c + 1])).join(',')}`).sort();
+          Array.from(
+            q.cellTypes,
+            (t, c) => `${t}:${Array.from(q.connectivity.subarray(q.offsets[c], q.offsets[c + 1])).join(',')}`,
+          ).sort();
         expect(cells(p), `${what} cells`).toEqual(cells(ref));
-        expect(p.arrays.map((a) => [a.name, a.association, a.components ?? 1])).toEqual(ref.arrays.map((a) => [a.name, a.association, a.components ?? 1]));
+        expect(p.arrays.map((a) => [a.name, a.association, a.components ?? 1])).toEqual(
+          ref.arrays.map((a) => [a.name, a.association, a.components ?? 1]),
+        );
         for (const a of ref.arrays.filter((x) => x.association === 'point')) {
           expectClose(array(p, a.name), a.read(), `${what} ${a.name}`);
         }
-        expect(p.timeSteps).toEqual([{ index: 0, time: 0 }, { index: 1, time: 0.5 }]);
+        expect(p.timeSteps).toEqual([
+          { index: 0, time: 0 },
+          { index: 1, time: 0.5 },
+        ]);
         expect(p.timeStep).toBe(1);
         expect(p.blocks).toEqual(ref.blocks);
       }
     });
   }
 
-  for (const v of [...VARIANTS, 'pyr_o1_part2']) {
+  for (const v of [...VARIANTS, ...HIGHER, 'pyr_o1_part2']) {
     for (const e of ['2.2_ascii', '4.1_bin']) {
-      it(`${v}_${e}: node data is f at the nodes in both steps, the vector is the position`, () => {
+      it(`${v}_${e}: node data is f at the nodes in both steps, the vector "v" is the position`, () => {
         for (const step of [0, 1]) {
           const p = parse(`${v}_${e}`, step);
           const fv = array(p, 'f');
-          const vv = array(p, 'v');
+          // the higher-order files hold "f" only (see the generator)
+          const vv = HIGHER.includes(v) ? p.points : array(p, 'v');
           const n = p.points.length / 3;
           expect(fv.length).toBe(n);
           for (let i = 0; i < n; i++) {
@@ -198,7 +219,7 @@ describe('Gmsh fixtures', () => {
 
   // End to end through finalizeMesh: needs cells.ts to render each cell type (quadratic cells
   // are subdivided there); a type it does not render yet skips its variant.
-  for (const v of VARIANTS) {
+  for (const v of [...VARIANTS, ...HIGHER]) {
     it(`${v}: loadMesh renders f at every output point`, (ctx) => {
       let d;
       try {
@@ -270,33 +291,56 @@ describe('Gmsh hand-written files', () => {
 
   it('other MSH versions are refused in one line', () => {
     for (const v of ['4.0', '3.0', '4.2', '1.0']) {
-      expectZError(() => parseGmsh(enc(`$MeshFormat\n${v} 0 8\n$EndMeshFormat\n`), {}), 'UNSUPPORTED_FORMAT', `MSH version '${v}' is not read`);
+      expectZError(
+        () => parseGmsh(enc(`$MeshFormat\n${v} 0 8\n$EndMeshFormat\n`), {}),
+        'UNSUPPORTED_FORMAT',
+        `MSH version '${v}' is not read`,
+      );
     }
     expectZError(() => parseGmsh(enc('$NOD\n1\n1 0 0 0\n$ENDNOD\n'), {}), 'PARSE_ERROR', 'MSH 1.0 starts with $NOD');
   });
 
   it('unknown sections are skipped by their end marker', () => {
-    const extra = '$Periodic\n1\n$EndNodes garbage\n$EndPeriodic\n$Comments\n$EndComments\n$GhostElements\n0\n$EndGhostElements\n';
+    const extra =
+      '$Periodic\n1\n$EndNodes garbage\n$EndPeriodic\n$Comments\n$EndComments\n$GhostElements\n0\n$EndGhostElements\n';
     const p = parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], extra)), {});
     expect(p.cellTypes.length).toBe(1);
-    expectZError(() => parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], '$Periodic\n1\n')), {}), 'PARSE_ERROR', 'Gmsh $Periodic', 'truncated: the file ends before $EndPeriodic');
+    expectZError(
+      () => parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], '$Periodic\n1\n')), {}),
+      'PARSE_ERROR',
+      'Gmsh $Periodic',
+      'truncated: the file ends before $EndPeriodic',
+    );
   });
 
   it('higher-order volume elements are refused with their type named', () => {
-    const s = HEAD22 + '$Nodes\n1\n1 0 0 0\n$EndNodes\n$Elements\n1\n1 29 0' + ' 1'.repeat(20) + '\n$EndElements\n';
-    expectZError(() => parseGmsh(enc(s), {}), 'UNSUPPORTED_FORMAT', 'Gmsh element type 29 (20-node tetrahedron (order 3)) is not read');
-    expectZError(() => parseGmsh(enc(s.replace(' 29 ', ' 250 ')), {}), 'UNSUPPORTED_FORMAT', 'unknown Gmsh element type 250');
+    const s = HEAD22 + '$Nodes\n1\n1 0 0 0\n$EndNodes\n$Elements\n1\n1 31 0' + ' 1'.repeat(56) + '\n$EndElements\n';
+    expectZError(
+      () => parseGmsh(enc(s), {}),
+      'UNSUPPORTED_FORMAT',
+      'Gmsh element type 31 (56-node tetrahedron (order 5)) is not read',
+    );
+    expectZError(() => parseGmsh(enc(s.replace(' 31 ', ' 250 ')), {}), 'UNSUPPORTED_FORMAT', 'unknown Gmsh element type 250');
   });
 
   it('a truncated file names the section', () => {
     const s = tet41([1, 2, 3, 4]);
     const cut = s.indexOf('0 1 0\n');
     expectZError(() => parseGmsh(enc(s.slice(0, cut)), {}), 'PARSE_ERROR', 'Gmsh $Nodes', 'truncated');
-    expectZError(() => parseGmsh(enc(s.slice(0, s.indexOf('$EndElements'))), {}), 'PARSE_ERROR', 'Gmsh $Elements', 'before $EndElements');
+    expectZError(
+      () => parseGmsh(enc(s.slice(0, s.indexOf('$EndElements'))), {}),
+      'PARSE_ERROR',
+      'Gmsh $Elements',
+      'before $EndElements',
+    );
   });
 
   it('huge counts are refused before allocating', () => {
-    expectZError(() => parseGmsh(enc(HEAD22 + '$Nodes\n4000000000\n1 0 0 0\n$EndNodes\n'), {}), 'PARSE_ERROR', 'number of nodes 4000000000 is more than');
+    expectZError(
+      () => parseGmsh(enc(HEAD22 + '$Nodes\n4000000000\n1 0 0 0\n$EndNodes\n'), {}),
+      'PARSE_ERROR',
+      'number of nodes 4000000000 is more than',
+    );
     const h = HEAD41 + '$Nodes\n1 4000000000 1 4000000000\n';
     expectZError(() => parseGmsh(enc(h), {}), 'PARSE_ERROR', 'Gmsh $Nodes', 'the number of nodes 4000000000 is more than the');
   });
@@ -306,7 +350,11 @@ describe('Gmsh hand-written files', () => {
       `$NodeData\n1\n"s"\n1\n${time}\n3\n${step}\n1\n4\n1 ${k}\n2 ${k}\n3 ${k}\n4 ${k}\n$EndNodeData\n`;
     const s = tet41([1, 2, 3, 4], [1, 2, 3, 4], view(0, 0, 10) + view(3, 2.5, 20) + view(7, 4, 30));
     const last = parseGmsh(enc(s), {});
-    expect(last.timeSteps).toEqual([{ index: 0, time: 0 }, { index: 1, time: 2.5 }, { index: 2, time: 4 }]);
+    expect(last.timeSteps).toEqual([
+      { index: 0, time: 0 },
+      { index: 1, time: 2.5 },
+      { index: 2, time: 4 },
+    ]);
     expect(last.timeStep).toBe(2);
     expect(Array.from(last.arrays[0].read())).toEqual([30, 30, 30, 30]);
     expect(Array.from(parseGmsh(enc(s), { timeStep: 1 }).arrays[0].read())).toEqual([20, 20, 20, 20]);
@@ -317,7 +365,10 @@ describe('Gmsh hand-written files', () => {
     const extra = '$NodeData\n1\n"s"\n1\n0\n3\n0\n1\n4\n1 1\n2 2\n3 3\n8 1\n$EndNodeData\n';
     const q = parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], extra)), {});
     expect(Array.from(q.arrays[0].read())).toEqual([1, 2, 3, 0]);
-    expect(q.warnings).toEqual(["NodeData 's': 1 values for nodes the file does not have were ignored", "NodeData 's' has no value for 1 nodes: they get 0"]);
+    expect(q.warnings).toEqual([
+      "NodeData 's': 1 values for nodes the file does not have were ignored",
+      "NodeData 's' has no value for 1 nodes: they get 0",
+    ]);
     const part = '$NodeData\n1\n"s"\n1\n0\n3\n0\n1\n1\n2 5\n$EndNodeData\n';
     const p = parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], part)), {});
     expect(Array.from(p.arrays[0].read())).toEqual([0, 5, 0, 0]);

@@ -28,8 +28,9 @@ interface ElementKind {
 }
 
 /**
- * Gmsh element types zsweep reads (GmshDefines.h), with the VTK cell each becomes. The
- * 14-node pyramid has no VTK cell: it is read as the 13-node one (its base centre unused).
+ * Gmsh element types zsweep reads (GmshDefines.h), with the VTK cell each becomes: complete
+ * third- and fourth-order cells are VTK's Lagrange cells. The 14-node pyramid has no VTK
+ * cell: it is read as the 13-node one (its base centre unused).
  * Higher-order curves and faces pass as VTK's Lagrange cells, unordered: they are left out.
  */
 const GMSH_TO_VTK: Readonly<Record<number, ElementKind>> = {
@@ -50,6 +51,12 @@ const GMSH_TO_VTK: Readonly<Record<number, ElementKind>> = {
   23: { nodes: 15, vtk: 69, dim: 2 },
   24: { nodes: 15, vtk: 69, dim: 2 },
   25: { nodes: 21, vtk: 69, dim: 2 },
+  36: { nodes: 16, vtk: 70, dim: 2 },
+  37: { nodes: 25, vtk: 70, dim: 2 },
+  38: { nodes: 36, vtk: 70, dim: 2 },
+  39: { nodes: 12, vtk: 70, dim: 2 },
+  40: { nodes: 16, vtk: 70, dim: 2 },
+  41: { nodes: 20, vtk: 70, dim: 2 },
   4: { nodes: 4, vtk: 10, dim: 3 },
   5: { nodes: 8, vtk: 12, dim: 3 },
   6: { nodes: 6, vtk: 13, dim: 3 },
@@ -66,14 +73,40 @@ const GMSH_TO_VTK: Readonly<Record<number, ElementKind>> = {
   13: { nodes: 18, vtk: 32, dim: 3, perm: [0, 1, 2, 3, 4, 5, 6, 9, 7, 12, 14, 13, 8, 10, 11, 15, 17, 16] },
   19: { nodes: 13, vtk: 27, dim: 3, perm: [0, 1, 2, 3, 4, 5, 8, 10, 6, 7, 9, 11, 12] },
   14: { nodes: 14, vtk: 27, dim: 3, perm: [0, 1, 2, 3, 4, 5, 8, 10, 6, 7, 9, 11, 12] },
+  // 20-node tetrahedron (order 3)
+  29: {
+    nodes: 20,
+    vtk: 71,
+    dim: 3,
+    perm: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 11, 10, 15, 14, 13, 12, 17, 19, 18, 16],
+  },
+  // 35-node tetrahedron (order 4)
+  30: {
+    nodes: 35,
+    vtk: 71,
+    dim: 3,
+    perm: [
+      0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 15, 14, 13, 21, 20, 19, 18, 17, 16, 25, 26, 27, 33, 31, 32, 28, 29, 30, 22, 23,
+      24, 34,
+    ],
+  },
+  // 64-node hexahedron (order 3)
+  92: {
+    nodes: 64,
+    vtk: 72,
+    dim: 3,
+    perm: [
+      0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 14, 15, 19, 18, 10, 11, 24, 25, 28, 29, 31, 30, 26, 27, 12, 13, 16, 17, 20, 21, 22, 23, 40,
+      43, 41, 42, 44, 45, 47, 46, 36, 37, 39, 38, 49, 48, 50, 51, 32, 35, 33, 34, 52, 53, 55, 54, 56, 57, 59, 58, 60, 61, 63, 62,
+    ],
+  },
 };
+
+const MAX_NODES = Math.max(...Object.values(GMSH_TO_VTK).map((k) => k.nodes));
 
 /** Higher-order volume elements, named in the refusal. */
 const HIGHER_ORDER: Readonly<Record<number, string>> = {
-  29: '20-node tetrahedron (order 3)',
-  30: '35-node tetrahedron (order 4)',
   31: '56-node tetrahedron (order 5)',
-  92: '64-node hexahedron (order 3)',
   93: '125-node hexahedron (order 4)',
   90: '40-node prism (order 3)',
   91: '75-node prism (order 4)',
@@ -88,7 +121,7 @@ export function gmshElementKind(type: number): ElementKind {
   throw new ZSweepError(
     'UNSUPPORTED_FORMAT',
     high
-      ? `Gmsh element type ${type} (${high}) is not read: zsweep reads linear and second-order volume elements`
+      ? `Gmsh element type ${type} (${high}) is not read: zsweep reads volume elements of order 1 and 2, tetrahedra of order 3 and 4, hexahedra of order 3`
       : `unknown Gmsh element type ${type}`,
   );
 }
@@ -186,7 +219,8 @@ class Reader {
   /** A count written in text, at most `max` (what the bytes left can hold). */
   count(what: string, max: number): number {
     const v = this.s.count(what);
-    if (v > max) this.s.fail(`${what} ${v} is more than the ${this.s.remaining} bytes left can hold: the file is truncated or corrupt`);
+    if (v > max)
+      this.s.fail(`${what} ${v} is more than the ${this.s.remaining} bytes left can hold: the file is truncated or corrupt`);
     return v;
   }
 
@@ -221,7 +255,8 @@ class Reader {
   /** A binary size_t that must be a count the bytes left can hold, each item `bytes` long. */
   sizeCount(what: string, bytesEach: number): number {
     const v = this.size();
-    if (v * bytesEach > this.s.remaining) this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
+    if (v * bytesEach > this.s.remaining)
+      this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
     return v;
   }
 
@@ -229,7 +264,8 @@ class Reader {
   i32Count(what: string, bytesEach: number): number {
     const v = this.i32();
     if (v < 0) this.s.fail(`negative count of ${what}: ${v}`);
-    if (v * bytesEach > this.s.remaining) this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
+    if (v * bytesEach > this.s.remaining)
+      this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
     return v;
   }
 
@@ -465,7 +501,12 @@ function blockHeader4(r: Reader, what: string, max: number): [number, number, nu
     r.need(12 + r.sizeT, `a ${what} block header`);
     return [r.i32(), r.i32(), r.i32(), r.size()];
   }
-  return [r.int(`the dimension of a ${what} block`), r.int(`the entity tag of a ${what} block`), r.int(`the third number of a ${what} block`), r.count(`the number of ${what}s in a block`, max)];
+  return [
+    r.int(`the dimension of a ${what} block`),
+    r.int(`the entity tag of a ${what} block`),
+    r.int(`the third number of a ${what} block`),
+    r.count(`the number of ${what}s in a block`, max),
+  ];
 }
 
 function readNodes4(r: Reader): Nodes {
@@ -505,7 +546,7 @@ class ElementBuilder {
   readonly e: Elements;
   private conn = new GrowU32();
   private k = 0;
-  private readonly raw = new Float64Array(32);
+  private readonly raw = new Float64Array(MAX_NODES);
 
   constructor(
     n: number,
@@ -604,12 +645,14 @@ function readElements2(r: Reader, nodes: Nodes): Elements {
 function readElements4(r: Reader, nodes: Nodes, st: FileState): Elements {
   const b = r.binary;
   const { blocks, n } = sectionHeader4(r, 'element');
-  if (n * (b ? 2 * r.sizeT : 4) > r.s.remaining) r.s.fail(`truncated: ${n} elements cannot fit in the ${r.s.remaining} bytes left`);
+  if (n * (b ? 2 * r.sizeT : 4) > r.s.remaining)
+    r.s.fail(`truncated: ${n} elements cannot fit in the ${r.s.remaining} bytes left`);
   const out = new ElementBuilder(n, nodes);
   for (let k = 0; k < blocks; k++) {
     const [dim, entityTag, type, m] = blockHeader4(r, 'element', n);
     const kind = gmshElementKind(type);
-    if (m > n - out.count) r.s.fail(`element block ${k + 1} has ${m} elements; ${n - out.count} are left of the ${n} the header announces`);
+    if (m > n - out.count)
+      r.s.fail(`element block ${k + 1} has ${m} elements; ${n - out.count} are left of the ${n} the header announces`);
     const key = entityKey(dim, entityTag);
     const physical = st.entityPhysical.get(key) ?? 0;
     const entity = st.entityParent.get(key) ?? entityTag;
@@ -645,7 +688,8 @@ function readView(r: Reader, kind: View['kind']): View {
   if (ncomp < 1 || ncomp > 1024) s.fail(`${kind} '${name}' has ${ncomp} components`);
   const b = r.binary;
   const minEntry = b ? (kind === 'ElementNodeData' ? 8 : 4 + 8 * ncomp) : 2 * (1 + ncomp);
-  if (n < 0 || n * minEntry > s.remaining) s.fail(`truncated: ${n} values of '${name}' cannot fit in the ${s.remaining} bytes left`);
+  if (n < 0 || n * minEntry > s.remaining)
+    s.fail(`truncated: ${n} values of '${name}' cannot fit in the ${s.remaining} bytes left`);
   if (b) s.restOfLine();
   const tags = new Float64Array(n);
   if (kind !== 'ElementNodeData') {
@@ -663,7 +707,8 @@ function readView(r: Reader, kind: View['kind']): View {
     if (b) r.need(8, `the values of '${name}'`);
     tags[i] = b ? r.i32() : r.int('an element tag');
     const m = b ? r.i32() : r.int('a node count');
-    if (m < 0 || m * ncomp * (b ? 8 : 2) > s.remaining) s.fail(`truncated: element ${tags[i]} of '${name}' has ${m} nodes of values`);
+    if (m < 0 || m * ncomp * (b ? 8 : 2) > s.remaining)
+      s.fail(`truncated: element ${tags[i]} of '${name}' has ${m} nodes of values`);
     for (let j = 0; j < m * ncomp; j++) grow.push(b ? r.f64() : s.number(`a value of '${name}'`));
     valueStart[i + 1] = grow.length;
   }
@@ -679,7 +724,14 @@ function readSections(bytes: Uint8Array): FileState {
     throw new ZSweepError('PARSE_ERROR', `Gmsh: the file starts with ${showToken(first)}, not $MeshFormat${hint}`);
   }
   r.section('$MeshFormat');
-  const st: FileState = { version: readMeshFormat(r), entityPhysical: new Map(), entityParent: new Map(), physicalNames: [], views: [], warnings: [] };
+  const st: FileState = {
+    version: readMeshFormat(r),
+    entityPhysical: new Map(),
+    entityParent: new Map(),
+    physicalNames: [],
+    views: [],
+    warnings: [],
+  };
   r.end('MeshFormat');
   for (;;) {
     r.s.skipWs();
@@ -789,7 +841,8 @@ function fillAtNodes(parts: View[], elements: Elements, map: TagMap, nodes: numb
       }
       const kind = GMSH_TO_VTK[elements.gmshTypes[c]];
       const m = (start[i + 1] - start[i]) / ncomp;
-      if (m !== kind.nodes) invalid(`ElementNodeData '${v.name}' has ${m} node values for element ${v.tags[i]}, which has ${kind.nodes} nodes`);
+      if (m !== kind.nodes)
+        invalid(`ElementNodeData '${v.name}' has ${m} node values for element ${v.tags[i]}, which has ${kind.nodes} nodes`);
       const perm = kind.perm;
       const first = elements.offsets[c];
       const used = elements.offsets[c + 1] - first;
@@ -806,7 +859,13 @@ function fillAtNodes(parts: View[], elements: Elements, map: TagMap, nodes: numb
 }
 
 /** One array per view kind and name, at step number `step` (see partsAt). */
-function viewArrays(st: FileState, nodes: Nodes, elements: Elements, step: number | undefined, out: Pick<ParsedMesh, 'warnings' | 'conversions'>): ScalarArrayInfo[] {
+function viewArrays(
+  st: FileState,
+  nodes: Nodes,
+  elements: Elements,
+  step: number | undefined,
+  out: Pick<ParsedMesh, 'warnings' | 'conversions'>,
+): ScalarArrayInfo[] {
   const groups = new Map<string, View[]>();
   for (const v of st.views) {
     const key = `${v.kind}\u0000${v.name}`;
@@ -829,13 +888,16 @@ function viewArrays(st: FileState, nodes: Nodes, elements: Elements, step: numbe
           ? fillByTag(parts, elementsByTag(), elements.n)
           : fillAtNodes(parts, elements, elementsByTag(), nodes.tags.length);
     const what = onNodes ? 'node' : 'element';
-    if (filled.unknown > 0) out.warnings.push(`${kind} '${name}': ${filled.unknown} values for ${what}s the file does not have were ignored`);
+    if (filled.unknown > 0)
+      out.warnings.push(`${kind} '${name}': ${filled.unknown} values for ${what}s the file does not have were ignored`);
     let missing = 0;
     for (let j = 0; j < filled.hits.length; j++) {
       if (filled.hits[j] === 0 && (onNodes || GMSH_TO_VTK[elements.gmshTypes[j]].dim === 3)) missing++;
     }
-    if (missing > 0) out.warnings.push(`${kind} '${name}' has no value for ${missing} ${onNodes ? 'nodes' : 'volume elements'}: they get 0`);
-    if (kind === 'ElementNodeData') out.conversions.push(`ElementNodeData '${name}' averaged at each node over the elements around it`);
+    if (missing > 0)
+      out.warnings.push(`${kind} '${name}' has no value for ${missing} ${onNodes ? 'nodes' : 'volume elements'}: they get 0`);
+    if (kind === 'ElementNodeData')
+      out.conversions.push(`ElementNodeData '${name}' averaged at each node over the elements around it`);
     arrays.push({ name, association: onNodes ? 'point' : 'cell', components: ncomp, read: () => filled.values });
   }
   return arrays;
@@ -865,7 +927,10 @@ export function parseGmsh(bytes: Uint8Array, opts: { timeStep?: number }): Parse
     { name: 'gmsh:geometrical', association: 'cell', read: () => e.entity },
   );
   const pyr14 = e.gmshTypes.reduce((k, t) => (t === 14 ? k + 1 : k), 0);
-  if (pyr14 > 0) out.conversions.push(`${pyr14} 14-node pyramids read as 13-node ones (VTK has no 14-node pyramid; the base-centre node is unused)`);
+  if (pyr14 > 0)
+    out.conversions.push(
+      `${pyr14} 14-node pyramids read as 13-node ones (VTK has no 14-node pyramid; the base-centre node is unused)`,
+    );
   return {
     format: 'msh',
     points: st.nodes.points,

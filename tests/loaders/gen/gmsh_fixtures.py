@@ -3,7 +3,9 @@
 Writes the Gmsh fixtures of tests/loaders/gmsh*.test.ts into tests/loaders/fixtures/gmsh/,
 with the gmsh Python API (pip install gmsh vtk; gmsh 4.15.2 and vtk 9.7.2 were used):
 
-- node_orders.json: for each 3D Gmsh element type zsweep reads, the VTK cell type and the
+- node_orders.json: for each 3D Gmsh element type zsweep reads (linear, second order, and
+  the complete third- and fourth-order tetrahedra and third-order hexahedra; gmsh 4.15.2 gives
+  no reference element for third-order prisms), the VTK cell type and the
   permutation vtk[i] = gmsh[perm[i]], derived here from both programs' own reference
   elements (gmsh.model.mesh.getElementProperties, vtkCell.GetParametricCoords): each node is
   matched by its weights on the cell's corners, so the table in web/loaders/gmsh.ts is checked
@@ -11,6 +13,7 @@ with the gmsh Python API (pip install gmsh vtk; gmsh 4.15.2 and vtk 9.7.2 were u
 - one small mesh of each kind (tet, hex, prism, pyr: a hex layer under a free volume, where
   gmsh makes pyramids), each in order 1, order 2 and order 2 incomplete (serendipity), each
   written as MSH 2.2 and 4.1, ASCII and binary: <kind>_o<order>[i]_<version>_<ascii|bin>.msh;
+  the tet mesh in orders 3 and 4 and the hex mesh in order 3 (VTK's Lagrange cells; "f" only);
   and the pyramid mesh of order 1 in 2 partitions (pyr_o1_part2_*: $PartitionedEntities).
   Every file has the views below appended (gmsh.view.write), in the same encoding:
   NodeData "f" = 1 + 2x - 3y + 0.5z at time 0 and 2f at time 0.5 (two time steps),
@@ -69,6 +72,29 @@ def vtk_weights(shape, r, s, t):
     return [(1-t)*(1-r)*(1-s), (1-t)*r*(1-s), (1-t)*r*s, (1-t)*(1-r)*s, t]
 
 
+def lagrange(cls, n, order=None):
+    """A VTK Lagrange cell of n points (order given for hexahedra and wedges)."""
+    def make():
+        cell = cls()
+        cell.GetPointIds().SetNumberOfIds(n)
+        cell.GetPoints().SetNumberOfPoints(n)
+        for i in range(n):
+            cell.GetPointIds().SetId(i, i)
+        if order:
+            cell.SetOrder(order, order, order)
+        cell.Initialize()
+        return cell
+    return make
+
+
+# Complete higher orders: VTK's Lagrange cells.
+VTK_OF.update({
+    29: lagrange(vtk.vtkLagrangeTetra, 20), 30: lagrange(vtk.vtkLagrangeTetra, 35),
+    92: lagrange(vtk.vtkLagrangeHexahedron, 64, 3),
+})
+SHAPE.update({29: "tet", 30: "tet", 92: "hex"})
+
+
 def node_orders():
     orders = {}
     for g, cls in VTK_OF.items():
@@ -123,12 +149,14 @@ def build(kind):
     gmsh.model.addPhysicalGroup(2, [surf], 3, "a face")
 
 
-def add_views(kind):
+def add_views(kind, order):
     tags, coords, _ = gmsh.model.mesh.getNodes()
     xyz = [coords[3*i:3*i+3] for i in range(len(tags))]
     f = gmsh.view.add("f")
     gmsh.view.addModelData(f, 0, kind, "NodeData", list(tags), [[field_f(*c)] for c in xyz], time=0.0)
     gmsh.view.addModelData(f, 1, kind, "NodeData", list(tags), [[2 * field_f(*c)] for c in xyz], time=0.5)
+    if order > 2:  # each view brings its interpolation matrices, large at these orders
+        return [f]
     v = gmsh.view.add("v")
     gmsh.view.addModelData(v, 0, kind, "NodeData", list(tags), [list(c) for c in xyz], numComponents=3)
     etypes, etags, enodes = gmsh.model.mesh.getElements(3)
@@ -161,7 +189,7 @@ def write_all(kind, order, incomplete, partitions=0):
         gmsh.model.mesh.setOrder(order)
     if partitions:
         gmsh.model.mesh.partition(partitions)
-    views = add_views(kind)
+    views = add_views(kind, order)
     for version in (2.2, 4.1):
         for binary in (0, 1):
             gmsh.option.setNumber("Mesh.MshFileVersion", version)
@@ -188,6 +216,9 @@ def main():
         write_all(kind, 2, False)
         if kind != "tet":  # a 10-node tetrahedron is complete already
             write_all(kind, 2, True)
+    write_all("tet", 3, False)
+    write_all("tet", 4, False)
+    write_all("hex", 3, False)
     write_all("pyr", 1, False, partitions=2)
     gmsh.finalize()
 
