@@ -160,9 +160,33 @@ describe('fuzz: cut and corrupted VTK-written files give a mesh or a ZSweepError
       } catch (e) {
         if (!(e instanceof ZSweepError)) throw new Error(`${name}: not a ZSweepError: ${String(e)}`);
         expect(e.message.length).toBeLessThan(600);
+        expect(e.message).not.toContain('\n');
         errors++;
       }
     }
     expect(errors).toBeGreaterThanOrEqual(20); // the cut files at least
+  });
+});
+
+describe('fuzz: corrupted collection files', () => {
+  const dir = resolve(FIXTURES, 'xml');
+  const rng = (seed: number) => () => ((seed ^= seed << 13), (seed ^= seed >>> 17), (seed ^= seed << 5), (seed >>> 0) / 2 ** 32);
+  it.each(['wavelet.pvti', 'wavelet.pvts', 'wavelet.pvtr', 'wavelet.pvtu', 'blocks.vtm', 'series.pvd'])('%s', (name) => {
+    const good = new Uint8Array(readFileSync(resolve(dir, name)));
+    const related = new Map(readdirSync(dir, { recursive: true }).map(String).filter((f) => /\.vt[uisr]$/.test(f)).map((f) => [f.replace(/\\/g, '/'), new Uint8Array(readFileSync(resolve(dir, f)))]));
+    const rand = rng(0x85ebca6b ^ good.length);
+    let errors = 0;
+    for (let k = 0; k < 60; k++) {
+      const b = k < 20 ? good.subarray(0, Math.floor((good.length * (k + 1)) / 21)) : good.slice();
+      if (k >= 20) for (let n = 1 + Math.floor(rand() * 3); n > 0; n--) b[Math.floor(rand() * b.length)] = Math.floor(rand() * 256);
+      try {
+        loadMesh(b, { fileName: name, related });
+      } catch (e) {
+        if (!(e instanceof ZSweepError)) throw new Error(`${name}: not a ZSweepError: ${String(e)}`);
+        expect(e.message).not.toContain('\n');
+        errors++;
+      }
+    }
+    expect(errors).toBeGreaterThanOrEqual(15);
   });
 });

@@ -53,6 +53,14 @@ function decodeEntities(s: string): string {
   });
 }
 
+/**
+ * XML's attribute-value normalization (a tab, CR or LF becomes a space), extended to control
+ * characters written as character references: values reach messages, which are one line.
+ */
+function normalizeValue(s: string): string {
+  return /[\x00-\x1f\x7f]/.test(s) ? s.replace(/[\x00-\x1f\x7f]/g, ' ') : s;
+}
+
 function isNameByte(c: number): boolean {
   return (c >= 65 && c <= 90) || (c >= 97 && c <= 122) || (c >= 48 && c <= 57) || c === 95 || c === 45 || c === 46 || c === 58;
 }
@@ -186,7 +194,10 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
       while (q < n && b[q] !== quote) q++;
       if (q >= n) fail(`unterminated value of attribute ${aname} in <${name}>`, v0);
       if (q - v0 > MAX_XML_VALUE) fail(`attribute ${aname} of <${name}> is ${q - v0} bytes long, more than ${MAX_XML_VALUE}`, v0);
-      attrs[aname] = decodeEntities(latin1(b, v0, q));
+      for (let i = v0; i < q; i++) {
+        if (b[i] < 32 && !isWs(b[i])) fail(`attribute ${aname} of <${name}> holds the control byte ${showToken(String.fromCharCode(b[i]))}`, i);
+      }
+      attrs[aname] = normalizeValue(decodeEntities(latin1(b, v0, q)));
       q++;
     }
     const el: XmlElement = { name, attrs, children: [], start, textStart: q, textEnd: q };
