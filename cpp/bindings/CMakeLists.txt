@@ -42,7 +42,7 @@ set(ZSWEEP_WASM_EXPORTS
   _zs_create _zs_destroy _zs_last_error_code _zs_last_error_message
   _zs_set_mesh _zs_get_load_report _zs_set_transfer_function _zs_set_camera
   _zs_set_options _zs_render _zs_rgba8 _zs_rgba_float _zs_width _zs_height
-  _zs_get_stats _zs_max_threads _malloc _free)
+  _zs_get_stats _zs_max_threads _zs_layout_json _malloc _free)
 list(JOIN ZSWEEP_WASM_EXPORTS "," ZSWEEP_WASM_EXPORTS_CSV)
 
 set(ZSWEEP_PRE_JS ${CMAKE_CURRENT_SOURCE_DIR}/node_shim.pre.js)

@@ -16,11 +16,15 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
+#include <initializer_list>
 #include <exception>
 #include <new>
 #include <stdexcept>
 #include <string>
 
+#include "integrate/integrate.h"
+#include "zsweep/limits.h"
 #include "zsweep/zsweep.h"
 
 namespace {
@@ -28,31 +32,131 @@ namespace {
 using zsweep::Status;
 using zsweep::StatusCode;
 
-// Bump when the layout of an exported array (stats, load report, camera) or a
-// function's parameters change. 3: zs_set_options takes a memory budget.
-constexpr uint32_t kAbiVersion = 3;
+// Bump when a function's parameters change. The f64 arrays (stats, load
+// report, camera) are checked by name instead: zs_layout_json lists their
+// fields in order, and web/core/abi.ts must list the same (renderer.ts refuses
+// a module whose layout differs). 4: layouts by name, zs_layout_json.
+constexpr uint32_t kAbiVersion = 4;
 
-// zs_get_stats writes these f64 values, in this order:
-//  0 preprocess_ms   1 render_ms        2 sort_ms        3 order_reused (0/1)
-//  4 faces_projected 5 intersections    6 max_list_length
-//  7 threshold_doublings                8 final_k        9 compositing_passes
-// 10 cells_kept     11 cells_total  12..15 insertion_depth_histogram[0..3]
-// 16 peak_memory_bytes
-// 17 cells_skipped_invisible  18 cells_skipped_offscreen  19 faces_skipped_invisible
-// 20 threads_used  21 collect_ms  22 bin_ms  23 tiles_ms
-constexpr uint32_t kStatsFields = 24;
+// The one table of each f64 array: X(name as JS reads it, value). zs_get_stats
+// writes these from `s` (RenderStats) in this order.
+#define ZS_STATS_FIELDS(X)                                                      \
+  X(preprocessMs, s.preprocess_ms)                                              \
+  X(renderMs, s.render_ms)                                                      \
+  X(sortMs, s.sort_ms)                                                          \
+  X(orderReused, s.order_reused ? 1.0 : 0.0)                                    \
+  X(facesProjected, double(s.faces_projected))                                  \
+  X(intersections, double(s.intersections))                                     \
+  X(maxListLength, double(s.max_list_length))                                   \
+  X(thresholdDoublings, double(s.threshold_doublings))                          \
+  X(finalK, double(s.final_k))                                                  \
+  X(compositingPasses, double(s.compositing_passes))                            \
+  X(cellsKept, double(s.cells_kept))                                            \
+  X(cellsTotal, double(s.cells_total))                                          \
+  X(insertionDepth0, double(s.insertion_depth_histogram[0]))                    \
+  X(insertionDepth1, double(s.insertion_depth_histogram[1]))                    \
+  X(insertionDepth2, double(s.insertion_depth_histogram[2]))                    \
+  X(insertionDepth3, double(s.insertion_depth_histogram[3]))                    \
+  X(peakMemoryBytes, double(s.peak_memory_bytes))                               \
+  X(cellsSkippedInvisible, double(s.cells_skipped_invisible))                   \
+  X(cellsSkippedOffscreen, double(s.cells_skipped_offscreen))                   \
+  X(facesSkippedInvisible, double(s.faces_skipped_invisible))                   \
+  X(threadsUsed, double(s.threads_used))                                        \
+  X(collectMs, s.collect_ms)                                                    \
+  X(binMs, s.bin_ms)                                                            \
+  X(tilesMs, s.tiles_ms)
 
-// zs_get_load_report (and zs_set_mesh's report_out) write, in this order:
-//  0 points  1 cells  2 tetra  3 pyramids  4 wedges  5 hexahedra
-//  6 inverted_cells_reordered  7 zero_volume_cells  8 collapsed_triangles_dropped
-//  9 triangles  10 boundary_triangles  11 boundary_vertices  12 cells_kept
-// 13 preprocess_ms
-constexpr uint32_t kLoadReportFields = 14;
+// zs_get_load_report (and zs_set_mesh's report_out) write these from `r` (LoadReport).
+#define ZS_LOAD_REPORT_FIELDS(X)                                                \
+  X(points, double(r.points))                                                   \
+  X(cells, double(r.cells))                                                     \
+  X(tetra, double(r.tetra))                                                     \
+  X(pyramids, double(r.pyramids))                                               \
+  X(wedges, double(r.wedges))                                                   \
+  X(hexahedra, double(r.hexahedra))                                             \
+  X(invertedCellsReordered, double(r.inverted_cells_reordered))                 \
+  X(zeroVolumeCells, double(r.zero_volume_cells))                               \
+  X(collapsedTrianglesDropped, double(r.collapsed_triangles_dropped))           \
+  X(triangles, double(r.triangles))                                             \
+  X(boundaryTriangles, double(r.boundary_triangles))                            \
+  X(boundaryVertices, double(r.boundary_vertices))                              \
+  X(cellsKept, double(r.cells_kept))                                            \
+  X(preprocessMs, r.preprocess_ms)                                              \
+  X(cellsVolume, r.cells_volume)                                                \
+  X(enclosedVolume, r.enclosed_volume)
 
-// zs_set_camera reads these f64 values, in this order:
-//  0..2 eye  3..5 target  6..8 up  9 projection (0 orthographic, 1 perspective)
-// 10 height (orthographic)  11 fovy in degrees (perspective)
-constexpr uint32_t kCameraFields = 12;
+// zs_set_camera reads these into `c` (Camera); projection: 0 orthographic, 1 perspective.
+#define ZS_CAMERA_FIELDS(X) \
+  X(eyeX, c.eye[0])         \
+  X(eyeY, c.eye[1])         \
+  X(eyeZ, c.eye[2])         \
+  X(targetX, c.target[0])   \
+  X(targetY, c.target[1])   \
+  X(targetZ, c.target[2])   \
+  X(upX, c.up[0])           \
+  X(upY, c.up[1])           \
+  X(upZ, c.up[2])           \
+  X(projection, proj)       \
+  X(height, c.height)       \
+  X(fovy, c.fovy)
+
+// The RenderOptions defaults the JS side starts from, from `o` (RenderOptions{}).
+#define ZS_OPTION_DEFAULTS(X)      \
+  X(width, o.width)                \
+  X(height, o.height)              \
+  X(integrator, int(o.integrator)) \
+  X(backgroundR, o.background[0])  \
+  X(backgroundG, o.background[1])  \
+  X(backgroundB, o.background[2])  \
+  X(initialK, o.initial_k)         \
+  X(reuseOrder, o.reuse_order)     \
+  X(threads, o.threads)            \
+  X(skipInvisible, o.skip_invisible) \
+  X(memoryBudgetBytes, o.memory_budget_bytes)
+
+#define ZS_COUNT(name, value) +1
+constexpr uint32_t kStatsFields = 0 ZS_STATS_FIELDS(ZS_COUNT);
+constexpr uint32_t kLoadReportFields = 0 ZS_LOAD_REPORT_FIELDS(ZS_COUNT);
+constexpr uint32_t kCameraFields = 0 ZS_CAMERA_FIELDS(ZS_COUNT);
+#undef ZS_COUNT
+
+// {"abiVersion":N,"stats":[names],"loadReport":[names],"camera":[names],
+//  "limits":{name:value},"defaults":{name:value}}: what JS checks itself against.
+std::string layoutJson() {
+  std::string j = "{\"abiVersion\":" + std::to_string(kAbiVersion);
+  const auto list = [&j](const char* key, std::initializer_list<const char*> names) {
+    j += std::string(",\"") + key + "\":[";
+    bool first = true;
+    for (const char* n : names) {
+      j += std::string(first ? "\"" : ",\"") + n + "\"";
+      first = false;
+    }
+    j += "]";
+  };
+#define ZS_NAME(name, value) #name,
+  list("stats", {ZS_STATS_FIELDS(ZS_NAME)});
+  list("loadReport", {ZS_LOAD_REPORT_FIELDS(ZS_NAME)});
+  list("camera", {ZS_CAMERA_FIELDS(ZS_NAME)});
+#undef ZS_NAME
+  const auto number = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
+  std::string sep = "";
+  j += ",\"limits\":{";
+#define ZS_LIMIT(name, value, what) j += sep + "\"" #name "\":" + number(value), sep = ",";
+  ZSWEEP_LIMITS(ZS_LIMIT)
+#undef ZS_LIMIT
+  const zsweep::RenderOptions o;
+  sep = "";
+  j += "},\"defaults\":{";
+#define ZS_DEFAULT(name, value) j += sep + "\"" #name "\":" + number(double(value)), sep = ",";
+  ZS_OPTION_DEFAULTS(ZS_DEFAULT)
+#undef ZS_DEFAULT
+  j += "}}";
+  return j;
+}
 
 struct Handle {
   zsweep::Renderer renderer;
@@ -112,23 +216,10 @@ int32_t guarded(Handle* h, F&& f) {
 }
 
 void writeReport(const zsweep::LoadReport& r, double* out) {
-  const double v[kLoadReportFields] = {
-      double(r.points),
-      double(r.cells),
-      double(r.tetra),
-      double(r.pyramids),
-      double(r.wedges),
-      double(r.hexahedra),
-      double(r.inverted_cells_reordered),
-      double(r.zero_volume_cells),
-      double(r.collapsed_triangles_dropped),
-      double(r.triangles),
-      double(r.boundary_triangles),
-      double(r.boundary_vertices),
-      double(r.cells_kept),
-      r.preprocess_ms,
-  };
-  for (uint32_t i = 0; i < kLoadReportFields; ++i) out[i] = v[i];
+  uint32_t i = 0;
+#define ZS_WRITE(name, value) out[i++] = value;
+  ZS_LOAD_REPORT_FIELDS(ZS_WRITE)
+#undef ZS_WRITE
 }
 
 }  // namespace
@@ -139,6 +230,13 @@ EMSCRIPTEN_KEEPALIVE uint32_t zs_abi_version() { return kAbiVersion; }
 EMSCRIPTEN_KEEPALIVE uint32_t zs_stats_fields() { return kStatsFields; }
 EMSCRIPTEN_KEEPALIVE uint32_t zs_load_report_fields() { return kLoadReportFields; }
 EMSCRIPTEN_KEEPALIVE uint32_t zs_camera_fields() { return kCameraFields; }
+
+// The layouts, limits and option defaults as JSON (layoutJson), NUL-terminated,
+// valid for the module's life.
+EMSCRIPTEN_KEEPALIVE const char* zs_layout_json() {
+  static const std::string j = layoutJson();
+  return j.c_str();
+}
 
 // Most threads a render uses: 1 in the single-thread module; in the pthread
 // module the calling thread plus the Workers started with it (a Worker started
@@ -173,7 +271,7 @@ EMSCRIPTEN_KEEPALIVE const char* zs_last_error_message(const Handle* h) {
 
 // The arrays belong to the caller and may be freed as soon as this returns
 // (the core copies what it keeps). report_out, if not null, receives
-// kLoadReportFields values on success.
+// kLoadReportFields values (ZS_LOAD_REPORT_FIELDS) on success.
 EMSCRIPTEN_KEEPALIVE int32_t zs_set_mesh(Handle* h, const double* points, const float* scalars,
                                          uint32_t num_points, const uint8_t* cell_types,
                                          uint32_t num_cells, const uint32_t* connectivity,
@@ -210,6 +308,8 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_transfer_function(Handle* h, const double* p
                                                       double scale) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
   if (n && !points) return fail(h, StatusCode::InvalidArgument, "transfer function pointer is null");
+  if (n > zsweep::limits::maxTransferFunctionPoints)  // before allocating n points
+    return fail(h, StatusCode::InvalidTransferFunction, zsweep::tooManyTFPoints(n).c_str());
   return guarded(h, [&] {
     zsweep::TransferFunction tf;
     tf.points.resize(n);
@@ -222,25 +322,19 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_transfer_function(Handle* h, const double* p
   });
 }
 
-// values: kCameraFields f64 values, layout above.
+// values: kCameraFields f64 values, ZS_CAMERA_FIELDS above.
 EMSCRIPTEN_KEEPALIVE int32_t zs_set_camera(Handle* h, const double* values) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
   if (!values) return fail(h, StatusCode::InvalidArgument, "camera pointer is null");
-  const double proj = values[9];
-  if (proj != 0.0 && proj != 1.0)
-    return fail(h, StatusCode::InvalidCamera, "camera projection must be 0 or 1");
-  return guarded(h, [&] {
-    zsweep::Camera c;
-    for (int i = 0; i < 3; ++i) {
-      c.eye[i] = values[i];
-      c.target[i] = values[3 + i];
-      c.up[i] = values[6 + i];
-    }
-    c.projection = proj == 0.0 ? zsweep::Projection::Orthographic : zsweep::Projection::Perspective;
-    c.height = values[10];
-    c.fovy = values[11];
-    return h->renderer.setCamera(c);
-  });
+  zsweep::Camera c;
+  double proj = 0;
+  uint32_t i = 0;
+#define ZS_READ(name, value) value = values[i++];
+  ZS_CAMERA_FIELDS(ZS_READ)
+#undef ZS_READ
+  if (proj != 0.0 && proj != 1.0) return fail(h, StatusCode::InvalidCamera, "camera projection must be 0 or 1");
+  c.projection = proj == 0.0 ? zsweep::Projection::Orthographic : zsweep::Projection::Perspective;
+  return guarded(h, [&] { return h->renderer.setCamera(c); });
 }
 
 EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t height,
@@ -283,37 +377,14 @@ EMSCRIPTEN_KEEPALIVE const float* zs_rgba_float(const Handle* h) {
 EMSCRIPTEN_KEEPALIVE int32_t zs_width(const Handle* h) { return h ? h->renderer.width() : 0; }
 EMSCRIPTEN_KEEPALIVE int32_t zs_height(const Handle* h) { return h ? h->renderer.height() : 0; }
 
-// out: kStatsFields f64 values, layout above.
+// out: kStatsFields f64 values, ZS_STATS_FIELDS above.
 EMSCRIPTEN_KEEPALIVE void zs_get_stats(const Handle* h, double* out) {
   if (!h || !out) return;
   const zsweep::RenderStats& s = h->renderer.stats();
-  const double v[kStatsFields] = {
-      s.preprocess_ms,
-      s.render_ms,
-      s.sort_ms,
-      s.order_reused ? 1.0 : 0.0,
-      double(s.faces_projected),
-      double(s.intersections),
-      double(s.max_list_length),
-      double(s.threshold_doublings),
-      double(s.final_k),
-      double(s.compositing_passes),
-      double(s.cells_kept),
-      double(s.cells_total),
-      double(s.insertion_depth_histogram[0]),
-      double(s.insertion_depth_histogram[1]),
-      double(s.insertion_depth_histogram[2]),
-      double(s.insertion_depth_histogram[3]),
-      double(s.peak_memory_bytes),
-      double(s.cells_skipped_invisible),
-      double(s.cells_skipped_offscreen),
-      double(s.faces_skipped_invisible),
-      double(s.threads_used),
-      s.collect_ms,
-      s.bin_ms,
-      s.tiles_ms,
-  };
-  for (uint32_t i = 0; i < kStatsFields; ++i) out[i] = v[i];
+  uint32_t i = 0;
+#define ZS_WRITE(name, value) out[i++] = value;
+  ZS_STATS_FIELDS(ZS_WRITE)
+#undef ZS_WRITE
 }
 
 }  // extern "C"

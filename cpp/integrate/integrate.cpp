@@ -10,6 +10,7 @@
 
 #include "integrate/special.h"
 #include "integrate/split.h"
+#include "zsweep/limits.h"
 
 namespace zsweep {
 
@@ -27,9 +28,19 @@ std::string pointError(size_t i, const char* what, double v) {
 
 }  // namespace
 
+std::string tooManyTFPoints(double n) {
+  char buf[160];
+  // Exact integration walks every point a segment crosses: the cost grows with the count.
+  std::snprintf(buf, sizeof buf, "transfer function has %.0f points, more than the limit of %.0f", n,
+                limits::maxTransferFunctionPoints);
+  return buf;
+}
+
 Status TFTable::build(const TransferFunction& tf, TFTable* out) {
   const auto bad = [](std::string m) { return Status::error(StatusCode::InvalidTransferFunction, std::move(m)); };
   if (tf.points.empty()) return bad("transfer function has no points");
+  if (double(tf.points.size()) > limits::maxTransferFunctionPoints)
+    return bad(tooManyTFPoints(double(tf.points.size())));
   if (!std::isfinite(tf.scale) || tf.scale < 0) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "transfer function scale must be finite and >= 0 (%.17g)", tf.scale);

@@ -10,6 +10,9 @@ namespace zsweep {
 // linearSegmentWeights past the series (max(a, b) > special::kSeriesMax, NaN, huge).
 void thickSegmentWeights(double a, double b, double* wf, double* wb, double* zeta);
 
+// The message refusing a transfer function of n points (limits::maxTransferFunctionPoints).
+std::string tooManyTFPoints(double n);
+
 // The state carried along one ray.
 struct RayAccum {
   double r = 0, g = 0, b = 0;  // accumulated colour C

@@ -64,10 +64,31 @@ const char* typeName(uint8_t t) {
 
 Status invalid(std::string m) { return Status::error(StatusCode::InvalidMesh, std::move(m)); }
 
-std::string fmtG(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+// Volume inside the boundary triangles (outward by their cells, relative to
+// the box centre): the cells' volume unless cells overlap and cancel, since
+// the inside of a ray is decided by its boundary crossings.
+double enclosedVolume(const Mesh& m) {
+  const double o[3] = {(m.bounds[0] + m.bounds[1]) * 0.5, (m.bounds[2] + m.bounds[3]) * 0.5,
+                       (m.bounds[4] + m.bounds[5]) * 0.5};
+  double vol = 0;
+  uint32_t tri[kMaxCellTriangles][3];
+  for (size_t k = 0; k < m.kept.size(); ++k) {
+    const uint16_t mask = m.kept_boundary_mask[k];
+    if (!mask) continue;
+    const uint32_t c = m.kept[k];
+    const int n = cellTriangles(*cellFaces(m.cell_types[c]), m.cellVertices(c), tri);
+    double cell = 0;
+    for (int t = 0; t < n; ++t) {
+      if (!(mask >> t & 1)) continue;
+      double q[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) q[i][j] = m.points[3 * size_t(tri[t][i]) + j] - o[j];
+      cell += q[0][0] * (q[1][1] * q[2][2] - q[1][2] * q[2][1]) - q[0][1] * (q[1][0] * q[2][2] - q[1][2] * q[2][0]) +
+              q[0][2] * (q[1][0] * q[2][1] - q[1][1] * q[2][0]);
+    }
+    vol += cell * outwardSign(m.cell_types[c]) / 6.0;
+  }
+  return vol;
 }
 
 Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
@@ -162,6 +183,7 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
       }
       ext = std::max(ext, hi - lo);
     }
+    rep.cells_volume += std::fabs(vol);
     if (std::fabs(vol) <= 1e-12 * ext * ext * ext) {
       ++rep.zero_volume_cells;
     } else if (vol < 0) {
@@ -316,6 +338,7 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
     }
   }
 
+  rep.enclosed_volume = enclosedVolume(m);
   rep.points = np;
   rep.cells = nc;
   rep.triangles = unique_tris;
@@ -329,6 +352,12 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
 }
 
 }  // namespace
+
+std::string fmtG(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
 double cellSignedVolume(uint8_t type, const uint32_t* v, const double* points) {
   const CellFaces* cf = cellFaces(type);

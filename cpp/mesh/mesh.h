@@ -6,7 +6,10 @@
 #include <cstdint>
 #include <vector>
 
+#include <string>
+
 #include "mesh/cell_faces.h"
+#include "zsweep/limits.h"
 #include "zsweep/zsweep.h"
 
 namespace zsweep {
@@ -14,7 +17,10 @@ namespace zsweep {
 constexpr uint32_t kNoCell = 0xffffffffu;
 // Largest |coordinate| accepted (mesh points, camera positions): far beyond
 // any real mesh, small enough that view transforms cannot overflow.
-constexpr double kMaxCoordinate = 1e100;
+constexpr double kMaxCoordinate = limits::maxCoordinate;
+
+// A number for a message: %g with 6 digits, so 1e-300 stays 1e-300.
+std::string fmtG(double v);
 
 struct Mesh {
   size_t num_points = 0;

@@ -19,6 +19,7 @@
 #endif
 
 #include "integrate/round_int.h"
+#include "zsweep/limits.h"
 
 #if defined(__GNUC__) || defined(__clang__)
 #define ZSWEEP_INLINE __attribute__((always_inline))
@@ -34,7 +35,7 @@ constexpr double kSubpixel = 1024.0;
 // up to kMaxImageSize, snapped coordinates stay below 2^25 and every product
 // of two differences below 2^52, exact in double.
 constexpr double kGuardBand = 4096.0;
-constexpr int kMaxImageSize = 16384;
+constexpr int kMaxImageSize = int(limits::maxImageSize);
 // Bounding boxes narrower than this many samples are tested sample by sample.
 constexpr int kBoxTestWidth = 16;
 

@@ -10,6 +10,8 @@
 #include "integrate/integrate.h"
 #include "mesh/mesh.h"
 #include "sweep/sweep.h"
+#include "sweep/view.h"
+#include "zsweep/limits.h"
 #include "zsweep/zsweep.h"
 
 namespace zsweep {
@@ -26,6 +28,28 @@ struct Renderer::Impl {
   RenderStats stats;
   LoadReport report;
 };
+
+namespace {
+
+// An orthographic pixel must stay resolvable against the mesh's coordinates:
+// one of 1e-12 of the mesh size (or finer) is not. view.eye is the near eye
+// here (nearOrthographicEye), so a far eye is no reason to refuse.
+Status checkResolvable(const Mesh& m, const Camera& cam, const View& view) {
+  if (view.perspective) return Status::success();
+  double ext = 0;
+  for (int k = 0; k < 3; ++k) ext = std::max(ext, m.bounds[2 * k + 1] - m.bounds[2 * k]);
+  double far = 0;
+  for (int k = 0; k < 3; ++k)
+    far = std::max({far, std::fabs(m.bounds[2 * k]), std::fabs(m.bounds[2 * k + 1]), std::fabs(view.eye[k])});
+  if (1.0 / view.scale < limits::minOrthoPixel * std::max(ext, 1e-15 * far))
+    return Status::error(StatusCode::InvalidCamera,
+                         "orthographic height " + fmtG(cam.height) + " makes a pixel smaller than " +
+                             fmtG(limits::minOrthoPixel) + " of the mesh size " + fmtG(ext) +
+                             "; make the height larger");
+  return Status::success();
+}
+
+}  // namespace
 
 Renderer::Renderer() : impl_(new Impl) {}
 Renderer::~Renderer() = default;
@@ -72,8 +96,10 @@ Status Renderer::setOptions(const RenderOptions& o) {
     return bad("unknown integrator " + std::to_string(int(o.integrator)));
   for (double b : o.background)
     if (!(b >= 0 && b <= 1)) return bad("background components must be in [0, 1]");
-  if (o.initial_k < 1 || o.initial_k > (1 << 20)) return bad("initial K must be between 1 and 2^20");
-  if (o.threads < 1 || o.threads > 64) return bad("threads must be between 1 and 64");
+  if (o.initial_k < 1 || o.initial_k > limits::maxInitialK)
+    return bad("initial K must be between 1 and " + fmtG(limits::maxInitialK));
+  if (o.threads < 1 || o.threads > limits::maxThreads)
+    return bad("threads must be between 1 and " + fmtG(limits::maxThreads));
   if (!(o.memory_budget_bytes >= 0)) return bad("memory budget must be a non-negative number of bytes");
   impl_->options = o;
   return Status::success();
@@ -87,20 +113,9 @@ Status Renderer::render() {
   View view;
   Status st = makeView(I.camera, I.options.width, I.options.height, &view);
   if (!st.ok()) return st;
-  {
-    // A pixel must stay resolvable against the mesh's coordinates: an
-    // orthographic pixel of 1e-12 of the mesh size (or finer) is not.
-    const Mesh& m = I.mesh;
-    double ext = 0;
-    for (int k = 0; k < 3; ++k) ext = std::max(ext, m.bounds[2 * k + 1] - m.bounds[2 * k]);
-    double far = 0;
-    for (int k = 0; k < 3; ++k)
-      far = std::max({far, std::fabs(m.bounds[2 * k]), std::fabs(m.bounds[2 * k + 1]), std::fabs(I.camera.eye[k])});
-    if (!view.perspective && 1.0 / view.scale < 1e-12 * std::max(ext, 1e-15 * far))
-      return Status::error(StatusCode::InvalidCamera,
-                           "orthographic height " + std::to_string(I.camera.height) +
-                               " makes a pixel smaller than 1e-12 of the mesh size; zoom out");
-  }
+  nearOrthographicEye(I.mesh.bounds, &view);
+  st = checkResolvable(I.mesh, I.camera, view);
+  if (!st.ok()) return st;
   if (I.options.memory_budget_bytes > 0) {
     const double need = Sweep::estimateFrameBytes(I.mesh, I.options) + double(I.mesh.memoryBytes());
     const double b = I.options.memory_budget_bytes;

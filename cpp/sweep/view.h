@@ -10,6 +10,7 @@ namespace zsweep {
 
 struct View {
   glm::dvec3 eye, right, up, forward;
+  glm::dvec3 target;  // the camera's, on the view axis
   bool perspective = false;
   int width = 0, height = 0;
   double half_w = 0, half_h = 0;
@@ -41,5 +42,12 @@ struct View {
 };
 
 Status makeView(const Camera& cam, int width, int height, View* out);
+
+// Orthographic rays depend on the eye only through t > 0: an eye behind the
+// whole mesh (bounds: xmin xmax ymin ymax zmin zmax) is moved along the view
+// axis to just outside the mesh's bounding sphere, so an eye 1e16 away gives
+// the near eye's image (view-space depths of the mesh keep their precision).
+// Eyes that may see only part of the mesh, and perspective views, stay.
+void nearOrthographicEye(const double bounds[6], View* v);
 
 }  // namespace zsweep

@@ -12,11 +12,21 @@ import { STATUS_CODES, ZSweepError } from './errors';
 import type {
   CameraJSON,
   CoreLoadReport,
+  IntegratorName,
   MeshData,
   RenderOptions,
   RenderStats,
   TransferFunctionJSON,
 } from './types';
+import {
+  CAMERA_LAYOUT,
+  LOAD_REPORT_LAYOUT,
+  OPTION_DEFAULTS,
+  STATS_LAYOUT,
+  fieldIndex,
+  layoutMismatch,
+  type CoreLayout,
+} from './abi';
 import { checkMesh, mergeOptions, parseCamera, parseTransferFunction } from './validate';
 
 export { parseCamera, parseTransferFunction } from './validate';
@@ -41,24 +51,23 @@ export interface ModuleOptions {
   build?: 'auto' | ModuleBuild;
 }
 
-/** Layout versions this wrapper reads (cpp/bindings/wasm_api.cpp). */
-const ABI_VERSION = 3;
-const STATS_FIELDS = 24;
-const LOAD_REPORT_FIELDS = 14;
-const CAMERA_FIELDS = 12;
 /** f64 slots of the per-renderer scratch block (stats, report, camera). */
 const SCRATCH_F64 = 32;
+const STATS = fieldIndex(STATS_LAYOUT);
+const REPORT = fieldIndex(LOAD_REPORT_LAYOUT);
+const CAMERA = fieldIndex(CAMERA_LAYOUT);
+const INTEGRATORS: IntegratorName[] = ['exact', 'paper', 'table'];
 
-/** The core's defaults (cpp/include/zsweep/zsweep.h RenderOptions); set on create. */
+/** The core's defaults (OPTION_DEFAULTS, checked against the module's); set on create. */
 const DEFAULT_OPTIONS: RenderOptions = {
-  width: 512,
-  height: 512,
-  integrator: 'exact',
-  background: [0, 0, 0],
-  initialK: 32,
-  reuseOrder: true,
-  threads: 1,
-  skipInvisible: true,
+  width: OPTION_DEFAULTS.width,
+  height: OPTION_DEFAULTS.height,
+  integrator: INTEGRATORS[OPTION_DEFAULTS.integrator],
+  background: [OPTION_DEFAULTS.backgroundR, OPTION_DEFAULTS.backgroundG, OPTION_DEFAULTS.backgroundB],
+  initialK: OPTION_DEFAULTS.initialK,
+  reuseOrder: Boolean(OPTION_DEFAULTS.reuseOrder),
+  threads: OPTION_DEFAULTS.threads,
+  skipInvisible: Boolean(OPTION_DEFAULTS.skipInvisible),
 };
 
 function isNode(): boolean {
@@ -216,13 +225,9 @@ async function instantiate(options: ModuleOptions, build: ModuleBuild): Promise<
   } catch (e) {
     throw new ZSweepError('INTERNAL', `cannot instantiate the zsweep WebAssembly module: ${(e as Error)?.message ?? e}`);
   }
-  if (
-    m._zs_abi_version() !== ABI_VERSION ||
-    m._zs_stats_fields() !== STATS_FIELDS ||
-    m._zs_load_report_fields() !== LOAD_REPORT_FIELDS ||
-    m._zs_camera_fields() !== CAMERA_FIELDS
-  ) {
-    throw new ZSweepError('INTERNAL', 'zsweep_core.wasm does not match this wrapper (rebuild with "npm run build")');
+  const mismatch = moduleLayoutMismatch(m);
+  if (mismatch) {
+    throw new ZSweepError('INTERNAL', `zsweep_core.wasm does not match this wrapper (${mismatch}); rebuild with "npm run build"`);
   }
   if (build === 'pthreads' && isNode()) {
     // Idle pool Workers must not keep a Node process alive (render() joins its threads).
@@ -230,6 +235,26 @@ async function instantiate(options: ModuleOptions, build: ModuleBuild): Promise<
   }
   moduleBuilds.set(m, build);
   return m;
+}
+
+/** The module's layouts against this wrapper's (abi.ts); null when they agree. */
+function moduleLayoutMismatch(m: ZSweepWasmExports): string | null {
+  if (typeof m._zs_layout_json !== 'function') return `ABI version ${m._zs_abi_version()}, without zs_layout_json`;
+  let core: CoreLayout;
+  try {
+    core = JSON.parse(cString(m, m._zs_layout_json() >>> 0)) as CoreLayout;
+  } catch (e) {
+    return `its layout is not JSON: ${(e as Error).message}`;
+  }
+  return layoutMismatch(core);
+}
+
+/** The NUL-terminated UTF-8 string at ptr. */
+function cString(m: ZSweepWasmExports, ptr: number): string {
+  const heap = heapOf(m);
+  let end = ptr;
+  while (end < heap.length && heap[end] !== 0) end++;
+  return new TextDecoder().decode(heap.slice(ptr, end));
 }
 
 /** Loads one module per build and realm; later options are ignored once it is loaded. */
@@ -275,45 +300,73 @@ const registry =
     : null;
 
 function statsFrom(v: Float64Array): RenderStats {
+  const S = STATS;
   return {
-    preprocessMs: v[0],
-    renderMs: v[1],
-    sortMs: v[2],
-    orderReused: v[3] !== 0,
-    facesProjected: v[4],
-    intersections: v[5],
-    maxListLength: v[6],
-    thresholdDoublings: v[7],
-    finalK: v[8],
-    compositingPasses: v[9],
-    cellsKept: v[10],
-    cellsTotal: v[11],
-    insertionDepthHistogram: [v[12], v[13], v[14], v[15]],
-    peakMemoryBytes: v[16],
-    cellsSkippedInvisible: v[17],
-    cellsSkippedOffscreen: v[18],
-    facesSkippedInvisible: v[19],
-    threadsUsed: v[20],
-    collectMs: v[21],
-    binMs: v[22],
-    tilesMs: v[23],
+    preprocessMs: v[S.preprocessMs],
+    renderMs: v[S.renderMs],
+    sortMs: v[S.sortMs],
+    orderReused: v[S.orderReused] !== 0,
+    facesProjected: v[S.facesProjected],
+    intersections: v[S.intersections],
+    maxListLength: v[S.maxListLength],
+    thresholdDoublings: v[S.thresholdDoublings],
+    finalK: v[S.finalK],
+    compositingPasses: v[S.compositingPasses],
+    cellsKept: v[S.cellsKept],
+    cellsTotal: v[S.cellsTotal],
+    insertionDepthHistogram: [v[S.insertionDepth0], v[S.insertionDepth1], v[S.insertionDepth2], v[S.insertionDepth3]],
+    peakMemoryBytes: v[S.peakMemoryBytes],
+    cellsSkippedInvisible: v[S.cellsSkippedInvisible],
+    cellsSkippedOffscreen: v[S.cellsSkippedOffscreen],
+    facesSkippedInvisible: v[S.facesSkippedInvisible],
+    threadsUsed: v[S.threadsUsed],
+    collectMs: v[S.collectMs],
+    binMs: v[S.binMs],
+    tilesMs: v[S.tilesMs],
   };
 }
 
+/** Meshes that render as nothing, or as less than their cells, without being invalid. */
+export function meshWarnings(r: CoreLoadReport): string[] {
+  const out: string[] = [];
+  const cellsVolume = r.cellsVolume ?? 0;
+  const enclosed = r.enclosedVolume ?? 0;
+  if (r.cells > 0 && r.zeroVolumeCells === r.cells) {
+    out.push(`every cell (${r.cells}) has zero volume: the image shows only the background`);
+  } else if (r.zeroVolumeCells > 0) {
+    out.push(`${r.zeroVolumeCells} of ${r.cells} cells have zero volume and add nothing to the image`);
+  }
+  // Rays are inside between boundary crossings: faces shared by overlapping cells are not boundary.
+  if (cellsVolume > 0 && enclosed < 0.99 * cellsVolume) {
+    const pct = Math.max(0, (100 * enclosed) / cellsVolume);
+    out.push(
+      `the mesh's boundary encloses ${pct.toPrecision(3)}% of its cells' volume (${enclosed.toPrecision(6)} of ${cellsVolume.toPrecision(6)}): ` +
+        'cells overlap and cancel, and the image shows less than the cells',
+    );
+  }
+  return out;
+}
+
 function reportFrom(v: Float64Array): CoreLoadReport {
-  return {
-    points: v[0],
-    cells: v[1],
-    cellCounts: { tetra: v[2], pyramid: v[3], wedge: v[4], hexahedron: v[5] },
-    invertedCellsReordered: v[6],
-    zeroVolumeCells: v[7],
-    collapsedTrianglesDropped: v[8],
-    triangles: v[9],
-    boundaryTriangles: v[10],
-    boundaryVertices: v[11],
-    cellsKept: v[12],
-    preprocessMs: v[13],
+  const R = REPORT;
+  const report: CoreLoadReport = {
+    points: v[R.points],
+    cells: v[R.cells],
+    cellCounts: { tetra: v[R.tetra], pyramid: v[R.pyramids], wedge: v[R.wedges], hexahedron: v[R.hexahedra] },
+    invertedCellsReordered: v[R.invertedCellsReordered],
+    zeroVolumeCells: v[R.zeroVolumeCells],
+    collapsedTrianglesDropped: v[R.collapsedTrianglesDropped],
+    triangles: v[R.triangles],
+    boundaryTriangles: v[R.boundaryTriangles],
+    boundaryVertices: v[R.boundaryVertices],
+    cellsKept: v[R.cellsKept],
+    preprocessMs: v[R.preprocessMs],
+    cellsVolume: v[R.cellsVolume],
+    enclosedVolume: v[R.enclosedVolume],
+    warnings: [],
   };
+  report.warnings = meshWarnings(report);
+  return report;
 }
 
 /** One owner of one C++ zsweep::Renderer. All methods throw ZSweepError on
@@ -420,7 +473,7 @@ export class ZSweepRenderer {
         ),
       );
       this.#check(status);
-      return reportFrom(this.#readScratch(LOAD_REPORT_FIELDS));
+      return reportFrom(this.#readScratch(LOAD_REPORT_LAYOUT.length));
     } finally {
       if (!deadModules.has(m)) for (const p of ptrs) m._free(p);
     }
@@ -430,7 +483,7 @@ export class ZSweepRenderer {
   loadReport(): CoreLoadReport {
     this.#live();
     this.#m._zs_get_load_report(this.#handle, this.#scratch);
-    return reportFrom(this.#readScratch(LOAD_REPORT_FIELDS));
+    return reportFrom(this.#readScratch(LOAD_REPORT_LAYOUT.length));
   }
 
   /** Validates the JSON shape (parseTransferFunction) and hands it to the core. */
@@ -455,13 +508,14 @@ export class ZSweepRenderer {
   setCamera(camera: CameraJSON): void {
     this.#live();
     const c = parseCamera(camera);
-    const v = new Float64Array(CAMERA_FIELDS);
-    v.set(c.eye, 0);
-    v.set(c.target, 3);
-    v.set(c.up, 6);
-    v[9] = c.projection === 'orthographic' ? 0 : 1;
-    v[10] = c.projection === 'orthographic' ? c.height : 2;
-    v[11] = c.projection === 'perspective' ? c.fovy : 30;
+    const v = new Float64Array(CAMERA_LAYOUT.length);
+    const C = CAMERA;
+    [v[C.eyeX], v[C.eyeY], v[C.eyeZ]] = c.eye;
+    [v[C.targetX], v[C.targetY], v[C.targetZ]] = c.target;
+    [v[C.upX], v[C.upY], v[C.upZ]] = c.up;
+    v[C.projection] = c.projection === 'orthographic' ? 0 : 1;
+    v[C.height] = c.projection === 'orthographic' ? c.height : 2;
+    v[C.fovy] = c.projection === 'perspective' ? c.fovy : 30;
     heapOf(this.#m).set(new Uint8Array(v.buffer), this.#scratch);
     this.#check(this.#call(() => this.#m._zs_set_camera(this.#handle, this.#scratch)));
   }
@@ -482,7 +536,7 @@ export class ZSweepRenderer {
     this.#height = m._zs_height(this.#handle);
     this.#rendered = true;
     m._zs_get_stats(this.#handle, this.#scratch);
-    return statsFrom(this.#readScratch(STATS_FIELDS));
+    return statsFrom(this.#readScratch(STATS_LAYOUT.length));
   }
 
   /** RGBA8 of the last render, row 0 at the top. A fresh copy (safe to transfer). */
@@ -515,7 +569,7 @@ export class ZSweepRenderer {
         this.#handle,
         o.width,
         o.height,
-        o.integrator === 'exact' ? 0 : o.integrator === 'paper' ? 1 : 2,
+        INTEGRATORS.indexOf(o.integrator),
         o.background[0],
         o.background[1],
         o.background[2],
@@ -568,13 +622,7 @@ export class ZSweepRenderer {
     const code = STATUS_CODES[status] ?? 'INTERNAL';
     const m = this.#m;
     const ptr = m._zs_last_error_message(this.#handle) >>> 0;
-    let msg = '';
-    if (ptr) {
-      const heap = heapOf(m);
-      let end = ptr;
-      while (end < heap.length && heap[end] !== 0) end++;
-      msg = new TextDecoder().decode(heap.slice(ptr, end));
-    }
+    const msg = ptr ? cString(m, ptr) : '';
     throw new ZSweepError(code, msg || `zsweep core returned status ${status}`);
   }
 }

@@ -98,6 +98,11 @@ export interface CoreLoadReport {
   boundaryVertices: number;
   cellsKept: number;
   preprocessMs: number;
+  /** Sum of |cell volume|, and the volume inside the boundary (what rays see as inside). */
+  cellsVolume?: number;
+  enclosedVolume?: number;
+  /** Zero-volume cells, cells that overlap and cancel (filled by the WASM wrapper). */
+  warnings?: string[];
 }
 
 export interface RenderStats {

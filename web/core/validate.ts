@@ -1,9 +1,11 @@
 /**
  * Checks of everything that crosses into the WASM core, done in TS first so a
  * mistake is reported as a ZSweepError that names the field (and index) at
- * fault. The core validates again; these checks only make errors clearer and
- * keep malformed data (wrong array types, NaN) from reaching it.
+ * fault. The core validates again, by the same rules and the same LIMITS
+ * (abi.ts, checked against the module's); these checks only make errors
+ * clearer and keep malformed data (wrong array types, NaN) from reaching it.
  */
+import { LIMITS } from './abi';
 import { ZSweepError, type ZSweepErrorCode } from './errors';
 import type { CameraJSON, MeshData, RenderOptions, TransferFunctionJSON } from './types';
 
@@ -52,6 +54,13 @@ export function parseTransferFunction(json: unknown): TransferFunctionJSON {
   if (!Array.isArray(pts) || pts.length === 0) {
     throw new ZSweepError(code, `transfer function "points" must be a non-empty array, got ${describe(pts)}`);
   }
+  if (pts.length > LIMITS.maxTransferFunctionPoints) {
+    // Exact integration walks every point a ray segment crosses: the cost grows with the count.
+    throw new ZSweepError(
+      code,
+      `transfer function has ${pts.length} points, more than the limit of ${LIMITS.maxTransferFunctionPoints}`,
+    );
+  }
   const names = ['s', 'r', 'g', 'b', 'tau'];
   const points: [number, number, number, number, number][] = [];
   for (let i = 0; i < pts.length; i++) {
@@ -91,24 +100,44 @@ export function parseTransferFunction(json: unknown): TransferFunctionJSON {
   return out;
 }
 
+/** A camera position within the core's +-LIMITS.maxCoordinate. */
+function position(code: ZSweepErrorCode, name: string, v: unknown): [number, number, number] {
+  const p = vec3(code, name, v);
+  p.forEach((x, i) => {
+    if (Math.abs(x) > LIMITS.maxCoordinate) {
+      throw new ZSweepError(code, `${name}[${i}] = ${x} is beyond the supported +-${LIMITS.maxCoordinate}`);
+    }
+  });
+  return p;
+}
+
 /**
  * Validates the contract's camera JSON and returns a clean copy. Throws
  * INVALID_CAMERA naming the field at fault (also for eye == target or up
- * parallel to the view direction, which leave the image undefined).
+ * parallel to the view direction, which leave the image undefined). The rules
+ * are the core's (cpp/sweep/view.cpp makeView); only render() judges a camera
+ * against the mesh (an orthographic pixel below LIMITS.minOrthoPixel of its size).
  */
 export function parseCamera(json: unknown): CameraJSON {
   const code = 'INVALID_CAMERA';
   if (!isRecord(json)) throw new ZSweepError(code, `camera must be an object, got ${describe(json)}`);
-  const eye = vec3(code, 'camera "eye"', json.eye);
-  const target = vec3(code, 'camera "target"', json.target);
-  const up = vec3(code, 'camera "up"', json.up);
+  const eye = position(code, 'camera "eye"', json.eye);
+  const target = position(code, 'camera "target"', json.target);
+  const up = position(code, 'camera "up"', json.up);
   const f = [target[0] - eye[0], target[1] - eye[1], target[2] - eye[2]];
   const fl = Math.hypot(f[0], f[1], f[2]);
-  if (!(fl > 0)) throw new ZSweepError(code, 'camera "eye" and "target" must differ');
-  const c = [f[1] * up[2] - f[2] * up[1], f[2] * up[0] - f[0] * up[2], f[0] * up[1] - f[1] * up[0]];
-  const ul = Math.hypot(up[0], up[1], up[2]);
-  if (!(ul > 0) || !(Math.hypot(c[0], c[1], c[2]) > 1e-12 * fl * ul)) {
-    throw new ZSweepError(code, 'camera "up" must be non-zero and not parallel to target - eye');
+  if (!(fl > 0) || !Number.isFinite(fl)) throw new ZSweepError(code, 'camera "eye" and "target" must differ');
+  const ul = Math.hypot(up[0], up[1], up[2]); // hypot: no underflow, an up of length 1e-300 is a direction
+  if (!(ul > 0)) throw new ZSweepError(code, 'camera "up" must be non-zero');
+  const fn = f.map((v) => v / fl);
+  const un = up.map((v) => v / ul);
+  const c = [fn[1] * un[2] - fn[2] * un[1], fn[2] * un[0] - fn[0] * un[2], fn[0] * un[1] - fn[1] * un[0]];
+  const sine = Math.hypot(c[0], c[1], c[2]);
+  if (!(sine > LIMITS.minUpSine)) {
+    throw new ZSweepError(
+      code,
+      `camera "up" must not be parallel to target - eye (sine of their angle ${sine}, at most ${LIMITS.minUpSine})`,
+    );
   }
   if (json.projection === 'orthographic') {
     const height = finiteNumber(code, 'camera "height"', json.height);
@@ -117,8 +146,11 @@ export function parseCamera(json: unknown): CameraJSON {
   }
   if (json.projection === 'perspective') {
     const fovy = finiteNumber(code, 'camera "fovy"', json.fovy);
-    if (!(fovy > 0 && fovy < 180)) {
-      throw new ZSweepError(code, `camera "fovy" must be in (0, 180) degrees, got ${fovy}`);
+    if (!(fovy >= LIMITS.minFovyDegrees && fovy < LIMITS.maxFovyDegrees)) {
+      throw new ZSweepError(
+        code,
+        `camera "fovy" must be in [${LIMITS.minFovyDegrees}, ${LIMITS.maxFovyDegrees}) degrees, got ${fovy}`,
+      );
     }
     return { eye, target, up, projection: 'perspective', fovy };
   }
@@ -199,11 +231,13 @@ export function mergeOptions(current: RenderOptions, partial: unknown): RenderOp
   for (const key of Object.keys(partial)) {
     if (!known.has(key)) throw new ZSweepError(code, `unknown render option "${key}"`);
   }
+  // threads beyond what the module has are capped by it, not refused.
+  const most = { width: LIMITS.maxImageSize, height: LIMITS.maxImageSize, initialK: LIMITS.maxInitialK, threads: 0x7fffffff };
   for (const key of ['width', 'height', 'initialK', 'threads'] as const) {
     const v = partial[key];
     if (v === undefined) continue;
-    if (typeof v !== 'number' || !Number.isInteger(v) || v < 1 || v > 0x7fffffff) {
-      throw new ZSweepError(code, `option "${key}" must be a positive integer, got ${describe(v)}`);
+    if (typeof v !== 'number' || !Number.isInteger(v) || v < 1 || v > most[key]) {
+      throw new ZSweepError(code, `option "${key}" must be an integer from 1 to ${most[key]}, got ${describe(v)}`);
     }
     out[key] = v;
   }

@@ -13,6 +13,8 @@ export interface ZSweepWasmExports {
   _zs_stats_fields(): number;
   _zs_load_report_fields(): number;
   _zs_camera_fields(): number;
+  /** JSON of the f64 layouts, limits and option defaults (web/core/abi.ts CoreLayout); absent before ABI 4. */
+  _zs_layout_json?(): number;
   /** 1 in the single-thread module; pool size + 1 in the pthread module (dist/wasm-mt). */
   _zs_max_threads(): number;
   /** The module's memory (exported by the pthread module, whose HEAPU8 a Worker's growth leaves stale). */

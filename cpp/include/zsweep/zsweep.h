@@ -62,6 +62,11 @@ struct LoadReport {
   size_t boundary_vertices = 0;
   size_t cells_kept = 0;          // after sparsification (paper section 3.5.1)
   double preprocess_ms = 0;
+  // Sum of |cell volume|, and the volume the boundary triangles enclose (the
+  // region rays see as inside): far below cells_volume when cells overlap and
+  // cancel; both near 0 when every cell has zero volume.
+  double cells_volume = 0;
+  double enclosed_volume = 0;
 };
 
 struct TFPoint {
