@@ -29,6 +29,8 @@ step "C++ fuzzers (bounded)" bash scripts/fuzz.sh ci
 step "gtest as WASM under Node" node build/wasm-tests/cpp/bindings/zsweep_tests_wasm.cjs \
   --gtest_output="json:$PWD/$results/gtest-wasm.json"
 step "type check" npx tsc --noEmit -p .
+# eslint (typescript-eslint) and prettier --check (eslint.config.js, .prettierrc).
+step "lint" npm run lint
 step "vitest unit" npx vitest run --exclude 'tests/wasm/**' --exclude 'tests/cli/**' \
   --reporter=default --reporter=json --outputFile.json="$results/vitest-unit.json"
 step "vitest WASM under Node + CLI" npx vitest run tests/wasm tests/cli \

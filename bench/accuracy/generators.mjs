@@ -77,7 +77,14 @@ function grid(b, nx, ny, nz, jitter, seed) {
  *  diagonals all go through the cube vertex of smallest grid id, as the
  *  contract splits a neighbouring hexahedron's quads, so they conform to it. */
 function kuhn(b, v) {
-  const paths = [[1, 3], [1, 5], [2, 3], [2, 6], [4, 5], [4, 6]];
+  const paths = [
+    [1, 3],
+    [1, 5],
+    [2, 3],
+    [2, 6],
+    [4, 5],
+    [4, 6],
+  ];
   for (const [a, c] of paths) b.tet(v[0], v[a], v[c], v[7]);
 }
 
@@ -110,9 +117,12 @@ export function mixedCellMesh(n = 6, jitter = 0.08) {
           const ctr = b.point(c[0], c[1], c[2]);
           // Bases ordered so their normals point at the centre (VTK pyramid).
           const bases = [
-            [0, 1, 3, 2], [4, 6, 7, 5], // z = 0, z = 1
-            [0, 2, 6, 4], [1, 5, 7, 3], // x = 0, x = 1
-            [0, 4, 5, 1], [2, 3, 7, 6], // y = 0, y = 1
+            [0, 1, 3, 2],
+            [4, 6, 7, 5], // z = 0, z = 1
+            [0, 2, 6, 4],
+            [1, 5, 7, 3], // x = 0, x = 1
+            [0, 4, 5, 1],
+            [2, 3, 7, 6], // y = 0, y = 1
           ];
           for (const q of bases) b.cell(14, [...q.map((x) => v[x]), ctr]);
         }
@@ -120,7 +130,9 @@ export function mixedCellMesh(n = 6, jitter = 0.08) {
     }
   }
   const s = n;
-  return b.mesh((x, y, z) => 0.5 + 0.3 * Math.sin((1.7 * x) / s * Math.PI) * Math.cos((1.1 * y) / s * Math.PI) + 0.2 * (z / s - 0.5));
+  return b.mesh(
+    (x, y, z) => 0.5 + 0.3 * Math.sin(((1.7 * x) / s) * Math.PI) * Math.cos(((1.1 * y) / s) * Math.PI) + 0.2 * (z / s - 0.5),
+  );
 }
 
 /**
@@ -152,7 +164,11 @@ export function stiffTransferFunction() {
     const s = k / n;
     const tau = 10 ** (-6 + (11 * k) / n);
     const h = k / n;
-    const c = [0.5 + 0.5 * Math.cos(2 * Math.PI * h), 0.5 + 0.5 * Math.cos(2 * Math.PI * (h - 1 / 3)), 0.5 + 0.5 * Math.cos(2 * Math.PI * (h - 2 / 3))];
+    const c = [
+      0.5 + 0.5 * Math.cos(2 * Math.PI * h),
+      0.5 + 0.5 * Math.cos(2 * Math.PI * (h - 1 / 3)),
+      0.5 + 0.5 * Math.cos(2 * Math.PI * (h - 2 / 3)),
+    ];
     pts.push([s, ...c.map((x) => Number(x.toFixed(4))), Number(tau.toPrecision(6))]);
     // Steps: tau jumps by 1e4 up, then back down, inside the range.
     if (k === 3) pts.push([s, 0.9, 0.9, 0.2, Number((tau * 1e4).toPrecision(6))]);

@@ -60,7 +60,8 @@ function settings(kind, quick) {
       ? [s('exact'), s('exact', 2), s('paper'), s('table')]
       : [s('exact'), s('exact', 2), s('exact', 1, false), s('paper'), s('table'), s('table', 2)];
   }
-  if (kind === 'node') return quick ? [s('exact'), s('paper')] : [s('exact'), s('exact', 1, false), s('paper'), s('table'), s('exact', 2)];
+  if (kind === 'node')
+    return quick ? [s('exact'), s('paper')] : [s('exact'), s('exact', 1, false), s('paper'), s('table'), s('exact', 2)];
   return quick ? [s('exact')] : [s('exact'), s('paper'), s('table')];
 }
 
@@ -106,7 +107,7 @@ async function loadSceneMesh(scene, loadMesh) {
 
 function machine() {
   const c = cpus();
-  let os = '';
+  let os;
   try {
     os = /PRETTY_NAME="([^"]+)"/.exec(readFileSync('/etc/os-release', 'utf8'))?.[1] ?? '';
   } catch {
@@ -153,7 +154,7 @@ export function runStiffSuite(binary) {
       paperOff: num(/, (\S+)% >1 level/, m[7]),
     });
   }
-  const failed = [...(r.stdout ?? '').matchAll(/^\[  FAILED  \] (Stiff\.\S+)/gm)].map((x) => x[1]);
+  const failed = [...(r.stdout ?? '').matchAll(/^\[ {2}FAILED {2}\] (Stiff\.\S+)/gm)].map((x) => x[1]);
   return { passed: r.status === 0, failed: [...new Set(failed)], cases };
 }
 
@@ -172,7 +173,8 @@ async function main() {
   const sizes = args.sizes ?? (args.quick ? [128, 256] : [128, 256, 512]);
   const scenes = SCENES.filter((s) => (args.scenes ? args.scenes.includes(s.id) : !args.quick || s.quick));
   if (args.scenes) {
-    for (const id of args.scenes) if (!SCENES.some((s) => s.id === id)) throw new Error(`unknown scene ${id} (${SCENES.map((s) => s.id).join(', ')})`);
+    for (const id of args.scenes)
+      if (!SCENES.some((s) => s.id === id)) throw new Error(`unknown scene ${id} (${SCENES.map((s) => s.id).join(', ')})`);
   }
   const runnerKinds = args.runners ?? ['native', 'node', 'chromium'];
 
@@ -202,7 +204,15 @@ async function main() {
   const requests = [];
   for (const p of prepared) {
     for (const size of sizes) {
-      requests.push({ meshPath: p.meshPath, meshHash: p.hash, width: size, height: size, tf: p.scene.tf, camera: p.camera, label: p.scene.id });
+      requests.push({
+        meshPath: p.meshPath,
+        meshHash: p.hash,
+        width: size,
+        height: size,
+        tf: p.scene.tf,
+        camera: p.camera,
+        label: p.scene.id,
+      });
     }
   }
   log(`reference images: ${requests.length} (cached ones are reused)`);
@@ -231,7 +241,10 @@ async function main() {
               ...set,
               tf: p.scene.tf,
               cameras: cameraPath(p.camera, framesFor(size, args.quick), ROTATE_DEG, rotateCamera),
-              imagePath: join(imageDir, `${kind}-${p.scene.id}-${size}-${set.integrator}-t${set.threads}-${set.skipInvisible ? 's' : 'n'}.f32`),
+              imagePath: join(
+                imageDir,
+                `${kind}-${p.scene.id}-${size}-${set.integrator}-t${set.threads}-${set.skipInvisible ? 's' : 'n'}.f32`,
+              ),
             };
             const ok = supports(runner, job);
             const tag = `${kind} ${p.scene.id} ${size} ${set.integrator} t${set.threads}${set.skipInvisible ? '' : ' noskip'}`;
@@ -276,9 +289,11 @@ async function main() {
               vsExact,
             };
             results.push(row);
-            log(`${tag}: first ${res.firstFrameMs.toFixed(1)} ms, median ${res.medianFrameMs.toFixed(1)} ms, ` +
-              `max ${err.maxAll.toFixed(3)}/255, rms ${err.rmsMax.toFixed(4)}/255, >1 level ${(100 * err.offByMoreThanOne).toFixed(3)}%` +
-              (err.nonFinite || err.negative ? `, ${err.nonFinite} non-finite, ${err.negative} negative` : ''));
+            log(
+              `${tag}: first ${res.firstFrameMs.toFixed(1)} ms, median ${res.medianFrameMs.toFixed(1)} ms, ` +
+                `max ${err.maxAll.toFixed(3)}/255, rms ${err.rmsMax.toFixed(4)}/255, >1 level ${(100 * err.offByMoreThanOne).toFixed(3)}%` +
+                (err.nonFinite || err.negative ? `, ${err.nonFinite} non-finite, ${err.negative} negative` : ''),
+            );
           }
         }
       }
@@ -300,13 +315,25 @@ async function main() {
     loadAverage: { min: Math.min(...load), max: Math.max(...load), mean: load.reduce((a, b) => a + b, 0) / load.length },
     git: spawnSync('git', ['-C', REPO, 'rev-parse', '--short', 'HEAD'], { encoding: 'utf8' }).stdout.trim(),
     gitDirty: spawnSync('git', ['-C', REPO, 'status', '--porcelain', 'cpp', 'web'], { encoding: 'utf8' }).stdout.trim() !== '',
-    scenes: prepared.map((p) => ({ id: p.scene.id, title: p.scene.title, cells: p.scene.cells, points: p.points,
-      cellCount: p.cells, camera: p.camera, tf: p.scene.tf, meshHash: p.hash.slice(0, 12) })),
+    scenes: prepared.map((p) => ({
+      id: p.scene.id,
+      title: p.scene.title,
+      cells: p.scene.cells,
+      points: p.points,
+      cellCount: p.cells,
+      camera: p.camera,
+      tf: p.scene.tf,
+      meshHash: p.hash.slice(0, 12),
+    })),
     references: requests.map((q, i) => ({ scene: q.label, size: q.width, ms: refs[i].ms, cached: refs[i].cached })),
     wallSeconds: (Date.now() - t0) / 1000,
   };
   mkdirSync(args.out, { recursive: true });
-  const files = writeReport({ info, results, skipped, stiff }, args.out, join(CACHE, `error-vs-runtime${args.quick ? '-quick' : ''}.json`));
+  const files = writeReport(
+    { info, results, skipped, stiff },
+    args.out,
+    join(CACHE, `error-vs-runtime${args.quick ? '-quick' : ''}.json`),
+  );
   printSummary({ info, results, skipped, stiff });
   log(`wrote ${files.join(', ')}`);
 }

@@ -85,8 +85,13 @@ export function imageError(test, ref, width, height, options = {}) {
     if (pixelMax > outlierLevel) {
       outliersAbove++;
       if (outliers.length < maxOutliers) {
-        outliers.push({ i: p % width, j: Math.floor(p / width), diff: pixelMax,
-          test: Array.from(test.subarray(4 * p, 4 * p + 4)), ref: Array.from(ref.subarray(4 * p, 4 * p + 4)) });
+        outliers.push({
+          i: p % width,
+          j: Math.floor(p / width),
+          diff: pixelMax,
+          test: Array.from(test.subarray(4 * p, 4 * p + 4)),
+          ref: Array.from(ref.subarray(4 * p, 4 * p + 4)),
+        });
       }
     }
   }

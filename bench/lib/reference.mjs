@@ -72,13 +72,41 @@ export async function referenceImages(requests, o) {
       const t = todo[next++];
       const jobFile = `${t.path}.job`;
       const tmp = `${t.path}.tmp`;
-      writeFileSync(jobFile, nativeJobText({ mesh: t.q.meshPath, width: t.q.width, height: t.q.height,
-        integrator: 'exact', threads: 1, skipInvisible: true, tf: t.q.tf, cameras: [t.q.camera], image: tmp }));
+      writeFileSync(
+        jobFile,
+        nativeJobText({
+          mesh: t.q.meshPath,
+          width: t.q.width,
+          height: t.q.height,
+          integrator: 'exact',
+          threads: 1,
+          skipInvisible: true,
+          tf: t.q.tf,
+          cameras: [t.q.camera],
+          image: tmp,
+        }),
+      );
       const res = await runReference(o.binary, jobFile, o.threads ?? 1);
       renameSync(tmp, t.path);
-      writeFileSync(t.meta, JSON.stringify({ ...res, label: t.q.label, width: t.q.width, height: t.q.height,
-        key: t.key, version, created: new Date().toISOString() }, null, 1));
-      o.log?.(`reference ${t.q.label ?? t.key.slice(0, 8)} ${t.q.width}x${t.q.height}: ${(res.ms / 1000).toFixed(1)} s (${res.tiles} tiles)`);
+      writeFileSync(
+        t.meta,
+        JSON.stringify(
+          {
+            ...res,
+            label: t.q.label,
+            width: t.q.width,
+            height: t.q.height,
+            key: t.key,
+            version,
+            created: new Date().toISOString(),
+          },
+          null,
+          1,
+        ),
+      );
+      o.log?.(
+        `reference ${t.q.label ?? t.key.slice(0, 8)} ${t.q.width}x${t.q.height}: ${(res.ms / 1000).toFixed(1)} s (${res.tiles} tiles)`,
+      );
       out[t.i] = { path: t.path, key: t.key, cached: false, ms: res.ms };
     }
   };

@@ -111,8 +111,11 @@ function lastJsonLine(text) {
 export function ensureNativeTools({ quiet = true } = {}) {
   const stdio = quiet ? 'pipe' : 'inherit';
   if (!existsSync(join(NATIVE_BUILD_DIR, 'build.ninja'))) {
-    const c = spawnSync('cmake', ['-G', 'Ninja', '-S', join(REPO, 'bench/lib/native'), '-B', NATIVE_BUILD_DIR,
-      '-DCMAKE_BUILD_TYPE=Release'], { stdio });
+    const c = spawnSync(
+      'cmake',
+      ['-G', 'Ninja', '-S', join(REPO, 'bench/lib/native'), '-B', NATIVE_BUILD_DIR, '-DCMAKE_BUILD_TYPE=Release'],
+      { stdio },
+    );
     if (c.status !== 0) throw new Error(`cmake for bench/lib/native failed: ${String(c.stderr ?? '').slice(-2000)}`);
   }
   const b = spawnSync('ninja', ['-C', NATIVE_BUILD_DIR, `-j${process.env.ZSWEEP_JOBS ?? 2}`], { stdio });
@@ -175,10 +178,20 @@ async function nodeRunner(options) {
 }
 
 // ---------------------------------------------------------------- WASM in Chromium
-const CHROMIUM_ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync'];
-const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.mjs': 'text/javascript',
-  '.wasm': 'application/wasm', '.json': 'application/json' };
+const CHROMIUM_ARGS = [
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+const TYPES = {
+  '.html': 'text/html',
+  '.js': 'text/javascript',
+  '.mjs': 'text/javascript',
+  '.wasm': 'application/wasm',
+  '.json': 'application/json',
+};
 
 /** pid -> [ppid, cmdline] of every process we can read. */
 function processTable() {

@@ -126,4 +126,3 @@ export function cameraNumbers(c) {
   const persp = c.projection === 'perspective';
   return [...c.eye, ...c.target, ...c.up, persp ? 1 : 0, persp ? 2 : c.height, persp ? c.fovy : 30];
 }
-

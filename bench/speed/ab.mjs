@@ -41,7 +41,9 @@ function report(engine, frames) {
   const times = frames.map((f) => f.ms);
   for (let k = 0; k < wasms.length; k++) {
     const ratio = k ? ` ratio to the first ${median(times[k].map((t, i) => t / times[0][i])).toFixed(4)}` : '';
-    console.log(`${engine} ${path.relative(ROOT, wasms[k])}: min ${Math.min(...times[k]).toFixed(0)} ms, median ${median(times[k]).toFixed(0)} ms${ratio}`);
+    console.log(
+      `${engine} ${path.relative(ROOT, wasms[k])}: min ${Math.min(...times[k]).toFixed(0)} ms, median ${median(times[k]).toFixed(0)} ms${ratio}`,
+    );
   }
 }
 

@@ -87,7 +87,13 @@ function summarize(frames, setMeshMs) {
     firstS: frames[0].wallMs / 1000,
     medianS: med('wallMs') / 1000,
     setMeshMs,
-    split: { sortMs: med('sortMs'), collectMs: med('collectMs'), binMs: med('binMs'), tilesMs: med('tilesMs'), renderMs: med('renderMs') },
+    split: {
+      sortMs: med('sortMs'),
+      collectMs: med('collectMs'),
+      binMs: med('binMs'),
+      tilesMs: med('tilesMs'),
+      renderMs: med('renderMs'),
+    },
     resortMs: med('sortMs'),
     orderReusedFrames: rest.filter((f) => f.orderReused).length,
     threadsUsed: frames[0].threadsUsed,
@@ -127,7 +133,16 @@ async function reference(scene, camera, size) {
   }
   const meshFile = path.join(BENCH_CACHE, `${scene.spec.name}.zsbmesh`);
   if (!existsSync(meshFile)) io.writeMeshFile(meshFile, scene.mesh);
-  const job = { mesh: meshFile, width: size[0], height: size[1], integrator: 'exact', threads: 2, skipInvisible: false, tf: scene.tf.contract, cameras: [camera] };
+  const job = {
+    mesh: meshFile,
+    width: size[0],
+    height: size[1],
+    integrator: 'exact',
+    threads: 2,
+    skipInvisible: false,
+    tf: scene.tf.contract,
+    cameras: [camera],
+  };
   const text = io.nativeJobText(job);
   const key = io.sha256(text, readFileSync(meshFile)).slice(0, 16);
   const image = path.join(BENCH_CACHE, `ref-${scene.spec.name}-${key}.f32`);
@@ -157,7 +172,13 @@ async function runNative(scene, meshBin, size, threads) {
   const img = path.join(BENCH_CACHE, `${scene.spec.name}-native-t${threads}.rgba`);
   await exec(NATIVE, [meshBin, params, out, img], { timeout: 1800_000 });
   const r = JSON.parse(readFileSync(out, 'utf8'));
-  return { ...summarize(r.frames, r.setMeshMs), frames: r.frames, peakMB: r.renderPhasePeakKb / 1024, fullSortMs: r.fullSort?.sortMs, rgb: rgbOfRgba(new Uint8Array(readFileSync(img))) };
+  return {
+    ...summarize(r.frames, r.setMeshMs),
+    frames: r.frames,
+    peakMB: r.renderPhasePeakKb / 1024,
+    fullSortMs: r.fullSort?.sortMs,
+    rgb: rgbOfRgba(new Uint8Array(readFileSync(img))),
+  };
 }
 
 /** One row from the rounds of a configuration: the first round's first frame and one-off
@@ -187,8 +208,14 @@ function wasmRow(r) {
 async function runNode(scene, meshBin, size, threads, build) {
   const jobFile = path.join(BENCH_CACHE, `${scene.spec.name}-node.job.json`);
   const out = path.join(BENCH_CACHE, `${scene.spec.name}-node.out.json`);
-  writeFileSync(jobFile, JSON.stringify({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, threads, build, fullSort: true }));
-  await exec(process.execPath, [path.join(ROOT, 'bench/speed/lib/node-runner.mjs'), jobFile, out], { timeout: 1800_000, maxBuffer: 1 << 24 });
+  writeFileSync(
+    jobFile,
+    JSON.stringify({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, threads, build, fullSort: true }),
+  );
+  await exec(process.execPath, [path.join(ROOT, 'bench/speed/lib/node-runner.mjs'), jobFile, out], {
+    timeout: 1800_000,
+    maxBuffer: 1 << 24,
+  });
   const r = JSON.parse(readFileSync(out, 'utf8'));
   return { ...wasmRow(r), maxRssMB: r.maxRssKb / 1024 };
 }
@@ -196,9 +223,17 @@ async function runNode(scene, meshBin, size, threads, build) {
 /** SCALING_VARIANTS frame by frame in turn on one page; each variant's median frame and
  *  its speed-up over the first (the single-thread module), the median of per-frame ratios. */
 async function pairedScaling(browser, scene, meshBin, size) {
-  const res = await browser.pair({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, frames: SCALING_FRAMES, variants: SCALING_VARIANTS });
+  const res = await browser.pair({
+    meshFile: meshBin,
+    tf: scene.tf.contract,
+    cameras: scene.cameras,
+    size,
+    frames: SCALING_FRAMES,
+    variants: SCALING_VARIANTS,
+  });
   return SCALING_VARIANTS.map((v, k) => {
-    if (res[k].build !== v.build || res[k].threadsUsed !== v.threads) throw new Error(`paired scaling: Chromium ran ${res[k].build} x${res[k].threadsUsed}, asked ${v.build} x${v.threads}`);
+    if (res[k].build !== v.build || res[k].threadsUsed !== v.threads)
+      throw new Error(`paired scaling: Chromium ran ${res[k].build} x${res[k].threadsUsed}, asked ${v.build} x${v.threads}`);
     const speedup = median(res[0].ms.map((t, i) => t / res[k].ms[i]));
     log(`  paired ${v.build} x${v.threads}: median ${fmt(median(res[k].ms), 0)} ms, speed-up over single-thread ${fmt(speedup)}`);
     return { ...v, frames: res[k].ms.length, medianMs: median(res[k].ms), speedup, ms: res[k].ms.map((t) => +t.toFixed(1)) };
@@ -230,7 +265,8 @@ async function main() {
     info.chromium = browser.version;
     const p = await browser.probe();
     info.browserCheck = p;
-    if (!p.crossOriginIsolated || p.build !== 'pthreads') throw new Error(`the bench page is not using the pthread module: ${JSON.stringify(p)}`);
+    if (!p.crossOriginIsolated || p.build !== 'pthreads')
+      throw new Error(`the bench page is not using the pthread module: ${JSON.stringify(p)}`);
   }
   const rows = [];
   const notes = [];
@@ -247,17 +283,35 @@ async function main() {
       const row = { ...base, renderer, threads, ...r, error: imageError(r.rgb, ref.rgb), ...extra };
       delete row.rgb;
       rows.push(row);
-      log(`  ${renderer} x${threads}: first ${fmt(row.firstS)} s, median ${fmt(row.medianS)} s, ${fmt(row.peakMB, 0)} MB, err ${row.error ? `${row.error.max}/${fmt(row.error.mean, 3)}` : 'n/a'}`);
+      log(
+        `  ${renderer} x${threads}: first ${fmt(row.firstS)} s, median ${fmt(row.medianS)} s, ${fmt(row.peakMB, 0)} MB, err ${row.error ? `${row.error.max}/${fmt(row.error.mean, 3)}` : 'n/a'}`,
+      );
     };
     const configs = [
       ...[1, 2, 4].map((t) => ({ renderer: 'zsweep native', threads: t, run: () => runNative(scene, meshBin, size, t) })),
       { renderer: 'zsweep WASM Node', threads: 1, run: () => runNode(scene, meshBin, size, 1, 'single') },
-      ...(browser ? [['single', 1], ['pthreads', 2], ['pthreads', 4]] : []).map(([build, t]) => ({
+      ...(browser
+        ? [
+            ['single', 1],
+            ['pthreads', 2],
+            ['pthreads', 4],
+          ]
+        : []
+      ).map(([build, t]) => ({
         renderer: `zsweep WASM Chromium (${build === 'single' ? 'single-thread' : 'pthread'} module)`,
         threads: t,
         run: async () => {
-          const r = await browser.run({ meshFile: meshBin, tf: scene.tf.contract, cameras: scene.cameras, size, threads: t, build, fullSort: true });
-          if (r.build !== build || r.frames[0].threadsUsed !== t) throw new Error(`Chromium ran ${r.build} x${r.frames[0].threadsUsed}, asked ${build} x${t}`);
+          const r = await browser.run({
+            meshFile: meshBin,
+            tf: scene.tf.contract,
+            cameras: scene.cameras,
+            size,
+            threads: t,
+            build,
+            fullSort: true,
+          });
+          if (r.build !== build || r.frames[0].threadsUsed !== t)
+            throw new Error(`Chromium ran ${r.build} x${r.frames[0].threadsUsed}, asked ${build} x${t}`);
           return wasmRow(r);
         },
       })),
@@ -267,7 +321,11 @@ async function main() {
     configs.forEach((c, i) => add(c.renderer, c.threads, mergeRounds(rounds[i])));
     if (browser && SCALING_FRAMES > 0) scaling.push({ ...base, variants: await pairedScaling(browser, scene, meshBin, size) });
     if (useVtk) {
-      for (const [mapper, threads] of [['zsweep', null], ['raycast', 2], ['projected', null]]) {
+      for (const [mapper, threads] of [
+        ['zsweep', null],
+        ['raycast', 2],
+        ['projected', null],
+      ]) {
         const frames = mapper === 'zsweep' ? VTK_ZSWEEP_FRAMES : FRAMES;
         let res;
         try {
@@ -283,18 +341,31 @@ async function main() {
         if (dev > 1e-9) notes.push(`${spec.name} VTK ${mapper}: camera differs from ours by ${dev.toExponential(2)}`);
         // The error is against the reference of VTK's own last view (cached like the others).
         const sameView = v.frames_rendered === FRAMES;
-        const vref = sameView ? ref : await reference(scene, vtkCameraFrames(scene.camSpec, scene.mesh.bounds, size, v.frames_rendered, cfg.rotateDeg).at(-1).camera, size);
+        const vref = sameView
+          ? ref
+          : await reference(
+              scene,
+              vtkCameraFrames(scene.camSpec, scene.mesh.bounds, size, v.frames_rendered, cfg.rotateDeg).at(-1).camera,
+              size,
+            );
         const rgb = await readPngRgb(res.png);
-        add(`VTK ${mapper} (${v.mapper_class})`, threads ?? 1, {
-          firstS: v.first_frame_s,
-          medianS: v.median_frame_s,
-          peakMB: v.peak_rss_render_mb,
-          frames: v.frames_rendered,
-          frameWallS: v.frame_wall_s,
-          frameCpuS: v.frame_cpu_s,
-          rgb,
-          cameraDeviation: dev,
-        }, sameView ? {} : { error: imageError(rgb, vref.rgb), errorNote: vref.rgb ? `last view: frame ${v.frames_rendered}` : vref.note });
+        add(
+          `VTK ${mapper} (${v.mapper_class})`,
+          threads ?? 1,
+          {
+            firstS: v.first_frame_s,
+            medianS: v.median_frame_s,
+            peakMB: v.peak_rss_render_mb,
+            frames: v.frames_rendered,
+            frameWallS: v.frame_wall_s,
+            frameCpuS: v.frame_cpu_s,
+            rgb,
+            cameraDeviation: dev,
+          },
+          sameView
+            ? {}
+            : { error: imageError(rgb, vref.rgb), errorNote: vref.rgb ? `last view: frame ${v.frames_rendered}` : vref.note },
+        );
       }
     }
   }
@@ -314,61 +385,104 @@ async function main() {
   mkdirSync(outDir, { recursive: true });
   const date = new Date().toISOString().slice(0, 10);
   writeFileSync(path.join(outDir, `speed-${date}.md`), md);
-  writeFileSync(path.join(outDir, `speed-${date}.json`), JSON.stringify({ machine: info, frames: FRAMES, size, rows, notes, scaling }, null, 1) + '\n');
+  writeFileSync(
+    path.join(outDir, `speed-${date}.json`),
+    JSON.stringify({ machine: info, frames: FRAMES, size, rows, notes, scaling }, null, 1) + '\n',
+  );
   log(`wrote ${path.relative(ROOT, path.join(outDir, `speed-${date}.md`))} and .json`);
 }
 
 function report(info, rows, notes, scaling) {
   const L = [];
   L.push(`# Speed benchmark, ${info.finishedAt ?? new Date().toISOString().slice(0, 16).replace('T', ' ')} UTC`, '');
-  L.push(`Machine: ${info.cpu}, ${info.cores} cores, ${info.memoryGiB} GiB, ${info.os}; Node ${info.node}; ${info.emscripten}; ${info.gcc}${info.chromium ? `; Chromium ${info.chromium}` : ''}.`);
-  L.push(`Load average (1/5/15 min) at the start ${info.loadAvgStart.join(' / ')}, at the end ${info.loadAvgEnd.join(' / ')}; the run took ${info.minutes} min.`);
-  L.push('', `Every row: ${info.size.join('x')}, exact integrator (VTK: its default, vtkUnstructuredGridPreIntegration), the same mesh, transfer function and camera path: frame 1, then ${info.rotateDeg} degrees of azimuth before each later frame; ${FRAMES} frames (VTK's ZSweep: ${VTK_ZSWEEP_FRAMES}, none started after ${VTK_TIME_LIMIT_S} s). First frame includes the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up); median over frames 2..N, wall clock; zsweep's rows: ${REPEAT} rounds, each round every zsweep row once in turn, the median over frames 2..N of all rounds (the medians of the single rounds are in the .json, roundMediansS).`, '');
-  L.push('| scene | renderer | threads | first frame s | median frame s | peak MB | error vs reference (max / mean, 8-bit) | median / VTK ZSweep |');
+  L.push(
+    `Machine: ${info.cpu}, ${info.cores} cores, ${info.memoryGiB} GiB, ${info.os}; Node ${info.node}; ${info.emscripten}; ${info.gcc}${info.chromium ? `; Chromium ${info.chromium}` : ''}.`,
+  );
+  L.push(
+    `Load average (1/5/15 min) at the start ${info.loadAvgStart.join(' / ')}, at the end ${info.loadAvgEnd.join(' / ')}; the run took ${info.minutes} min.`,
+  );
+  L.push(
+    '',
+    `Every row: ${info.size.join('x')}, exact integrator (VTK: its default, vtkUnstructuredGridPreIntegration), the same mesh, transfer function and camera path: frame 1, then ${info.rotateDeg} degrees of azimuth before each later frame; ${FRAMES} frames (VTK's ZSweep: ${VTK_ZSWEEP_FRAMES}, none started after ${VTK_TIME_LIMIT_S} s). First frame includes the one-off work (zsweep: setMesh preprocessing; VTK: its mappers' set-up); median over frames 2..N, wall clock; zsweep's rows: ${REPEAT} rounds, each round every zsweep row once in turn, the median over frames 2..N of all rounds (the medians of the single rounds are in the .json, roundMediansS).`,
+    '',
+  );
+  L.push(
+    '| scene | renderer | threads | first frame s | median frame s | peak MB | error vs reference (max / mean, 8-bit) | median / VTK ZSweep |',
+  );
   L.push('|---|---|---|---|---|---|---|---|');
   for (const r of rows) {
-    const err = r.error ? `${r.error.max} / ${fmt(r.error.mean, 3)}${r.errorNote ? ` (${r.errorNote})` : ''}` : r.errorNote ? `n/a (${r.errorNote})` : 'n/a';
+    const err = r.error
+      ? `${r.error.max} / ${fmt(r.error.mean, 3)}${r.errorNote ? ` (${r.errorNote})` : ''}`
+      : r.errorNote
+        ? `n/a (${r.errorNote})`
+        : 'n/a';
     const ratio = r.renderer.startsWith('VTK zsweep')
       ? '1 (this row)'
       : r.ratioToVtkZSweep === null || !Number.isFinite(r.ratioToVtkZSweep)
         ? 'n/a'
         : `${fmt(r.ratioToVtkZSweep, 3)} (${fmt(1 / r.ratioToVtkZSweep, 1)}x faster)`;
-    L.push(`| ${r.label} (${r.cells.toLocaleString('en')} cells) | ${r.renderer} | ${r.threads} | ${fmt(r.firstS)} | ${fmt(r.medianS, 3)} | ${fmt(r.peakMB, 0)} | ${err} | ${ratio} |`);
+    L.push(
+      `| ${r.label} (${r.cells.toLocaleString('en')} cells) | ${r.renderer} | ${r.threads} | ${fmt(r.firstS)} | ${fmt(r.medianS, 3)} | ${fmt(r.peakMB, 0)} | ${err} | ${ratio} |`,
+    );
   }
   if (scaling.length) {
     L.push('', '## Thread scaling in Chromium, paired (one page, the variants rendering frame by frame in turn)', '');
-    L.push(`Each variant ${scaling[0].variants[0].frames} frames after 2 warm-up frames, the same views for all (RenderStats.renderMs). Speed-up: the median over frames of the single-thread module's time divided by the variant's, so a burst of load on the machine falls on both sides of a ratio.`, '');
-    L.push('| scene | single-thread module, 1 thread ms | pthread module 1 / 2 / 4 threads ms | speed-up over the single-thread module: pthread 1 / 2 / 4 | 2 threads over the pthread module\'s 1 |');
+    L.push(
+      `Each variant ${scaling[0].variants[0].frames} frames after 2 warm-up frames, the same views for all (RenderStats.renderMs). Speed-up: the median over frames of the single-thread module's time divided by the variant's, so a burst of load on the machine falls on both sides of a ratio.`,
+      '',
+    );
+    L.push(
+      "| scene | single-thread module, 1 thread ms | pthread module 1 / 2 / 4 threads ms | speed-up over the single-thread module: pthread 1 / 2 / 4 | 2 threads over the pthread module's 1 |",
+    );
     L.push('|---|---|---|---|---|');
     for (const s of scaling) {
       const [one, p1, p2, p4] = s.variants;
-      L.push(`| ${s.label} | ${fmt(one.medianMs, 0)} | ${[p1, p2, p4].map((v) => fmt(v.medianMs, 0)).join(' / ')} | ${[p1, p2, p4].map((v) => `${fmt(v.speedup)}x`).join(' / ')} | ${fmt(median(p1.ms.map((t, i) => t / p2.ms[i])))}x |`);
+      L.push(
+        `| ${s.label} | ${fmt(one.medianMs, 0)} | ${[p1, p2, p4].map((v) => fmt(v.medianMs, 0)).join(' / ')} | ${[p1, p2, p4].map((v) => `${fmt(v.speedup)}x`).join(' / ')} | ${fmt(median(p1.ms.map((t, i) => t / p2.ms[i])))}x |`,
+      );
     }
   }
   L.push('', '## Re-sort after a 2-degree turn against a full sort (RenderStats.sort_ms)', '');
-  L.push('| scene | renderer | full sort ms (same view, no previous order) | re-sort ms (median of frames 2..N) | frames reusing the order |');
+  L.push(
+    '| scene | renderer | full sort ms (same view, no previous order) | re-sort ms (median of frames 2..N) | frames reusing the order |',
+  );
   L.push('|---|---|---|---|---|');
   for (const r of rows.filter((q) => q.fullSortMs !== undefined && q.threads === 1)) {
-    L.push(`| ${r.label} | ${r.renderer} | ${fmt(r.fullSortMs)} | ${fmt(r.resortMs)} | ${r.orderReusedFrames} of ${(FRAMES - 1) * (r.rounds ?? 1)} |`);
+    L.push(
+      `| ${r.label} | ${r.renderer} | ${fmt(r.fullSortMs)} | ${fmt(r.resortMs)} | ${r.orderReusedFrames} of ${(FRAMES - 1) * (r.rounds ?? 1)} |`,
+    );
   }
   L.push('', '## Where a frame goes (native, 1 thread, medians of frames 2..N, ms)', '');
-  L.push('| scene | render | sort | collect (sweep listing faces) | bin (faces to tiles) | tiles (project + composite) | other | faces projected | cells skipped invisible / off screen |');
+  L.push(
+    '| scene | render | sort | collect (sweep listing faces) | bin (faces to tiles) | tiles (project + composite) | other | faces projected | cells skipped invisible / off screen |',
+  );
   L.push('|---|---|---|---|---|---|---|---|---|');
   for (const r of rows.filter((q) => q.renderer === 'zsweep native' && q.threads === 1)) {
     const s = r.split;
     const other = s.renderMs - s.sortMs - s.collectMs - s.binMs - s.tilesMs;
-    L.push(`| ${r.label} | ${fmt(s.renderMs, 0)} | ${fmt(s.sortMs, 1)} | ${fmt(s.collectMs, 0)} | ${fmt(s.binMs, 0)} | ${fmt(s.tilesMs, 0)} | ${fmt(other, 0)} | ${r.facesProjected.toLocaleString('en')} | ${r.cellsSkippedInvisible.toLocaleString('en')} / ${r.cellsSkippedOffscreen.toLocaleString('en')} |`);
+    L.push(
+      `| ${r.label} | ${fmt(s.renderMs, 0)} | ${fmt(s.sortMs, 1)} | ${fmt(s.collectMs, 0)} | ${fmt(s.binMs, 0)} | ${fmt(s.tilesMs, 0)} | ${fmt(other, 0)} | ${r.facesProjected.toLocaleString('en')} | ${r.cellsSkippedInvisible.toLocaleString('en')} / ${r.cellsSkippedOffscreen.toLocaleString('en')} |`,
+    );
   }
   const nat = rows.filter((q) => q.renderer === 'zsweep native' && q.threads === 1);
   if (nat.length) {
     const pct = (f) => nat.map((r) => (100 * f(r.split)) / r.split.renderMs);
     const range = (a) => `${Math.min(...a).toFixed(1)}-${Math.max(...a).toFixed(1)}%`;
-    L.push('', `Share of a frame (native, 1 thread): tiles (projecting faces, pixel lists, exact compositing) ${range(pct((s) => s.tilesMs))}; collect + bin ${range(pct((s) => s.collectMs + s.binMs))}; vertex sort ${range(pct((s) => s.sortMs))}. The perf profile below splits the tiles phase by function.`);
+    L.push(
+      '',
+      `Share of a frame (native, 1 thread): tiles (projecting faces, pixel lists, exact compositing) ${range(pct((s) => s.tilesMs))}; collect + bin ${range(pct((s) => s.collectMs + s.binMs))}; vertex sort ${range(pct((s) => s.sortMs))}. The perf profile below splits the tiles phase by function.`,
+    );
   }
   L.push('', '## How to read it', '');
-  L.push('- Peak MB: zsweep native = the process\'s VmHWM after resetting it once the mesh file is read (render-phase peak, mesh arrays included, as vtk-anchor\'s peak_rss_render_mb); WASM = the module\'s WebAssembly memory after the run (it never shrinks, so it is the heap\'s peak; the JS copy of the mesh is not counted); VTK = peak_rss_render_mb of render.py (includes Python + VTK, about 180-215 MB of it).');
-  L.push('- Error: the last frame against the brute-force reference (bench/lib, tests/cpp/reference: exact per-ray integration) of the same view, 8-bit RGB, max and mean over all pixels and channels. VTK\'s ZSweep renders fewer frames: its error is against the reference of its own last view. VTK\'s mappers integrate with a pre-integration table and rasterise pixel coverage differently (vtk-anchor README: a 1-2 px silhouette band), so their max errors sit on the silhouette.');
-  L.push('- The scenes are vtk-anchor\'s terms (bench/speed/scenes): the TF points at s normalised over the data range with opacity a and ScalarOpacityUnitDistance D become the contract\'s [min + s (max - min), r, g, b, a / D]: VTK\'s mappers use tau = opacity / unit distance per world unit. The camera is VTK\'s ResetCamera + Azimuth/Elevation/Zoom, reproduced in bench/speed/lib/vtk-scene.mjs and checked against the camera VTK records.');
+  L.push(
+    "- Peak MB: zsweep native = the process's VmHWM after resetting it once the mesh file is read (render-phase peak, mesh arrays included, as vtk-anchor's peak_rss_render_mb); WASM = the module's WebAssembly memory after the run (it never shrinks, so it is the heap's peak; the JS copy of the mesh is not counted); VTK = peak_rss_render_mb of render.py (includes Python + VTK, about 180-215 MB of it).",
+  );
+  L.push(
+    "- Error: the last frame against the brute-force reference (bench/lib, tests/cpp/reference: exact per-ray integration) of the same view, 8-bit RGB, max and mean over all pixels and channels. VTK's ZSweep renders fewer frames: its error is against the reference of its own last view. VTK's mappers integrate with a pre-integration table and rasterise pixel coverage differently (vtk-anchor README: a 1-2 px silhouette band), so their max errors sit on the silhouette.",
+  );
+  L.push(
+    "- The scenes are vtk-anchor's terms (bench/speed/scenes): the TF points at s normalised over the data range with opacity a and ScalarOpacityUnitDistance D become the contract's [min + s (max - min), r, g, b, a / D]: VTK's mappers use tau = opacity / unit distance per world unit. The camera is VTK's ResetCamera + Azimuth/Elevation/Zoom, reproduced in bench/speed/lib/vtk-scene.mjs and checked against the camera VTK records.",
+  );
   // bench/speed/profile.sh's perf report of the same scenes, when it ran today.
   const prof = path.join(outDir, `profile-${new Date().toISOString().slice(0, 10)}.md`);
   if (existsSync(prof)) {

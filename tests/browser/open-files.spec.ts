@@ -4,19 +4,19 @@
 import { expect, test, type Page } from '@playwright/test';
 import fs from 'node:fs';
 import path from 'node:path';
-import { REPO, canvasImage, compare, coverage, fullFrameAfter, fullFrames, openDemo, shownState as state, viewerImage } from './helpers';
+import { REPO, canvasImage, compare, coverage, fullFrameAfter, openDemo, shownState as state, viewerImage } from './helpers';
 
 const FORMATS = path.resolve(REPO, '../shared/data/formats');
 
 const errorCount = (page: Page) => page.evaluate(() => window.__zsweep.errors.length);
-const loads = (page: Page) => page.evaluate(() => window.__zsweep.loads);
+/** Counts before an action that loads: loads and full frames. */
+const mark = (page: Page) => page.evaluate(() => ({ loads: window.__zsweep.loads, frames: window.__zsweep.fullFrames }));
 
-/** Waits for a load after `before` loads and its first full frame. */
-async function loaded(page: Page, before: number): Promise<void> {
-  const n = await fullFrames(page);
-  await page.waitForFunction((k) => window.__zsweep.loads > k || window.__zsweep.errors.length > 0, before);
+/** Waits for a load after `before` and its first full frame (counted from before the action). */
+async function loaded(page: Page, before: { loads: number; frames: number }): Promise<void> {
+  await page.waitForFunction((k) => window.__zsweep.loads > k || window.__zsweep.errors.length > 0, before.loads);
   expect(await page.evaluate(() => window.__zsweep.lastError)).toBeNull();
-  await fullFrameAfter(page, n);
+  await fullFrameAfter(page, before.frames);
 }
 
 /** A failed load: the error names `what`, and mesh, TF, camera and image are what they were.
@@ -42,7 +42,7 @@ test.beforeEach(async ({ page }) => {
 
 test('a mesh without any data array renders its shape with the default TF and says so', async ({ page }) => {
   const file = path.join(FORMATS, 'Cells__Pyramid.vtk');
-  const n = await loads(page);
+  const n = await mark(page);
   await page.locator('#file').setInputFiles(file);
   await loaded(page, n);
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);
@@ -73,7 +73,7 @@ async function dropFiles(page: Page, names: string[]): Promise<void> {
 }
 
 test('a drop of a .pvtu with its pieces loads both pieces', async ({ page }) => {
-  const n = await loads(page);
+  const n = await mark(page);
   await dropFiles(page, ['block_1.vtu', 'block.pvtu', 'block_0.vtu']);
   await loaded(page, n);
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);
@@ -87,7 +87,7 @@ test('a drop of a .pvtu with its pieces loads both pieces', async ({ page }) => 
 });
 
 test('the picker takes several files: a .pvtu and its pieces', async ({ page }) => {
-  const n = await loads(page);
+  const n = await mark(page);
   await page.locator('#file').setInputFiles(['block.pvtu', 'block_0.vtu', 'block_1.vtu'].map((f) => path.join(PIECES, f)));
   await loaded(page, n);
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);
@@ -96,7 +96,7 @@ test('the picker takes several files: a .pvtu and its pieces', async ({ page }) 
 
 test('a folder opens its collection, whose blocks lie in a sub-folder', async ({ page }) => {
   expect(await page.locator('#folder').evaluate((e: HTMLInputElement) => e.webkitdirectory)).toBe(true);
-  const n = await loads(page);
+  const n = await mark(page);
   await page.locator('#folder').setInputFiles(PIECES);
   await loaded(page, n);
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);
@@ -141,7 +141,7 @@ test('a collection loaded by URL fetches its files relative to that URL; a missi
 });
 
 test('time steps are listed with their times; choosing one reads it, keeping camera and TF', async ({ page }) => {
-  const n = await loads(page);
+  const n = await mark(page);
   await page.getByLabel('Dataset').selectOption('pulse');
   await loaded(page, n);
   const steps = page.locator('#time-step');
@@ -152,7 +152,7 @@ test('time steps are listed with their times; choosing one reads it, keeping cam
   await expect(steps).toHaveValue(String(step0));
   const other = step0 === 4 ? 0 : 4;
   const image = await viewerImage(page);
-  const n2 = await loads(page);
+  const n2 = await mark(page);
   await steps.selectOption(String(other));
   await loaded(page, n2);
   const after = await state(page);
@@ -197,7 +197,7 @@ const DATASETS = [
 ];
 for (const d of DATASETS) {
   test(`the demo dataset ${d.id} (${d.format}) renders`, async ({ page }) => {
-    const n = await loads(page);
+    const n = await mark(page);
     await page.getByLabel('Dataset').selectOption(d.id);
     await loaded(page, n);
     const report = await page.evaluate(() => window.__zsweep.lastLoad!);
@@ -209,7 +209,7 @@ for (const d of DATASETS) {
 }
 
 test('a quadratic mesh offers "corners only", which reads it again as linear cells', async ({ page }) => {
-  const n = await loads(page);
+  const n = await mark(page);
   await page.getByLabel('Dataset').selectOption('quadratic_sphere');
   await loaded(page, n);
   await expect(page.locator('#corners-field')).toBeVisible();
@@ -217,7 +217,7 @@ test('a quadratic mesh offers "corners only", which reads it again as linear cel
   expect(sub.cellCounts.tetra).toBe(8 * 679);
   const image = await viewerImage(page);
   const before = await state(page);
-  const n2 = await loads(page);
+  const n2 = await mark(page);
   await page.getByLabel(/Corners only/).check();
   await loaded(page, n2);
   const corners = await page.evaluate(() => window.__zsweep.lastLoad!.mesh);
@@ -225,7 +225,7 @@ test('a quadratic mesh offers "corners only", which reads it again as linear cel
   expect((await state(page)).camera).toEqual(before.camera);
   expect(compare(await viewerImage(page), image, 0).maxChannelDiff).toBeGreaterThan(10);
   // A linear mesh has no such option.
-  const n3 = await loads(page);
+  const n3 = await mark(page);
   await page.getByLabel('Dataset').selectOption('disk_out_ref');
   await loaded(page, n3);
   await expect(page.locator('#corners-field')).toBeHidden();
@@ -236,7 +236,7 @@ test('a dropped folder is walked (webkitGetAsEntry, readEntries in batches) and 
   // with the FileSystemEntry interface the demo walks, over the real fixture files.
   const names = ['blocks.vtm', 'blocks/blocks_0.vtu', 'blocks/blocks_1.vtu', 'block.pvtu', 'block_0.vtu', 'block_1.vtu'];
   const files = names.map((n) => ({ path: n, b64: fs.readFileSync(path.join(PIECES, n)).toString('base64') }));
-  const n = await loads(page);
+  const n = await mark(page);
   await page.evaluate((list) => {
     type Node = { name: string; children?: Map<string, Node>; file?: File };
     const root: Node = { name: 'pieces', children: new Map() };
@@ -277,12 +277,12 @@ test('a dropped folder is walked (webkitGetAsEntry, readEntries in batches) and 
 });
 
 test('the scalar menu offers a vector as its magnitude and components; picking one reads it', async ({ page }) => {
-  const n = await loads(page);
+  const n = await mark(page);
   await page.getByLabel('Dataset').selectOption('multicomb');
   await loaded(page, n);
   const labels = await page.locator('#scalar option').allTextContents();
   expect(labels).toEqual(expect.arrayContaining(['Density', 'Momentum (Magnitude)', 'Momentum (X)', 'Momentum (Y)', 'Momentum (Z)', 'StagnationEnergy']));
-  const n2 = await loads(page);
+  const n2 = await mark(page);
   await page.locator('#scalar').selectOption('Momentum (Magnitude)');
   await loaded(page, n2);
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);

@@ -19,8 +19,17 @@ export class HugeAllocation extends Error {}
 
 // Typed arrays and ArrayBuffers made while a load runs are counted through Proxies on the
 // global constructors (a Proxy keeps instanceof and the instances' type as they were).
-const CTOR_NAMES = ['ArrayBuffer', 'Uint8Array', 'Int8Array', 'Uint16Array', 'Int16Array', 'Uint32Array', 'Int32Array',
-  'Float32Array', 'Float64Array'] as const;
+const CTOR_NAMES = [
+  'ArrayBuffer',
+  'Uint8Array',
+  'Int8Array',
+  'Uint16Array',
+  'Int16Array',
+  'Uint32Array',
+  'Int32Array',
+  'Float32Array',
+  'Float64Array',
+] as const;
 const g = globalThis as unknown as Record<string, unknown>;
 let limitBytes = Infinity;
 const originals = new Map<string, unknown>();
@@ -81,7 +90,10 @@ function checkMeshData(d: MeshData): void {
   for (let a = 0; a < 3; a++) {
     let bl = Infinity;
     let bh = -Infinity;
-    for (let i = 0; i < np; i++) (bl = Math.min(bl, d.points[3 * i + a])), (bh = Math.max(bh, d.points[3 * i + a]));
+    for (let i = 0; i < np; i++) {
+      bl = Math.min(bl, d.points[3 * i + a]);
+      bh = Math.max(bh, d.points[3 * i + a]);
+    }
     expect(d.bounds[2 * a] === bl && d.bounds[2 * a + 1] === bh, `bounds axis ${a}`).toBe(true);
   }
   expect(d.report.points).toBe(np);
@@ -120,4 +132,3 @@ export function checkLoad(bytes: Uint8Array, opts: LoadMeshOptions, vtuLike: boo
   checkMeshData(out!);
   return 'ok';
 }
-

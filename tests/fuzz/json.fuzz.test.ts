@@ -15,7 +15,21 @@ import { fcParams, jsonSeeds } from './seeds';
 
 const hostileValue = fc.oneof(
   fc.constantFrom(NaN, Infinity, -Infinity, -0, 0, 1, -1, 1e308, -1e308, 5e-324, 1e-300, 0.5, 180, 1e300, 2, 1 + 2 ** -52),
-  fc.constantFrom(null, undefined, true, '1', '', 'perspective', 'orthographic', [], {}, [1, 2, 3], [0, 0, 0], [1, 2], [NaN, 0, 0]),
+  fc.constantFrom(
+    null,
+    undefined,
+    true,
+    '1',
+    '',
+    'perspective',
+    'orthographic',
+    [],
+    {},
+    [1, 2, 3],
+    [0, 0, 0],
+    [1, 2],
+    [NaN, 0, 0],
+  ),
   fc.double(),
   fc.integer(),
   fc.jsonValue({ maxDepth: 2 }),
@@ -27,15 +41,33 @@ type Path = (string | number)[];
 function paths(v: unknown, prefix: Path = [], out: Path[] = []): Path[] {
   out.push(prefix);
   if (Array.isArray(v)) v.forEach((x, i) => paths(x, [...prefix, i], out));
-  else if (v && typeof v === 'object') for (const k of Object.keys(v)) paths((v as Record<string, unknown>)[k], [...prefix, k], out);
+  else if (v && typeof v === 'object')
+    for (const k of Object.keys(v)) paths((v as Record<string, unknown>)[k], [...prefix, k], out);
   return out;
 }
 
-type Edit = { op: 'set'; at: number; v: unknown } | { op: 'drop' | 'dup' | 'swap' | 'reverse'; at: number } | { op: 'key'; at: number; k: string; v: unknown };
+type Edit =
+  | { op: 'set'; at: number; v: unknown }
+  | { op: 'drop' | 'dup' | 'swap' | 'reverse'; at: number }
+  | { op: 'key'; at: number; k: string; v: unknown };
 const editArb: fc.Arbitrary<Edit> = fc.oneof(
   { weight: 4, arbitrary: fc.record({ op: fc.constant('set' as const), at: fc.nat(), v: hostileValue }) },
-  { weight: 1, arbitrary: fc.record({ op: fc.constantFrom('drop' as const, 'dup' as const, 'swap' as const, 'reverse' as const), at: fc.nat() }) },
-  { weight: 1, arbitrary: fc.record({ op: fc.constant('key' as const), at: fc.nat(), k: fc.constantFrom('scale', 'projection', 'height', 'fovy', 'eye', 'up', 'points', '__proto__', 'constructor', 'extra'), v: hostileValue }) },
+  {
+    weight: 1,
+    arbitrary: fc.record({
+      op: fc.constantFrom('drop' as const, 'dup' as const, 'swap' as const, 'reverse' as const),
+      at: fc.nat(),
+    }),
+  },
+  {
+    weight: 1,
+    arbitrary: fc.record({
+      op: fc.constant('key' as const),
+      at: fc.nat(),
+      k: fc.constantFrom('scale', 'projection', 'height', 'fovy', 'eye', 'up', 'points', '__proto__', 'constructor', 'extra'),
+      v: hostileValue,
+    }),
+  },
 );
 
 /** Applies the edits to a deep copy. */
@@ -44,9 +76,12 @@ function edit(seed: unknown, edits: Edit[]): unknown {
   for (const e of edits) {
     const all = paths(root);
     const p = all[e.at % all.length];
-    const parent = p.length ? (p.slice(0, -1).reduce((o: any, k) => o[k], root) as any) : undefined;
+    // JSON of any shape, indexed by the path's keys.
+    type Node = Record<string | number, unknown> & unknown[];
+    const at = (keys: (string | number)[]) => keys.reduce<unknown>((o, k) => (o as Node)[k], root) as Node;
+    const parent = p.length ? at(p.slice(0, -1)) : undefined;
     const key = p[p.length - 1];
-    const here = p.reduce((o: any, k) => o[k], root) as any;
+    const here = at(p);
     switch (e.op) {
       case 'set': {
         const v = structuredClone(e.v); // the constants are shared between runs
@@ -57,7 +92,13 @@ function edit(seed: unknown, edits: Edit[]): unknown {
       case 'key':
         if (here && typeof here === 'object' && !Array.isArray(here)) {
           if (e.v === undefined) delete here[e.k];
-          else Object.defineProperty(here, e.k, { value: structuredClone(e.v), enumerable: true, writable: true, configurable: true });
+          else
+            Object.defineProperty(here, e.k, {
+              value: structuredClone(e.v),
+              enumerable: true,
+              writable: true,
+              configurable: true,
+            });
         }
         break;
       case 'drop':
@@ -96,7 +137,10 @@ function mutateText(text: string, muts: { at: number; s: string; del: number }[]
 }
 const textMutArb = fc.record({
   at: fc.nat(),
-  s: fc.oneof(fc.constantFrom('', '-', '0', '1e400', 'e9', '.', ',', '[', ']', '{}', 'null', '"x"', '1e-400', '9'), fc.string({ maxLength: 4 })),
+  s: fc.oneof(
+    fc.constantFrom('', '-', '0', '1e400', 'e9', '.', ',', '[', ']', '{}', 'null', '"x"', '1e-400', '9'),
+    fc.string({ maxLength: 4 }),
+  ),
   del: fc.integer({ min: 0, max: 6 }),
 });
 
@@ -194,7 +238,10 @@ describe('JSON fuzzing', () => {
       );
     });
     it(`${name}: any JSON value`, () => {
-      fc.assert(fc.property(fc.jsonValue(), (v) => void check(v)), fcParams(500));
+      fc.assert(
+        fc.property(fc.jsonValue(), (v) => void check(v)),
+        fcParams(500),
+      );
     });
   }
 });

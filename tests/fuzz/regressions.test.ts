@@ -9,7 +9,9 @@ import { REPO } from '../loaders/helpers';
 import { checkLoad } from './invariants';
 
 const dir = join(REPO, 'fuzz/regressions/loaders');
-const files = readdirSync(dir).filter((f) => !f.startsWith('.')).sort();
+const files = readdirSync(dir)
+  .filter((f) => !f.startsWith('.'))
+  .sort();
 
 describe('loader fuzz regressions', () => {
   it('are there', () => expect(files.length).toBeGreaterThan(0));

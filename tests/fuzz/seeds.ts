@@ -52,7 +52,11 @@ export function submesh(m: MeshData, maxCells: number, start: number) {
     const c = queue.shift()!;
     cells.push(c);
     for (let i = off[c]; i < off[c + 1]; i++)
-      for (const d of cellsOf.get(m.connectivity[i]) ?? []) if (!taken.has(d)) taken.add(d), queue.push(d);
+      for (const d of cellsOf.get(m.connectivity[i]) ?? []) {
+        if (taken.has(d)) continue;
+        taken.add(d);
+        queue.push(d);
+      }
   }
   const map = new Map<number, number>();
   const points: number[] = [];
@@ -80,7 +84,11 @@ function realFiles(): { name: string; path: string }[] {
     .filter((f) => /\.(off|vtk|vtu)$/i.test(f))
     .sort()
     .map((f) => ({ name: f, path: join(PUBLIC_DATA, f) }));
-  for (const rel of ['fea_bracket/original/dataset.vtu', 'lox_post_small/original/post.vtk', 'notch_stress/original/notch_stress_fixed.vtk']) {
+  for (const rel of [
+    'fea_bracket/original/dataset.vtu',
+    'lox_post_small/original/post.vtk',
+    'notch_stress/original/notch_stress_fixed.vtk',
+  ]) {
     const p = join(SHARED_DATA, rel);
     if (existsSync(p)) out.push({ name: rel.replace(/\//g, '_'), path: p });
   }
@@ -104,19 +112,40 @@ export function meshSeeds(): Record<'toff' | 'vtk' | 'vtu', Seed[]> {
       const tag = `${name} piece ${i}`;
       const scal = { name: p.scalarName, type: 'float32' as const, ncomp: 1, values: p.scalars };
       s.toff.push({ name: `${tag} as TOFF`, bytes: writeToff(p.points, p.scalars, p.cells) });
-      const legacy = { points: p.points, cellTypes: p.types, cells: p.cells, pointData: [{ kind: 'SCALARS' as const, array: scal }] };
+      const legacy = {
+        points: p.points,
+        cellTypes: p.types,
+        cells: p.cells,
+        pointData: [{ kind: 'SCALARS' as const, array: scal }],
+      };
       s.vtk.push({ name: `${tag} as VTK ASCII 4.2`, bytes: writeLegacyVtk(legacy, { binary: false, version: '4.2' }) });
-      s.vtk.push({ name: `${tag} as VTK BINARY 5.1`, bytes: writeLegacyVtk(legacy, { binary: true, version: '5.1', idType: 'int64', pointType: 'float64' }) });
+      s.vtk.push({
+        name: `${tag} as VTK BINARY 5.1`,
+        bytes: writeLegacyVtk(legacy, { binary: true, version: '5.1', idType: 'int64', pointType: 'float64' }),
+      });
       s.vtk.push({ name: `${tag} as VTK BINARY 3.0`, bytes: writeLegacyVtk(legacy, { binary: true, version: '3.0' }) });
       const vtu = { points: p.points, cellTypes: p.types, cells: p.cells, pointData: [scal] };
       s.vtu.push({ name: `${tag} as VTU ascii`, bytes: writeVtu(vtu, { format: 'ascii' }) });
-      s.vtu.push({ name: `${tag} as VTU base64 zlib`, bytes: writeVtu(vtu, { format: 'binary', compressed: true, blockSize: 256 }) });
-      s.vtu.push({ name: `${tag} as VTU appended raw UInt64`, bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', headerType: 'UInt64' }) });
-      s.vtu.push({ name: `${tag} as VTU appended zlib one block`, bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true }) });
-      s.vtu.push({ name: `${tag} as VTU appended zlib big-endian`, bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true, byteOrder: 'BigEndian', blockSize: 200 }) });
+      s.vtu.push({
+        name: `${tag} as VTU base64 zlib`,
+        bytes: writeVtu(vtu, { format: 'binary', compressed: true, blockSize: 256 }),
+      });
+      s.vtu.push({
+        name: `${tag} as VTU appended raw UInt64`,
+        bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', headerType: 'UInt64' }),
+      });
+      s.vtu.push({
+        name: `${tag} as VTU appended zlib one block`,
+        bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true }),
+      });
+      s.vtu.push({
+        name: `${tag} as VTU appended zlib big-endian`,
+        bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true, byteOrder: 'BigEndian', blockSize: 200 }),
+      });
     }
   }
-  for (const list of Object.values(s)) for (const x of list) if (x.bytes.length > MAX_INPUT) x.bytes = x.bytes.subarray(0, MAX_INPUT);
+  for (const list of Object.values(s))
+    for (const x of list) if (x.bytes.length > MAX_INPUT) x.bytes = x.bytes.subarray(0, MAX_INPUT);
   return (cached = s);
 }
 
@@ -137,25 +166,116 @@ export function jsonSeeds(): { tf: unknown[]; camera: unknown[] } {
 
 /** Replacements for a number in a header: off by one, wrapped, huge, not a number. */
 export const HOSTILE_NUMBERS = [
-  '0', '1', '-1', '2', '3', '8', '-0', '0.5', '1e-320', '4294967295', '4294967296', '4294967297', '2147483647',
-  '2147483648', '-2147483649', '9007199254740993', '18446744073709551616', '1e15', '1e308', '1e309', '-1e309',
-  '99999999', '100000000', '1e6', 'NaN', 'nan', 'inf', '-inf', 'Infinity', '0x10', '1.5', '', 'x', '00000000000000000001',
+  '0',
+  '1',
+  '-1',
+  '2',
+  '3',
+  '8',
+  '-0',
+  '0.5',
+  '1e-320',
+  '4294967295',
+  '4294967296',
+  '4294967297',
+  '2147483647',
+  '2147483648',
+  '-2147483649',
+  '9007199254740993',
+  '18446744073709551616',
+  '1e15',
+  '1e308',
+  '1e309',
+  '-1e309',
+  '99999999',
+  '100000000',
+  '1e6',
+  'NaN',
+  'nan',
+  'inf',
+  '-inf',
+  'Infinity',
+  '0x10',
+  '1.5',
+  '',
+  'x',
+  '00000000000000000001',
 ];
 
 /** Tokens the formats give meaning to, to splice in anywhere. */
 export const TOKENS = [
-  'POINTS ', 'CELLS ', 'CELL_TYPES ', 'POINT_DATA ', 'CELL_DATA ', 'SCALARS s float 1\nLOOKUP_TABLE default\n',
-  'SCALARS s double\n', 'FIELD FieldData 1\nx 1 4294967295 float\n', 'METADATA\nINFORMATION 0\n\n', 'OFFSETS vtktypeint64\n',
-  'CONNECTIVITY vtktypeint64\n', 'BINARY\n', 'ASCII\n', 'LOOKUP_TABLE t 4294967295\n', 'COLOR_SCALARS c 100000000\n',
-  'VECTORS v float\n', 'TENSORS t double\n', 'TEXTURE_COORDINATES t 3000000000 float\n', 'string', 'variant', 'bit',
-  'vtkidtype', 'utf8_string', 'NULL_ARRAY ', '%zz', '%00', '# vtk DataFile Version 5.1\n', 'DATASET UNSTRUCTURED_GRID\n',
-  '<Piece NumberOfPoints="4294967295" NumberOfCells="1">', '<Piece NumberOfPoints="1" NumberOfCells="1"></Piece>',
-  '<DataArray type="Float32" Name="x" format="binary">', '<DataArray type="Int64" Name="offsets" format="ascii">',
-  'format="appended" offset="999999999"', 'offset="0"', '<AppendedData encoding="raw">_', '<AppendedData encoding="base64">_',
-  'compressor="vtkZLibDataCompressor"', 'header_type="UInt64"', 'byte_order="BigEndian"', 'NumberOfComponents="0"',
-  'NumberOfComponents="3000000000"', 'type="String"', 'type="Bit"', '&#x110000;', '&#99999999999;', '&#0;', '&amp;', '&bogus;',
-  '<!--', '-->', '<![CDATA[', ']]>', '<?xml version="1.0"?>', '</', '/>', '<', '>', '"', "'", '=', '\0', '\xff\xff\xff\xff',
-  '\xff\xff\xff\x7f', '\x00\x00\x00\x80', '\n', '\r\n', ' ', '\t', '#', '====', 'AAAA', '\xef\xbb\xbf',
+  'POINTS ',
+  'CELLS ',
+  'CELL_TYPES ',
+  'POINT_DATA ',
+  'CELL_DATA ',
+  'SCALARS s float 1\nLOOKUP_TABLE default\n',
+  'SCALARS s double\n',
+  'FIELD FieldData 1\nx 1 4294967295 float\n',
+  'METADATA\nINFORMATION 0\n\n',
+  'OFFSETS vtktypeint64\n',
+  'CONNECTIVITY vtktypeint64\n',
+  'BINARY\n',
+  'ASCII\n',
+  'LOOKUP_TABLE t 4294967295\n',
+  'COLOR_SCALARS c 100000000\n',
+  'VECTORS v float\n',
+  'TENSORS t double\n',
+  'TEXTURE_COORDINATES t 3000000000 float\n',
+  'string',
+  'variant',
+  'bit',
+  'vtkidtype',
+  'utf8_string',
+  'NULL_ARRAY ',
+  '%zz',
+  '%00',
+  '# vtk DataFile Version 5.1\n',
+  'DATASET UNSTRUCTURED_GRID\n',
+  '<Piece NumberOfPoints="4294967295" NumberOfCells="1">',
+  '<Piece NumberOfPoints="1" NumberOfCells="1"></Piece>',
+  '<DataArray type="Float32" Name="x" format="binary">',
+  '<DataArray type="Int64" Name="offsets" format="ascii">',
+  'format="appended" offset="999999999"',
+  'offset="0"',
+  '<AppendedData encoding="raw">_',
+  '<AppendedData encoding="base64">_',
+  'compressor="vtkZLibDataCompressor"',
+  'header_type="UInt64"',
+  'byte_order="BigEndian"',
+  'NumberOfComponents="0"',
+  'NumberOfComponents="3000000000"',
+  'type="String"',
+  'type="Bit"',
+  '&#x110000;',
+  '&#99999999999;',
+  '&#0;',
+  '&amp;',
+  '&bogus;',
+  '<!--',
+  '-->',
+  '<![CDATA[',
+  ']]>',
+  '<?xml version="1.0"?>',
+  '</',
+  '/>',
+  '<',
+  '>',
+  '"',
+  "'",
+  '=',
+  '\0',
+  '\xff\xff\xff\xff',
+  '\xff\xff\xff\x7f',
+  '\x00\x00\x00\x80',
+  '\n',
+  '\r\n',
+  ' ',
+  '\t',
+  '#',
+  '====',
+  'AAAA',
+  '\xef\xbb\xbf',
 ];
 
 export type Mutation =
@@ -182,14 +302,43 @@ export const mutationArb: fc.Arbitrary<Mutation> = fc.oneof(
   { weight: 1, arbitrary: fc.record({ k: fc.constant('delete' as const), at: fc.nat(), n: fc.integer({ min: 1, max: 64 }) }) },
   { weight: 1, arbitrary: fc.record({ k: fc.constant('insert' as const), at: fc.nat(), s: fc.constantFrom(...TOKENS) }) },
   { weight: 1, arbitrary: fc.record({ k: fc.constant('insert' as const), at: fc.nat(), s: fc.string({ maxLength: 8 }) }) },
-  { weight: 2, arbitrary: fc.record({ k: fc.constant('number' as const), which: fc.nat(), s: fc.constantFrom(...HOSTILE_NUMBERS) }) },
-  { weight: 2, arbitrary: fc.record({ k: fc.constant('number' as const), which: fc.nat({ max: 40 }), s: fc.constantFrom(...HOSTILE_NUMBERS) }) },
-  { weight: 2, arbitrary: fc.record({ k: fc.constant('scale' as const), which: fc.nat({ max: 40 }), f: fc.constantFrom(-1, 0, 0.5, 2, 1000, 1e9) }) },
-  { weight: 1, arbitrary: fc.record({ k: fc.constant('splice' as const), at: fc.nat(), from: fc.nat(), n: fc.integer({ min: 1, max: 512 }), other: fc.nat() }) },
+  {
+    weight: 2,
+    arbitrary: fc.record({ k: fc.constant('number' as const), which: fc.nat(), s: fc.constantFrom(...HOSTILE_NUMBERS) }),
+  },
+  {
+    weight: 2,
+    arbitrary: fc.record({
+      k: fc.constant('number' as const),
+      which: fc.nat({ max: 40 }),
+      s: fc.constantFrom(...HOSTILE_NUMBERS),
+    }),
+  },
+  {
+    weight: 2,
+    arbitrary: fc.record({
+      k: fc.constant('scale' as const),
+      which: fc.nat({ max: 40 }),
+      f: fc.constantFrom(-1, 0, 0.5, 2, 1000, 1e9),
+    }),
+  },
+  {
+    weight: 1,
+    arbitrary: fc.record({
+      k: fc.constant('splice' as const),
+      at: fc.nat(),
+      from: fc.nat(),
+      n: fc.integer({ min: 1, max: 512 }),
+      other: fc.nat(),
+    }),
+  },
   { weight: 1, arbitrary: fc.record({ k: fc.constant('dup' as const), at: fc.nat(), n: fc.integer({ min: 1, max: 256 }) }) },
   // A 32-bit word overwritten anywhere, or in the first words after a VTU's "_" (the binary
   // headers of the appended arrays), in either byte order.
-  { weight: 2, arbitrary: fc.record({ k: fc.constant('word' as const), at: fc.nat(), v: fc.constantFrom(...WORDS), appended: fc.boolean() }) },
+  {
+    weight: 2,
+    arbitrary: fc.record({ k: fc.constant('word' as const), at: fc.nat(), v: fc.constantFrom(...WORDS), appended: fc.boolean() }),
+  },
 );
 
 function latin1Bytes(s: string): Uint8Array {
@@ -204,7 +353,7 @@ function numberTokens(b: Uint8Array): [number, number][] {
   const isNum = (c: number) => (c >= 48 && c <= 57) || c === 46 || c === 45 || c === 43 || c === 101 || c === 69;
   const isWord = (c: number) => (c >= 65 && c <= 90) || (c >= 97 && c <= 122) || c === 95;
   const end = Math.min(b.length, 16 * 1024);
-  for (let i = 0; i < end; ) {
+  for (let i = 0; i < end;) {
     if (isNum(b[i]) && (i === 0 || !isWord(b[i - 1]))) {
       let j = i;
       while (j < b.length && isNum(b[j])) j++;
@@ -226,7 +375,10 @@ function indexOfText(b: Uint8Array, t: string): number {
 function concat(...parts: Uint8Array[]): Uint8Array {
   const out = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
   let o = 0;
-  for (const p of parts) out.set(p, o), (o += p.length);
+  for (const p of parts) {
+    out.set(p, o);
+    o += p.length;
+  }
   return out;
 }
 
@@ -237,7 +389,9 @@ export function mutate(seed: Uint8Array, muts: Mutation[], others: Seed[]): Uint
     const n = b.length;
     switch (m.k) {
       case 'set':
-        if (n) (b = b.slice()), (b[m.at % n] = m.v);
+        if (!n) break;
+        b = b.slice();
+        b[m.at % n] = m.v;
         break;
       case 'digit': {
         // An ASCII digit changed to another: the text still parses, its values change.

@@ -189,7 +189,13 @@ export const PRESETS: readonly ColorMapPreset[] = [
   { name: 'Cool to Warm', points: sampleDiverging(COOL, WARM, 32) },
   { name: 'Viridis', points: VIRIDIS },
   { name: 'Inferno', points: INFERNO },
-  { name: 'Grayscale', points: fromRows([[0, 0, 0, 0], [1, 1, 1, 1]]) },
+  {
+    name: 'Grayscale',
+    points: fromRows([
+      [0, 0, 0, 0],
+      [1, 1, 1, 1],
+    ]),
+  },
   { name: 'Rainbow (Jet)', points: JET },
   // ParaView's "Black-Body Radiation" and "X Ray" (RGB space).
   {
@@ -201,7 +207,13 @@ export const PRESETS: readonly ColorMapPreset[] = [
       [1, 1, 1, 1],
     ]),
   },
-  { name: 'X Ray', points: fromRows([[0, 1, 1, 1], [1, 0, 0, 0]]) },
+  {
+    name: 'X Ray',
+    points: fromRows([
+      [0, 1, 1, 1],
+      [1, 0, 0, 0],
+    ]),
+  },
 ];
 
 export function findPreset(name: string): ColorMapPreset | undefined {

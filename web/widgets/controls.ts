@@ -159,7 +159,8 @@ export class OpacityScale implements Widget {
 
   /** Centres the slider's decades on base (and keeps the current scale in reach). */
   setBase(base: number): void {
-    if (!(base > 0) || !Number.isFinite(base)) throw new ZSweepError('INVALID_ARGUMENT', `opacity scale base must be > 0, got ${base}`);
+    if (!(base > 0) || !Number.isFinite(base))
+      throw new ZSweepError('INVALID_ARGUMENT', `opacity scale base must be > 0, got ${base}`);
     this.base = base;
     this.sync();
   }

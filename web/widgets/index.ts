@@ -5,4 +5,11 @@ export { TransferFunctionModel, colorAt, opacityAt } from './tf-model';
 export type { OpacityPoint, ModelChange, ModelEventMap, EditorState, TransferFunctionWithEditor } from './tf-model';
 export { OpacityEditor, formatNumber } from './opacity-editor';
 export type { OpacityEditorOptions, HistogramData } from './opacity-editor';
-export { PresetSelect, RangeControls, OpacityScale, TransferFunctionFileControls, readTransferFunctionFile, downloadBlob } from './controls';
+export {
+  PresetSelect,
+  RangeControls,
+  OpacityScale,
+  TransferFunctionFileControls,
+  readTransferFunctionFile,
+  downloadBlob,
+} from './controls';

@@ -39,7 +39,13 @@ const clamp01 = (v: number) => Math.min(1, Math.max(0, v));
 /** Value of a piecewise-linear function given by sorted (x, v) at x. A run of points with
  *  equal x is a step: `side` 'left' takes the first of them, 'right' the last (the contract's
  *  "the later point holds"). Constant beyond the ends. */
-function evaluate<T>(pts: readonly T[], xOf: (p: T) => number, vOf: (p: T) => number[], x: number, side: 'left' | 'right'): number[] {
+function evaluate<T>(
+  pts: readonly T[],
+  xOf: (p: T) => number,
+  vOf: (p: T) => number[],
+  x: number,
+  side: 'left' | 'right',
+): number[] {
   const n = pts.length;
   if (x <= xOf(pts[0]) && side === 'left') return vOf(pts[0]);
   if (x < xOf(pts[0])) return vOf(pts[0]);
@@ -66,10 +72,22 @@ function evaluate<T>(pts: readonly T[], xOf: (p: T) => number, vOf: (p: T) => nu
 }
 
 export const colorAt = (colors: readonly ColorPoint[], x: number, side: 'left' | 'right' = 'right'): [number, number, number] =>
-  evaluate(colors, (p) => p.x, (p) => [p.r, p.g, p.b], x, side) as [number, number, number];
+  evaluate(
+    colors,
+    (p) => p.x,
+    (p) => [p.r, p.g, p.b],
+    x,
+    side,
+  ) as [number, number, number];
 
 export const opacityAt = (opacity: readonly OpacityPoint[], x: number, side: 'left' | 'right' = 'right'): number =>
-  evaluate(opacity, (p) => p.x, (p) => [p.y], x, side)[0];
+  evaluate(
+    opacity,
+    (p) => p.x,
+    (p) => [p.y],
+    x,
+    side,
+  )[0];
 
 export class TransferFunctionModel extends EventTarget {
   private _range: [number, number] = [0, 1];
@@ -84,10 +102,12 @@ export class TransferFunctionModel extends EventTarget {
     const preset = findPreset(init.preset ?? 'Cool to Warm') ?? PRESETS[0];
     this._preset = preset.name;
     this._colors = preset.points.map((p) => ({ ...p }));
-    this._opacity = normalizeOpacity(init.opacity ?? [
-      { x: 0, y: 0 },
-      { x: 1, y: 1 },
-    ]);
+    this._opacity = normalizeOpacity(
+      init.opacity ?? [
+        { x: 0, y: 0 },
+        { x: 1, y: 1 },
+      ],
+    );
     if (init.range) this._range = checkRange(init.range);
     if (init.scale !== undefined) this._scale = checkScale(init.scale);
   }
@@ -191,10 +211,12 @@ export class TransferFunctionModel extends EventTarget {
   /** Sets several parts at once with one change event (e.g. the defaults for a new mesh). */
   update(parts: { preset?: string; opacity?: readonly OpacityPoint[]; range?: [number, number]; scale?: number }): void {
     const preset = parts.preset === undefined ? undefined : findPreset(parts.preset);
-    if (parts.preset !== undefined && !preset) throw new ZSweepError('INVALID_ARGUMENT', `unknown colour map preset "${parts.preset}"`);
+    if (parts.preset !== undefined && !preset)
+      throw new ZSweepError('INVALID_ARGUMENT', `unknown colour map preset "${parts.preset}"`);
     const range = parts.range && checkRange(parts.range);
     const scale = parts.scale === undefined ? undefined : checkScale(parts.scale);
-    if (parts.opacity && parts.opacity.length === 0) throw new ZSweepError('INVALID_ARGUMENT', 'the opacity curve needs at least one point');
+    if (parts.opacity && parts.opacity.length === 0)
+      throw new ZSweepError('INVALID_ARGUMENT', 'the opacity curve needs at least one point');
     if (preset) {
       this._preset = preset.name;
       this._colors = preset.points.map((q) => ({ ...q }));
@@ -222,7 +244,8 @@ export class TransferFunctionModel extends EventTarget {
       const cr = colorAt(this._colors, x, 'right');
       const ol = opacityAt(this._opacity, x, 'left');
       const or = opacityAt(this._opacity, x, 'right');
-      if (cl.some((v, k) => v !== cr[k]) || ol !== or) points.push([s, ...cl.map(round), round(ol)] as [number, number, number, number, number]);
+      if (cl.some((v, k) => v !== cr[k]) || ol !== or)
+        points.push([s, ...cl.map(round), round(ol)] as [number, number, number, number, number]);
       points.push([s, ...cr.map(round), round(or)] as [number, number, number, number, number]);
     }
     const editor: EditorState = {
@@ -258,7 +281,8 @@ export class TransferFunctionModel extends EventTarget {
   /** Reopens the preset and curve saved in json.editor when they still give json's points. */
   private restoreEditor(json: unknown, tf: TransferFunctionJSON): boolean {
     const e = (json as { editor?: Partial<EditorState> }).editor;
-    if (!e || typeof e !== 'object' || typeof e.preset !== 'string' || !Array.isArray(e.opacity) || !Array.isArray(e.range)) return false;
+    if (!e || typeof e !== 'object' || typeof e.preset !== 'string' || !Array.isArray(e.opacity) || !Array.isArray(e.range))
+      return false;
     const preset = findPreset(e.preset);
     if (!preset || e.opacity.length === 0) return false;
     const candidate = new TransferFunctionModel({
@@ -273,7 +297,8 @@ export class TransferFunctionModel extends EventTarget {
     }
     const got = candidate.toJSON().points;
     const same =
-      got.length === tf.points.length && got.every((p, i) => p.every((v, k) => Math.abs(v - tf.points[i][k]) <= 1e-6 * Math.max(1, Math.abs(v))));
+      got.length === tf.points.length &&
+      got.every((p, i) => p.every((v, k) => Math.abs(v - tf.points[i][k]) <= 1e-6 * Math.max(1, Math.abs(v))));
     if (!same) return false;
     this._preset = candidate._preset;
     this._colors = candidate._colors;
@@ -303,6 +328,7 @@ function checkRange([lo, hi]: readonly number[]): [number, number] {
 }
 
 function checkScale(scale: number): number {
-  if (!Number.isFinite(scale) || scale < 0) throw new ZSweepError('INVALID_ARGUMENT', `the opacity scale must be finite and >= 0, got ${scale}`);
+  if (!Number.isFinite(scale) || scale < 0)
+    throw new ZSweepError('INVALID_ARGUMENT', `the opacity scale must be finite and >= 0, got ${scale}`);
   return scale;
 }

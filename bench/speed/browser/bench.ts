@@ -95,7 +95,14 @@ function gridMesh(n: number): MeshData {
       }
   const conn: number[] = [];
   // The 6 tets of a cube around its main diagonal (0 -> 7), all the same orientation class.
-  const kuhn = [[0, 1, 3, 7], [0, 3, 2, 7], [0, 2, 6, 7], [0, 6, 4, 7], [0, 4, 5, 7], [0, 5, 1, 7]];
+  const kuhn = [
+    [0, 1, 3, 7],
+    [0, 3, 2, 7],
+    [0, 2, 6, 7],
+    [0, 6, 4, 7],
+    [0, 4, 5, 7],
+    [0, 5, 1, 7],
+  ];
   for (let k = 0; k < n; k++)
     for (let j = 0; j < n; j++)
       for (let i = 0; i < n; i++) {
@@ -110,7 +117,16 @@ function gridMesh(n: number): MeshData {
     connectivity: new Uint32Array(conn),
     scalarRange: [0, Math.sqrt(0.75)],
     bounds: [-0.5, 0.5, -0.5, 0.5, -0.5, 0.5],
-    report: { format: 'vtk-binary', points: sc.length, cells: nc, cellCounts: { tetra: nc, pyramid: 0, wedge: 0, hexahedron: 0 }, scalarName: 'r', availableScalars: ['r'], conversions: [], warnings: [] },
+    report: {
+      format: 'vtk-binary',
+      points: sc.length,
+      cells: nc,
+      cellCounts: { tetra: nc, pyramid: 0, wedge: 0, hexahedron: 0 },
+      scalarName: 'r',
+      availableScalars: ['r'],
+      conversions: [],
+      warnings: [],
+    },
   };
 }
 
@@ -120,7 +136,13 @@ async function selfTest() {
   const r = await ZSweepRenderer.create();
   try {
     r.setMesh(gridMesh(12));
-    r.setTransferFunction({ points: [[0, 0.2, 0.4, 1, 0.5], [0.5, 1, 0.8, 0.2, 3], [0.9, 1, 0.1, 0, 6]] });
+    r.setTransferFunction({
+      points: [
+        [0, 0.2, 0.4, 1, 0.5],
+        [0.5, 1, 0.8, 0.2, 3],
+        [0.9, 1, 0.1, 0, 6],
+      ],
+    });
     r.setCamera({ eye: [1.6, 1.1, 2.2], target: [0, 0, 0], up: [0, 1, 0], projection: 'perspective', fovy: 40 });
     const threadsUsed: number[] = [];
     const images: Uint8ClampedArray[] = [];
@@ -132,7 +154,14 @@ async function selfTest() {
     const identical = images.every((im) => im.length === images[0].length && im.every((v, i) => v === images[0][i]));
     let covered = 0;
     for (let i = 0; i < images[0].length; i += 4) covered += images[0][i] + images[0][i + 1] + images[0][i + 2] > 0 ? 1 : 0;
-    return { build: r.build, maxThreads: r.maxThreads, crossOriginIsolated: globalThis.crossOriginIsolated === true, threadsUsed, identical, covered };
+    return {
+      build: r.build,
+      maxThreads: r.maxThreads,
+      crossOriginIsolated: globalThis.crossOriginIsolated === true,
+      threadsUsed,
+      identical,
+      covered,
+    };
   } finally {
     r.dispose();
   }
@@ -153,8 +182,16 @@ async function pair(job: Job & { variants: Variant[]; frames: number }) {
   const mesh = await fetchMesh(job.meshUrl);
   const rs: ZSweepRenderer[] = [];
   try {
-    for (const v of job.variants) rs.push(await ZSweepRenderer.create(v.wasmUrl ? { wasmUrl: v.wasmUrl } : { build: v.build ?? 'single' }));
-    const frames = await pairedFrames(rs, mesh, job, job.frames, () => new Promise((res) => setTimeout(res, 0)), job.variants.map((v) => v.threads ?? 1));
+    for (const v of job.variants)
+      rs.push(await ZSweepRenderer.create(v.wasmUrl ? { wasmUrl: v.wasmUrl } : { build: v.build ?? 'single' }));
+    const frames = await pairedFrames(
+      rs,
+      mesh,
+      job,
+      job.frames,
+      () => new Promise((res) => setTimeout(res, 0)),
+      job.variants.map((v) => v.threads ?? 1),
+    );
     return frames.map((f, k) => ({ ...f, build: rs[k].build }));
   } finally {
     for (const r of rs) r.dispose();

@@ -33,6 +33,15 @@ export function parseMeshBin(buf, name = 'mesh') {
     connectivity,
     scalarRange: [lo, hi],
     bounds: [0, 0, 0, 0, 0, 0],
-    report: { format: 'vtk-binary', points: np, cells: nc, cellCounts: { tetra: nc, pyramid: 0, wedge: 0, hexahedron: 0 }, scalarName: '', availableScalars: [], conversions: [], warnings: [] },
+    report: {
+      format: 'vtk-binary',
+      points: np,
+      cells: nc,
+      cellCounts: { tetra: nc, pyramid: 0, wedge: 0, hexahedron: 0 },
+      scalarName: '',
+      availableScalars: [],
+      conversions: [],
+      warnings: [],
+    },
   };
 }

@@ -43,7 +43,17 @@ export async function loadScene(spec, { frames, size, rotateDeg }) {
   const tf = vtkTransferFunction(JSON.parse(readFileSync(tfPath, 'utf8')), mesh.scalarRange, spec.unitDistance);
   const camSpec = JSON.parse(readFileSync(camPath, 'utf8'));
   const cams = vtkCameraFrames(camSpec, mesh.bounds, size, frames, rotateDeg);
-  return { spec, meshPath, tfPath, camPath, camSpec, mesh, tf, cameras: cams.map((c) => c.camera), vtkCameras: cams.map((c) => c.vtk) };
+  return {
+    spec,
+    meshPath,
+    tfPath,
+    camPath,
+    camSpec,
+    mesh,
+    tf,
+    cameras: cams.map((c) => c.camera),
+    vtkCameras: cams.map((c) => c.vtk),
+  };
 }
 
 /** ZSMESH01 (bench/speed/native/bench_native.cpp), written once per mesh into the cache. */
@@ -78,7 +88,9 @@ export function writeParams(scene, { size, threads, fullSort, tag }) {
   for (const c of scene.cameras) {
     const persp = c.projection === 'perspective';
     const v = persp ? c.fovy : c.height;
-    lines.push([...c.eye, ...c.target, ...c.up].map((x) => x.toPrecision(17)).join(' ') + ` ${persp ? 1 : 0} ${v.toPrecision(17)}`);
+    lines.push(
+      [...c.eye, ...c.target, ...c.up].map((x) => x.toPrecision(17)).join(' ') + ` ${persp ? 1 : 0} ${v.toPrecision(17)}`,
+    );
   }
   const file = path.join(BENCH_CACHE, `${scene.spec.name}-${tag}.params.txt`);
   writeFileSync(file, lines.join('\n') + '\n');

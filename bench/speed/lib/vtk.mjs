@@ -19,10 +19,31 @@ export async function runVtk(scene, { mapper, frames, size, rotateDeg, threads, 
   mkdirSync(out, { recursive: true });
   const tag = `${scene.spec.name}-${mapper}`;
   const args = [
-    path.join(ANCHOR, 'render.py'), scene.meshPath, '--mapper', mapper, '--size', String(size[0]), String(size[1]),
-    '--tf', scene.tfPath, '--camera', scene.camPath, '--unit-distance', String(scene.spec.unitDistance),
-    '--scalar', scene.spec.scalar, '--frames', String(frames), '--rotate', String(rotateDeg), '--window', 'egl',
-    '--out', path.join(out, `${tag}.png`), '--json', path.join(out, `${tag}.json`),
+    path.join(ANCHOR, 'render.py'),
+    scene.meshPath,
+    '--mapper',
+    mapper,
+    '--size',
+    String(size[0]),
+    String(size[1]),
+    '--tf',
+    scene.tfPath,
+    '--camera',
+    scene.camPath,
+    '--unit-distance',
+    String(scene.spec.unitDistance),
+    '--scalar',
+    scene.spec.scalar,
+    '--frames',
+    String(frames),
+    '--rotate',
+    String(rotateDeg),
+    '--window',
+    'egl',
+    '--out',
+    path.join(out, `${tag}.png`),
+    '--json',
+    path.join(out, `${tag}.json`),
   ];
   if (threads) args.push('--threads', String(threads));
   if (timeLimitS) args.push('--time-limit', String(timeLimitS));
@@ -32,9 +53,17 @@ export async function runVtk(scene, { mapper, frames, size, rotateDeg, threads, 
 
 /** RGB bytes of a PNG (VTK's output), through the venv's Pillow. */
 export async function readPngRgb(file) {
-  const { stdout } = await run(VTK_PYTHON, ['-c', 'import sys,numpy as n;from PIL import Image;sys.stdout.buffer.write(n.asarray(Image.open(sys.argv[1]).convert("RGB")).tobytes())', file], {
-    encoding: 'buffer',
-    maxBuffer: 1 << 26,
-  });
+  const { stdout } = await run(
+    VTK_PYTHON,
+    [
+      '-c',
+      'import sys,numpy as n;from PIL import Image;sys.stdout.buffer.write(n.asarray(Image.open(sys.argv[1]).convert("RGB")).tobytes())',
+      file,
+    ],
+    {
+      encoding: 'buffer',
+      maxBuffer: 1 << 26,
+    },
+  );
   return new Uint8Array(stdout);
 }
