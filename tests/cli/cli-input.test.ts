@@ -8,6 +8,7 @@ import { join } from 'node:path';
 import { afterEach, beforeEach, describe, expect, test } from 'vitest';
 import { DEFAULT_MAX_JSON_BYTES } from '../../web/cli/args';
 import { CliError, inputError, readLimited } from '../../web/cli/input';
+import { writeAll } from '../../web/cli/output';
 import { ZSweepError } from '../../web/core/errors';
 import { BIN, SPX, run as runIn } from './cli-helpers';
 import type { Run } from './cli-helpers';
@@ -93,6 +94,28 @@ describe('nothing is written unless everything succeeded', () => {
   test('--out "": rejected at argument parsing', () => {
     const res = run(['render', SPX, '--out', '', '--stats', 'stats.json']);
     expectOneError(res, /^zsweep: --out needs a file name, got ""$/);
+    expect(readdirSync(dir)).toEqual([]);
+  });
+
+  test('writeAll: when the second rename fails, the first file is removed, and no temporary file stays', async () => {
+    // A non-empty directory where the stats go: its temporary file is written, its rename fails.
+    mkdirSync(join(dir, 'stats.json'));
+    writeFileSync(join(dir, 'stats.json/keep'), 'x');
+    const err = await writeAll([
+      [join(dir, 'out.png'), new Uint8Array([1, 2, 3])],
+      [join(dir, 'stats.json'), '{}'],
+    ]).catch((e: CliError) => e);
+    expect(err).toBeInstanceOf(CliError);
+    expect((err as CliError).status).toBe(2);
+    expect((err as CliError).message).toMatch(/^cannot write ".*stats\.json": /);
+    expect(readdirSync(dir)).toEqual(['stats.json']);
+    expect(readdirSync(join(dir, 'stats.json'))).toEqual(['keep']);
+  });
+
+  test('an --out the system refuses to create: exit 2, nothing left', () => {
+    const res = run(['render', SPX, '--out', '/proc/zsweep-test.png', '--stats', 'stats.json', '--size', '16', '16']);
+    expect(res.status).toBe(2);
+    expect(res.stderr.split('\n').filter((l) => l.startsWith('zsweep: '))).toEqual([expect.stringMatching(/^zsweep: cannot write "\/proc\/zsweep-test.png": /)]);
     expect(readdirSync(dir)).toEqual([]);
   });
 
