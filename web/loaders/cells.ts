@@ -315,6 +315,12 @@ class Out {
     for (let i = 0; i < ids.length; i++) this.conn[this.nconn++] = ids[i];
   }
 
+  /** A cell whose vertices are ids[start .. start + n), without a view per cell. */
+  cellAt(type: number, ids: Uint32Array, start: number, n: number, source: number): void {
+    this.begin(type, source, n);
+    for (let i = start; i < start + n; i++) this.conn[this.nconn++] = ids[i];
+  }
+
   /** The id of the point sum of weights[i] * point ids[i], made once for the same ids and weights. */
   derivedPoint(ids: number[], weights: number[]): number {
     const order = ids.map((_, i) => i).sort((a, b) => ids[a] - ids[b]);
@@ -445,8 +451,7 @@ export function toLinearCells(p: ParsedMesh, nFilePoints: number, mode: HigherOr
     const linear = LINEAR_POINT_COUNT[t];
     if (linear !== undefined) {
       if (k !== linear) invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; a ${cellTypeName(t)} has ${linear}`);
-      out.begin(t, c, k);
-      for (let i = s; i < s + k; i++) out.conn[out.nconn++] = connectivity[i];
+      out.cellAt(t, connectivity, s, k, c);
       continue;
     }
     const before = out.ncells;
@@ -454,9 +459,7 @@ export function toLinearCells(p: ParsedMesh, nFilePoints: number, mode: HigherOr
     if (h) {
       checkNodes(c, t, h, k);
       if (mode === 'corners') {
-        const n = LINEAR_POINT_COUNT[h.linear];
-        out.begin(h.linear, c, n);
-        for (let i = s; i < s + n; i++) out.conn[out.nconn++] = connectivity[i];
+        out.cellAt(h.linear, connectivity, s, LINEAR_POINT_COUNT[h.linear], c);
         cornered.add(t, out, before);
       } else {
         const sub = subdivision(t, h, k);
