@@ -361,6 +361,20 @@ describe('Gmsh hand-written files', () => {
     expectZError(() => parseGmsh(enc(s), { timeStep: 3 }), 'INVALID_ARGUMENT', 'time step 3: the file has 3 (0..2)');
   });
 
+  it('many small views on many nodes take time linear in the file (values filled when read)', () => {
+    const n = 20000;
+    const tags = Array.from({ length: n }, (_, i) => i + 1);
+    const nodes = `$Nodes\n1 ${n} 1 ${n}\n3 1 0 ${n}\n${tags.join('\n')}\n${tags.map((t) => `${t} 0 0`).join('\n')}\n$EndNodes\n`;
+    const views = tags.map((t) => `$NodeData\n1\n"v${t}"\n1\n0\n3\n0\n1\n1\n${t} ${t}\n$EndNodeData\n`).join('');
+    const s = HEAD41 + nodes + '$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 4\n$EndElements\n' + views;
+    const t0 = performance.now();
+    const p = parseGmsh(enc(s), {});
+    expect(performance.now() - t0).toBeLessThan(3000);
+    expect(p.arrays.length).toBe(n + 2);
+    expect(p.arrays[4].read()[4]).toBe(5);
+    expect(p.warnings.length).toBe(n);
+  });
+
   it('view values for nodes the file does not have are ignored, missing values are 0, each with a warning', () => {
     const extra = '$NodeData\n1\n"s"\n1\n0\n3\n0\n1\n4\n1 1\n2 2\n3 3\n8 1\n$EndNodeData\n';
     const q = parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 4], extra)), {});

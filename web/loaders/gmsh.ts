@@ -797,68 +797,61 @@ function partsAt(group: View[], step: number | undefined): View[] {
   return group.filter((v) => v.step === at);
 }
 
-interface Filled {
-  values: Float64Array;
-  /** Values summed into each tuple. */
-  hits: Uint32Array;
-  /** Entries for tags the mesh does not have. */
-  unknown: number;
-}
-
-/** Node or element values of a view, by tag, into the mesh's tuples (partitions merged). */
-function fillByTag(parts: View[], map: TagMap, tuples: number): Filled {
-  const ncomp = parts[0].ncomp;
-  const values = new Float64Array(tuples * ncomp);
-  const hits = new Uint32Array(tuples);
+/**
+ * Calls visit(tuple, src) for every value tuple of the views: for NodeData and ElementData the
+ * node or element of each entry, for ElementNodeData each node of each element (in VTK order;
+ * a node VTK's cell leaves out is skipped). src: where its components start in the view's
+ * values. Returns how many entries name a tag the mesh does not have.
+ */
+function eachValue(
+  parts: View[],
+  map: TagMap,
+  elements: Elements | null,
+  visit: (tuple: number, view: View, src: number) => void,
+): number {
   let unknown = 0;
-  for (const p of parts) {
-    for (let i = 0; i < p.n; i++) {
-      const j = map.get(p.tags[i]);
+  for (const v of parts) {
+    const { ncomp, valueStart } = v;
+    for (let i = 0; i < v.n; i++) {
+      const j = map.get(v.tags[i]);
       if (j < 0) {
         unknown++;
         continue;
       }
-      for (let c = 0; c < ncomp; c++) values[j * ncomp + c] = p.values[i * ncomp + c];
-      hits[j] = 1;
-    }
-  }
-  return { values, hits, unknown };
-}
-
-/** ElementNodeData summed at the nodes of each element (in VTK order; a dropped node skipped). */
-function fillAtNodes(parts: View[], elements: Elements, map: TagMap, nodes: number): Filled {
-  const ncomp = parts[0].ncomp;
-  const values = new Float64Array(nodes * ncomp);
-  const hits = new Uint32Array(nodes);
-  let unknown = 0;
-  for (const v of parts) {
-    const start = v.valueStart!;
-    for (let i = 0; i < v.n; i++) {
-      const c = map.get(v.tags[i]);
-      if (c < 0) {
-        unknown++;
+      if (!elements || !valueStart) {
+        visit(j, v, i * ncomp);
         continue;
       }
-      const kind = GMSH_TO_VTK[elements.gmshTypes[c]];
-      const m = (start[i + 1] - start[i]) / ncomp;
+      const kind = GMSH_TO_VTK[elements.gmshTypes[j]];
+      const m = (valueStart[i + 1] - valueStart[i]) / ncomp;
       if (m !== kind.nodes)
         invalid(`ElementNodeData '${v.name}' has ${m} node values for element ${v.tags[i]}, which has ${kind.nodes} nodes`);
-      const perm = kind.perm;
-      const first = elements.offsets[c];
-      const used = elements.offsets[c + 1] - first;
-      for (let k = 0; k < used; k++) {
-        const node = elements.connectivity[first + k];
-        const src = start[i] + (perm ? perm[k] : k) * ncomp;
-        for (let q = 0; q < ncomp; q++) values[node * ncomp + q] += v.values[src + q];
-        hits[node]++;
+      const first = elements.offsets[j];
+      for (let k = 0; k < elements.offsets[j + 1] - first; k++) {
+        visit(elements.connectivity[first + k], v, valueStart[i] + (kind.perm ? kind.perm[k] : k) * ncomp);
       }
     }
   }
-  for (let j = 0; j < nodes; j++) if (hits[j] > 1) for (let q = 0; q < ncomp; q++) values[j * ncomp + q] /= hits[j];
-  return { values, hits, unknown };
+  return unknown;
 }
 
-/** One array per view kind and name, at step number `step` (see partsAt). */
+/** The views' values per tuple; a tuple given several times (partitions, elements around a node) gets their mean. */
+function fillValues(parts: View[], map: TagMap, elements: Elements | null, tuples: number): Float64Array {
+  const ncomp = parts[0].ncomp;
+  const values = new Float64Array(tuples * ncomp);
+  const hits = new Uint32Array(tuples);
+  eachValue(parts, map, elements, (j, v, src) => {
+    for (let q = 0; q < ncomp; q++) values[j * ncomp + q] += v.values[src + q];
+    hits[j]++;
+  });
+  for (let j = 0; j < tuples; j++) if (hits[j] > 1) for (let q = 0; q < ncomp; q++) values[j * ncomp + q] /= hits[j];
+  return values;
+}
+
+/**
+ * One array per view kind and name, at step number `step` (see partsAt). Only the coverage
+ * is counted here (linear in the views' size, for the warnings); values are filled when read.
+ */
 function viewArrays(
   st: FileState,
   nodes: Nodes,
@@ -875,30 +868,42 @@ function viewArrays(
   }
   let elementMap: TagMap | undefined;
   const elementsByTag = (): TagMap => (elementMap ??= new TagMap(elements.tags, elements.n, 'element'));
+  const isVolume = (c: number): boolean => GMSH_TO_VTK[elements.gmshTypes[c]].dim === 3;
+  let volumes = 0;
+  for (let c = 0; c < elements.n; c++) if (isVolume(c)) volumes++;
+  // Which group last covered each node / element: no per-group clearing.
+  const marks = { node: new Int32Array(nodes.tags.length).fill(-1), element: new Int32Array(elements.n).fill(-1) };
   const arrays: ScalarArrayInfo[] = [];
+  let id = 0;
   for (const group of groups.values()) {
     const parts = partsAt(group, step);
     const { kind, name, ncomp } = parts[0];
     if (parts.some((p) => p.ncomp !== ncomp)) invalid(`the parts of ${kind} '${name}' have different component counts`);
     const onNodes = kind !== 'ElementData';
-    const filled =
-      kind === 'NodeData'
-        ? fillByTag(parts, nodes.map, nodes.tags.length)
-        : kind === 'ElementData'
-          ? fillByTag(parts, elementsByTag(), elements.n)
-          : fillAtNodes(parts, elements, elementsByTag(), nodes.tags.length);
+    const map = kind === 'NodeData' ? nodes.map : elementsByTag();
+    const perElement = kind === 'ElementNodeData' ? elements : null;
+    const mark = onNodes ? marks.node : marks.element;
+    const g = id++;
+    let covered = 0;
+    const unknown = eachValue(parts, map, perElement, (j) => {
+      if (mark[j] === g) return;
+      mark[j] = g;
+      if (onNodes || isVolume(j)) covered++;
+    });
     const what = onNodes ? 'node' : 'element';
-    if (filled.unknown > 0)
-      out.warnings.push(`${kind} '${name}': ${filled.unknown} values for ${what}s the file does not have were ignored`);
-    let missing = 0;
-    for (let j = 0; j < filled.hits.length; j++) {
-      if (filled.hits[j] === 0 && (onNodes || GMSH_TO_VTK[elements.gmshTypes[j]].dim === 3)) missing++;
-    }
+    if (unknown > 0) out.warnings.push(`${kind} '${name}': ${unknown} values for ${what}s the file does not have were ignored`);
+    const missing = (onNodes ? nodes.tags.length : volumes) - covered;
     if (missing > 0)
       out.warnings.push(`${kind} '${name}' has no value for ${missing} ${onNodes ? 'nodes' : 'volume elements'}: they get 0`);
-    if (kind === 'ElementNodeData')
-      out.conversions.push(`ElementNodeData '${name}' averaged at each node over the elements around it`);
-    arrays.push({ name, association: onNodes ? 'point' : 'cell', components: ncomp, read: () => filled.values });
+    if (perElement) out.conversions.push(`ElementNodeData '${name}' averaged at each node over the elements around it`);
+    let values: Float64Array | undefined;
+    const tuples = onNodes ? nodes.tags.length : elements.n;
+    arrays.push({
+      name,
+      association: onNodes ? 'point' : 'cell',
+      components: ncomp,
+      read: () => (values ??= fillValues(parts, map, perElement, tuples)),
+    });
   }
   return arrays;
 }
