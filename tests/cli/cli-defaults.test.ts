@@ -106,6 +106,13 @@ describe('render with no --tf, --camera or --size', () => {
     expect(readPng(join(dir, 'explicit.png')).data).toEqual(auto.data);
   });
 
+  test('a file without data arrays (constant 0) shows its shape', () => {
+    const res = run(['render', sharedData('formats/Cells__Hexahedron.vtu'), '--out', 'h.png', '--size', '32', '32']);
+    expect(res.status).toBe(0);
+    expect(res.stderr).toMatch(/^warning: the file has no data array/m);
+    expect(litPixels(readPng(join(dir, 'h.png')))).toBeGreaterThan(100);
+  });
+
   test('--size defaults to 512 512; the default camera frames the image aspect', () => {
     const res = run(['render', SPX, '--out', 'big.png', '--stats', 'stats.json']);
     expect(res.status).toBe(0);
