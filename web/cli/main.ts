@@ -34,12 +34,9 @@ function toPng(rgba: Uint8ClampedArray, width: number, height: number): Buffer {
   return PNG.sync.write(png, { colorType: 2, inputColorType: 6, inputHasAlpha: true });
 }
 
-/** The core's findings that change the picture, as warnings (the loaders' come with the mesh). */
+/** The core's warnings (zero volume, cells that cancel), and the cells it reordered. */
 function coreWarnings(r: CoreLoadReport): string[] {
-  // The wrapper's own warnings (zero volume, cells that cancel) where it gives them (`warnings` is new in its report).
-  const given = (r as CoreLoadReport & { warnings?: string[] }).warnings;
-  const w = given ? [...given] : [];
-  if (!given && r.zeroVolumeCells > 0) w.push(`${r.zeroVolumeCells} of ${r.cells} cells have zero volume and add nothing to the image`);
+  const w = [...(r.warnings ?? [])];
   if (r.invertedCellsReordered > 0) w.push(`${r.invertedCellsReordered} of ${r.cells} cells have their vertices in inverted order; the core reordered them (the image is unaffected)`);
   return w;
 }
