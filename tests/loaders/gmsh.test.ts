@@ -339,10 +339,15 @@ describe('Gmsh hand-written files', () => {
     expectZError(
       () => parseGmsh(enc(HEAD22 + '$Nodes\n4000000000\n1 0 0 0\n$EndNodes\n'), {}),
       'PARSE_ERROR',
-      'number of nodes 4000000000 is more than',
+      'number of nodes 4000000000 is too large',
     );
     const h = HEAD41 + '$Nodes\n1 4000000000 1 4000000000\n';
-    expectZError(() => parseGmsh(enc(h), {}), 'PARSE_ERROR', 'Gmsh $Nodes', 'the number of nodes 4000000000 is more than the');
+    expectZError(
+      () => parseGmsh(enc(h), {}),
+      'PARSE_ERROR',
+      'Gmsh $Nodes',
+      'the number of nodes 4000000000 is too large: at most',
+    );
   });
 
   it('time steps: the last by default, timeStep chooses, out of range is INVALID_ARGUMENT', () => {

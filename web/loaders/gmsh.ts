@@ -216,11 +216,10 @@ class Reader {
     return v;
   }
 
-  /** A count written in text, at most `max` (what the bytes left can hold). */
+  /** A count written in text, at most `max` (what the bytes left can hold, or a sane limit). */
   count(what: string, max: number): number {
     const v = this.s.count(what);
-    if (v > max)
-      this.s.fail(`${what} ${v} is more than the ${this.s.remaining} bytes left can hold: the file is truncated or corrupt`);
+    if (v > max) this.s.fail(`${what} ${v} is too large: at most ${Math.floor(max)} fit here; the file is truncated or corrupt`);
     return v;
   }
 
@@ -255,15 +254,6 @@ class Reader {
   /** A binary size_t that must be a count the bytes left can hold, each item `bytes` long. */
   sizeCount(what: string, bytesEach: number): number {
     const v = this.size();
-    if (v * bytesEach > this.s.remaining)
-      this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
-    return v;
-  }
-
-  /** A binary int32 count, likewise. */
-  i32Count(what: string, bytesEach: number): number {
-    const v = this.i32();
-    if (v < 0) this.s.fail(`negative count of ${what}: ${v}`);
     if (v * bytesEach > this.s.remaining)
       this.s.fail(`truncated: ${v} ${what} need ${v * bytesEach} bytes, ${this.s.remaining} are left`);
     return v;
@@ -718,6 +708,7 @@ function readView(r: Reader, kind: View['kind']): View {
 /** Parses the sections of a .msh file. */
 function readSections(bytes: Uint8Array): FileState {
   const r = new Reader(bytes);
+  if (bytes[0] === 0xef && bytes[1] === 0xbb && bytes[2] === 0xbf) r.s.pos = 3; // a UTF-8 byte order mark
   const first = r.s.token();
   if (first !== '$MeshFormat') {
     const hint = first === '$NOD' ? ' (MSH 1.0 starts with $NOD: zsweep reads MSH 2.2 and 4.1)' : '';
