@@ -36,8 +36,6 @@ export default tseslint.config(
       // `x!` is used where a preceding check or the format guarantees the value; tsc checks the rest.
       '@typescript-eslint/no-non-null-assertion': 'off',
       eqeqeq: ['error', 'always', { null: 'ignore' }],
-      // The parsers match control characters on purpose (binary headers, XML's forbidden characters).
-      'no-control-regex': 'off',
       'no-var': 'error',
       'prefer-const': 'error',
     },
