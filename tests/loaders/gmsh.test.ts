@@ -281,6 +281,16 @@ describe('Gmsh hand-written files', () => {
     expect(other.warnings).toEqual(['the file holds more than one set of elements ($Elements sections); the last one is read']);
   });
 
+  it('a byte order mark is skipped; missing or misplaced sections are named', () => {
+    expect(parseGmsh(enc('\ufeff' + tet41([1, 2, 3, 4])), {}).cellTypes.length).toBe(1);
+    expectZError(() => parseGmsh(enc(HEAD41), {}), 'PARSE_ERROR', 'Gmsh: the file has no $Nodes section');
+    const noElements = tet41([1, 2, 3, 4]).replace(/\$Elements[^]*\$EndElements\n/, '');
+    expectZError(() => parseGmsh(enc(noElements), {}), 'PARSE_ERROR', 'Gmsh: the file has no $Elements section');
+    const swapped = HEAD41 + '$Elements\n0 0 0 0\n$EndElements\n';
+    expectZError(() => parseGmsh(enc(swapped), {}), 'PARSE_ERROR', '$Elements comes before $Nodes');
+    expectZError(() => parseGmsh(enc('solid cube\n'), {}), 'PARSE_ERROR', "the file starts with 'solid', not $MeshFormat");
+  });
+
   it('an element naming a missing node tag is INVALID_MESH naming both tags', () => {
     expectZError(() => parseGmsh(enc(tet41([1, 2, 3, 4], [1, 2, 3, 9])), {}), 'INVALID_MESH', 'element 1 refers to node 9');
   });
