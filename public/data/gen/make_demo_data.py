@@ -172,19 +172,19 @@ def read_xml(path):
     return r.GetOutput()
 
 
-def write_scene(scene_id, bounds, value_range, direction=(1.0, -1.4, 0.9), depth=4.0):
+def write_scene(scene_id, bounds, value_range, direction=(1.0, -1.4, 0.9), depth=12.0):
     """A scene's camera (perspective 30 degrees, looking at the box centre from `direction`,
-    the bounding sphere filling the view) and TF (Cool to Warm, opacity rising with the
+    the bounding sphere a little cropped: boxes are smaller than their sphere) and TF (Cool to Warm, opacity rising with the
     value, optical depth `depth` across the diagonal at the top) in the contract's JSON."""
     import json
     lo, hi = value_range
     c = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2]
     diag = math.dist(bounds[0::2], bounds[1::2])
     d = np.asarray(direction) / np.linalg.norm(direction)
-    dist = 1.05 * (diag / 2) / math.sin(math.radians(15))
+    dist = 0.85 * (diag / 2) / math.sin(math.radians(15))
     camera = {'eye': [round(c[i] + d[i] * dist, 6) for i in range(3)], 'target': [round(v, 6) for v in c],
               'up': [0, 0, 1], 'projection': 'perspective', 'fovy': 30}
-    ramp = [(0.0, (0.231373, 0.298039, 0.752941), 0.0), (0.5, (0.865, 0.865, 0.865), 0.15), (1.0, (0.705882, 0.0156863, 0.14902), 1.0)]
+    ramp = [(0.0, (0.231373, 0.298039, 0.752941), 0.0), (0.5, (0.865, 0.865, 0.865), 0.3), (1.0, (0.705882, 0.0156863, 0.14902), 1.0)]
     tf = {'points': [[round(lo + x * (hi - lo), 6), *rgb, tau] for x, rgb, tau in ramp], 'scale': round(depth / diag, 6)}
     for suffix, value in (('camera', camera), ('tf', tf)):
         with open(os.path.join(SCENES, f'{scene_id}.{suffix}.json'), 'w') as f:
