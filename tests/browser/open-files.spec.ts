@@ -79,6 +79,8 @@ test('a drop of a .pvtu with its pieces loads both pieces', async ({ page }) => 
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);
   expect(report.fileName).toBe('block.pvtu');
   expect(report.mesh.format).toBe('pvtu');
+  const sizes = ['block.pvtu', 'block_0.vtu', 'block_1.vtu'].map((f) => fs.statSync(path.join(PIECES, f)).size);
+  expect(report.bytes).toBe(sizes.reduce((a, b) => a + b));
   // 4x4x4 voxels (hexahedra for the core) split in two pieces by VTK's writer.
   expect(report.mesh.cellCounts.hexahedron).toBe(64);
   expect(report.mesh.blocks).toHaveLength(2);

@@ -19,6 +19,7 @@ export interface Histogram {
 /** What viewer.load resolves with. */
 export interface LoadReport {
   fileName: string;
+  /** Of the file and of every file it names that was read (pieces, blocks, the time step). */
   bytes: number;
   mesh: MeshLoadReport;
   core: CoreLoadReport;

@@ -131,9 +131,12 @@ async function handle(msg: ToWorker): Promise<void> {
       if (!source) throw new ZSweepError('NO_MESH', 'no mesh loaded: nothing to read again');
       progress('parse', 0);
       const t0 = performance.now();
+      // The report counts the bytes of every file this mesh was read from.
+      let bytes = source.main.byteLength;
+      const read: ReadRelated = (path) => source.read(path).then((b) => ((bytes += b.byteLength), b));
       let mesh;
       try {
-        mesh = await openMesh(source.main, source.read, {
+        mesh = await openMesh(source.main, read, {
           fileName: source.fileName,
           format: source.format,
           scalar: msg.scalar,
@@ -162,7 +165,7 @@ async function handle(msg: ToWorker): Promise<void> {
       opened = source;
       const report: LoadReport = {
         fileName: source.fileName,
-        bytes: source.main.byteLength,
+        bytes,
         mesh: mesh.report,
         core,
         bounds: mesh.bounds,
