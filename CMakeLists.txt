@@ -9,6 +9,7 @@ endif()
 
 option(ZSWEEP_TESTS "Build the native unit tests" ON)
 option(ZSWEEP_SANITIZE "Build with ASan and UBSan" OFF)
+option(ZSWEEP_TSAN "Build with ThreadSanitizer (clang; scripts/tsan.sh)" OFF)
 option(ZSWEEP_FUZZ "Build the libFuzzer targets in fuzz/cpp (clang only)" OFF)
 
 # GLM alone, never all of /usr/include (the WASM build must not see host headers).
@@ -29,10 +30,22 @@ add_library(zsweep_core STATIC ${ZSWEEP_CORE_SOURCES})
 target_include_directories(zsweep_core PUBLIC cpp/include cpp)
 target_include_directories(zsweep_core SYSTEM PUBLIC ${GLM_ONLY_DIR})
 target_compile_definitions(zsweep_core PUBLIC GLM_FORCE_XYZW_ONLY)
+# The core's warning set, natively (gcc or clang) and for WASM (em++): warnings are
+# errors (ZSWEEP_WERROR=OFF to look at them without failing). -Wsign-conversion
+# (part of clang's -Wconversion) is left out: it flags every int index into a vector.
+option(ZSWEEP_WERROR "Treat the core's warnings as errors" ON)
+set(ZSWEEP_WARNINGS -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion)
+if(ZSWEEP_WERROR)
+  list(APPEND ZSWEEP_WARNINGS -Werror)
+endif()
+target_compile_options(zsweep_core PRIVATE ${ZSWEEP_WARNINGS})
 if(NOT EMSCRIPTEN)
-  target_compile_options(zsweep_core PRIVATE -Wall -Wextra)
   find_package(Threads REQUIRED)
   target_link_libraries(zsweep_core PUBLIC Threads::Threads)
+endif()
+if(ZSWEEP_TSAN)
+  target_compile_options(zsweep_core PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(zsweep_core PUBLIC -fsanitize=thread)
 endif()
 if(ZSWEEP_SANITIZE)
   target_compile_options(zsweep_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -32,6 +32,8 @@ endif()
 
 add_executable(zsweep_wasm wasm_api.cpp)
 target_link_libraries(zsweep_wasm PRIVATE zsweep_core)
+# The C ABI takes the core's warning set too (CMakeLists.txt).
+target_compile_options(zsweep_wasm PRIVATE ${ZSWEEP_WARNINGS})
 set_target_properties(zsweep_wasm PROPERTIES
   OUTPUT_NAME zsweep_core
   SUFFIX ".js"

@@ -181,8 +181,8 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
   }
   // Both attributes in the lanes of one vector, each lane the scalar operations' result.
   const D2 base = {v0.a1, v0.a2}, gx = {g1x, g2x}, gy = {g1y, g2y};
-  const D2 w1 = {v1.a1, v1.a2}, w2 = {v2.a1, v2.a2};
-  const D2 lo = clampMin(clampMin(base, w1), w2), hi = clampMax(clampMax(base, w1), w2);
+  const D2 at1 = {v1.a1, v1.a2}, at2 = {v2.a1, v2.a2};
+  const D2 alo = clampMin(clampMin(base, at1), at2), ahi = clampMax(clampMax(base, at1), at2);
 
   // Per row, the span where all three edge functions pass, found by exact
   // evaluation (the values are integers), so slivers cost their area, not
@@ -191,7 +191,7 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
   // Inlined by force: clang (WASM) otherwise calls it once per pixel.
   auto emit = [&](int ix, int iy) ZSWEEP_INLINE {
     const double cx = ix + 0.5 - v0.x, cy = iy + 0.5 - v0.y;
-    const D2 a = clampMin(hi, clampMax(lo, base + gx * cx + gy * cy));
+    const D2 a = clampMin(ahi, clampMax(alo, base + gx * cx + gy * cy));
     sink(ix, iy, a[0], a[1]);
   };
   const int ny = iy1 - iy0;
