@@ -5,8 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(emscripten node-acorn libglm-dev chromium cmake ninja-build g++ libgtest-dev)
-# clang with its sanitizer and libFuzzer runtimes: the fuzzers and the ASan/UBSan test build (scripts/fuzz.sh).
+# clang with its sanitizer and libFuzzer runtimes: the fuzzers, the ASan/UBSan test build (scripts/fuzz.sh)
+# and the ThreadSanitizer one (scripts/tsan.sh).
 packages+=(clang-14 libclang-rt-14-dev)
+# clang-format (14): scripts/lint-cpp.sh checks cpp/ and tests/cpp/ against .clang-format.
+packages+=(clang-format)
 missing=()
 for p in "${packages[@]}"; do
   if [ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" != "install ok installed" ]; then

@@ -25,6 +25,10 @@ step "native ctest" ctest --test-dir build/native --output-on-failure -j2 --outp
 # 20 s from its seeds (fuzz/README.md).
 step "native ctest under ASan + UBSan" env ZSWEEP_ASAN_JUNIT="$PWD/$results/ctest-asan.xml" bash scripts/fuzz.sh asan
 step "C++ fuzzers (bounded)" bash scripts/fuzz.sh ci
+# The threaded cases of the suite built with ThreadSanitizer (build/native-tsan).
+step "native ctest under ThreadSanitizer" env ZSWEEP_TSAN_JUNIT="$PWD/$results/ctest-tsan.xml" bash scripts/tsan.sh
+# clang-format of cpp/ and tests/cpp/ (.clang-format); the core's -Werror warning set is part of the build.
+step "C++ format" bash scripts/lint-cpp.sh
 # The same gtest suite compiled to WebAssembly (single-threaded), under Node.
 step "gtest as WASM under Node" node build/wasm-tests/cpp/bindings/zsweep_tests_wasm.cjs \
   --gtest_output="json:$PWD/$results/gtest-wasm.json"
