@@ -40,8 +40,8 @@ describe('success', () => {
 
   test('renders a PNG of the requested size with one summary line per frame', () => {
     const res = run(base());
-    // Nearly all of spx.off's tetrahedra are inverted (the core reorders them): that warning only.
-    expect(res.stderr).toMatch(/^warning: 12924 of 12936 cells have their vertices in inverted order; [^\n]*\n$/);
+    // spx.off's tetrahedra are nearly all inverted; the core reorders them silently.
+    expect(res.stderr).toBe('');
     expect(res.status).toBe(0);
     const png = readPng(join(dir, 'out.png'));
     expect([png.width, png.height]).toEqual([64, 48]);

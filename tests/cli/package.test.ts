@@ -73,8 +73,7 @@ test('the installed zsweep bin renders a PNG', () => {
     encoding: 'utf8',
     timeout: 60_000,
   });
-  // Only warnings (spx.off: inverted cells the core reordered), no error line.
-  expect(res.stderr.split('\n').filter((l) => l && !l.startsWith('warning: '))).toEqual([]);
+  expect(res.stderr).toBe('');
   expect(res.status).toBe(0);
   const png = PNG.sync.read(readFileSync(join(app, 'o.png')));
   expect([png.width, png.height]).toEqual([40, 30]);

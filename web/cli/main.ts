@@ -34,11 +34,12 @@ function toPng(rgba: Uint8ClampedArray, width: number, height: number): Buffer {
   return PNG.sync.write(png, { colorType: 2, inputColorType: 6, inputHasAlpha: true });
 }
 
-/** The core's warnings (zero volume, cells that cancel), and the cells it reordered. */
+/**
+ * The core's warnings (zero volume, cells that cancel). Inverted cells are not among them:
+ * the core reorders them and the image is what the file means (the --stats report counts them).
+ */
 function coreWarnings(r: CoreLoadReport): string[] {
-  const w = [...(r.warnings ?? [])];
-  if (r.invertedCellsReordered > 0) w.push(`${r.invertedCellsReordered} of ${r.cells} cells have their vertices in inverted order; the core reordered them (the image is unaffected)`);
-  return w;
+  return [...(r.warnings ?? [])];
 }
 
 function warn(io: Io, warnings: readonly string[]): void {
