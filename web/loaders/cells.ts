@@ -288,7 +288,11 @@ class Out {
   dOffsets: number[] = [0];
   dIds: number[] = [];
   dWeights: number[] = [];
-  private derivedKeys = new Map<string, number>();
+  /** Derived points by hash, chained through sameHash (the previous one of that hash, or -1). */
+  private byHash = new Map<number, number>();
+  private sameHash: number[] = [];
+  private scratchIds = new Float64Array(16);
+  private scratchWeights = new Float64Array(16);
 
   constructor(
     cells: number,
@@ -321,21 +325,45 @@ class Out {
     for (let i = start; i < start + n; i++) this.conn[this.nconn++] = ids[i];
   }
 
-  /** The id of the point sum of weights[i] * point ids[i], made once for the same ids and weights. */
-  derivedPoint(ids: number[], weights: number[]): number {
-    const order = ids.map((_, i) => i).sort((a, b) => ids[a] - ids[b]);
-    const key = order.map((i) => `${ids[i]}:${weights[i]}`).join(' ');
-    let id = this.derivedKeys.get(key);
-    if (id === undefined) {
-      id = this.nFilePoints + this.dOffsets.length - 1;
-      for (const i of order) {
-        this.dIds.push(ids[i]);
-        this.dWeights.push(weights[i]);
+  /**
+   * The id of the point sum of weights[i] * ids[i] (n terms), made once for the same ids and
+   * weights in any order: the terms are sorted by id, hashed, and compared with the derived
+   * points of the same hash (no string keys: a mesh of quadratic hexahedra makes millions).
+   */
+  derivedPoint(ids: ArrayLike<number>, weights: ArrayLike<number>, n: number): number {
+    const si = this.scratchIds.length >= n ? this.scratchIds : (this.scratchIds = new Float64Array(2 * n));
+    const sw = this.scratchWeights.length >= n ? this.scratchWeights : (this.scratchWeights = new Float64Array(2 * n));
+    for (let i = 0; i < n; i++) {
+      // Insertion sort: a few terms (8 for a face centre).
+      let j = i;
+      for (; j > 0 && si[j - 1] > ids[i]; j--) {
+        si[j] = si[j - 1];
+        sw[j] = sw[j - 1];
       }
-      this.dOffsets.push(this.dIds.length);
-      this.derivedKeys.set(key, id);
+      si[j] = ids[i];
+      sw[j] = weights[i];
     }
-    return id;
+    let h = n;
+    for (let i = 0; i < n; i++) h = Math.imul(h ^ si[i], 0x01000193) ^ Math.imul(Math.round(sw[i] * 65536), 0x9e3779b1);
+    h &= 0x3fffffff; // a small integer key: a Map hashes those fastest
+    const first = this.byHash.get(h);
+    for (let d = first ?? -1; d >= 0; d = this.sameHash[d]) if (this.equals(d, si, sw, n)) return this.nFilePoints + d;
+    const d = this.dOffsets.length - 1;
+    for (let i = 0; i < n; i++) {
+      this.dIds.push(si[i]);
+      this.dWeights.push(sw[i]);
+    }
+    this.dOffsets.push(this.dIds.length);
+    this.sameHash.push(first ?? -1);
+    this.byHash.set(h, d);
+    return this.nFilePoints + d;
+  }
+
+  private equals(d: number, ids: Float64Array, weights: Float64Array, n: number): boolean {
+    const o = this.dOffsets[d];
+    if (this.dOffsets[d + 1] - o !== n) return false;
+    for (let i = 0; i < n; i++) if (this.dIds[o + i] !== ids[i] || this.dWeights[o + i] !== weights[i]) return false;
+    return true;
   }
 
   result(conversions: string[], warnings: string[]): LinearCells {
@@ -404,7 +432,7 @@ function prismFaces(ids: ArrayLike<number>): number[][] {
 function fanToCentroid(faces: number[][], c: number, t: number, pts: Float64Array, out: Out): void {
   const ids = [...new Set(faces.flat())].sort((a, b) => a - b);
   const w = 1 / ids.length;
-  const centre = out.derivedPoint(ids, ids.map(() => w));
+  const centre = out.derivedPoint(ids, ids.map(() => w), ids.length);
   const cp = [0, 0, 0];
   for (const i of ids) for (let a = 0; a < 3; a++) cp[a] += w * pts[3 * i + a];
   const at = (i: number): Vec => (i === centre ? cp : pts.subarray(3 * i, 3 * i + 3));
@@ -503,15 +531,23 @@ export function toLinearCells(p: ParsedMesh, nFilePoints: number, mode: HigherOr
   return out.result(conversions, warnings);
 }
 
+const TERM_IDS = new Float64Array(20);
+const DERIVED_IDS = new Uint32Array(7);
+
 /** One higher-order cell as its subdivision's pieces, its derived points shared with its neighbours'. */
 function subdivide(sub: Subdivision, conn: Uint32Array, s: number, c: number, out: Out): void {
-  const derivedIds = sub.derived.map((d) => out.derivedPoint(d.ids.map((i) => conn[s + i]), d.weights));
+  // At most 7 derived points of at most 20 terms (the 20-node hexahedron's).
+  for (let k = 0; k < sub.derived.length; k++) {
+    const d = sub.derived[k];
+    for (let i = 0; i < d.ids.length; i++) TERM_IDS[i] = conn[s + d.ids[i]];
+    DERIVED_IDS[k] = out.derivedPoint(TERM_IDS, d.weights, d.ids.length);
+  }
   const { types, starts, verts, nodes } = sub;
   for (let i = 0; i < types.length; i++) {
     out.begin(types[i], c, starts[i + 1] - starts[i]);
     for (let j = starts[i]; j < starts[i + 1]; j++) {
       const v = verts[j];
-      out.conn[out.nconn++] = v < nodes ? conn[s + v] : derivedIds[v - nodes];
+      out.conn[out.nconn++] = v < nodes ? conn[s + v] : DERIVED_IDS[v - nodes];
     }
   }
 }
