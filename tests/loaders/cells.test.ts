@@ -350,3 +350,26 @@ describe('cells with nodes off the lattice, and high orders', () => {
     expect(minOf(volumes(m))).toBeGreaterThan(0);
   }, 60_000);
 });
+
+describe('the Cells__ files of pyvista/vtk-data, one cell of each type', () => {
+  it.each([
+    ['Cells__Tetra.vtu', { tetra: 1, pyramid: 0, wedge: 0, hexahedron: 0 }],
+    ['Cells__Hexahedron.vtu', { tetra: 0, pyramid: 0, wedge: 0, hexahedron: 1 }],
+    ['Cells__Pyramid.vtk', { tetra: 0, pyramid: 1, wedge: 0, hexahedron: 0 }],
+    ['Cells__Wedge.vtk', { tetra: 0, pyramid: 0, wedge: 1, hexahedron: 0 }],
+  ])('%s renders as its own cell, not inverted', (name, counts) => {
+    const m = loadMesh(readShared(`formats/${name}`), { fileName: name });
+    expect(m.report.cellCounts).toEqual(counts);
+    expect(m.report.conversions.filter((c) => /VTK \d+/.test(c))).toEqual([]);
+    expect(minOf(volumes(m))).toBeGreaterThan(0);
+    checkFaces(m);
+  });
+
+  it.each([
+    ['Cells__Line.vtk', 'line'],
+    ['Cells__Polygon.vtu', 'polygon'],
+    ['Cells__TriangleStrip.vtk', 'triangle strip'],
+  ])('%s has no 3D cell and is refused naming what it has', (name, what) => {
+    expectZError(() => loadMesh(readShared(`formats/${name}`), { fileName: name }), 'UNSUPPORTED_FORMAT', `${name}: the file has no 3D cells (1 ${what})`);
+  });
+});
