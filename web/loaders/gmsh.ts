@@ -15,7 +15,8 @@
  * Counts are checked against the bytes left before anything is allocated from them.
  */
 import { ZSweepError } from '../core/errors';
-import type { ParsedMesh, ScalarArrayInfo } from './mesh';
+import { decodeArray, DTYPE_SIZE } from './binary';
+import type { NumArray, ParsedMesh, ScalarArrayInfo } from './mesh';
 import { showToken, TextScanner } from './text';
 
 interface ElementKind {
@@ -239,6 +240,20 @@ class Reader {
     const v = this.dv.getFloat64(this.s.pos, this.little);
     this.s.pos += 8;
     return v;
+  }
+
+  /** The DType of a size_t. */
+  sizeType(): 'uint32' | 'uint64' {
+    return this.sizeT === 4 ? 'uint32' : 'uint64';
+  }
+
+  /** `count` binary values of `type`, decoded at once (64-bit integers exact below 2^53). */
+  block(count: number, type: 'int32' | 'uint32' | 'uint64' | 'float64', what: string): NumArray {
+    const size = DTYPE_SIZE[type];
+    this.need(count * size, what);
+    const a = decodeArray(this.bytes, this.s.pos, count, type, this.little);
+    this.s.pos += count * size;
+    return a;
   }
 
   /** An unsigned size_t of sizeT bytes (exact below 2^53). */
@@ -513,11 +528,10 @@ function readNodes4(r: Reader): Nodes {
     const per = 3 + (parametric ? Math.max(0, Math.min(3, dim)) : 0);
     if (b) {
       r.need(m * (r.sizeT + 8 * per), `node block ${k + 1}`);
-      for (let i = 0; i < m; i++) tags[at + i] = r.size();
-      for (let i = 0; i < m; i++) {
-        readXyz(r, points, 3 * (at + i));
-        r.s.pos += 8 * (per - 3);
-      }
+      tags.set(r.block(m, r.sizeType(), 'node tags'), at);
+      const xyz = r.block(m * per, 'float64', 'node coordinates');
+      if (per === 3) points.set(xyz, 3 * at);
+      else for (let i = 0; i < m; i++) points.set(xyz.subarray(i * per, i * per + 3), 3 * (at + i));
     } else {
       for (let i = 0; i < m; i++) tags[at + i] = r.int('a node tag');
       for (let i = 0; i < m; i++) {
@@ -557,13 +571,23 @@ class ElementBuilder {
     return this.k;
   }
 
-  /** Adds an element whose gmsh-ordered node tags are in `tags` (next(i) reads the i-th). */
-  add(tag: number, type: number, kind: ElementKind, physical: number, entity: number, next: () => number): void {
+  /** Node tags read from text, for add(). */
+  readText(r: Reader, kind: ElementKind): Float64Array {
+    for (let j = 0; j < kind.nodes; j++) this.raw[j] = r.int('a node tag');
+    return this.raw;
+  }
+
+  /** Node tags read as binary int32 (MSH 2.2), for add(). */
+  readBinary(r: Reader, kind: ElementKind): Float64Array {
+    for (let j = 0; j < kind.nodes; j++) this.raw[j] = r.i32();
+    return this.raw;
+  }
+
+  /** Adds an element whose node tags, in Gmsh's order, are src[at .. at + kind.nodes). */
+  add(tag: number, type: number, kind: ElementKind, physical: number, entity: number, src: ArrayLike<number>, at: number): void {
     const e = this.e;
     const i = this.k++;
     if (i >= e.n) invalid(`there are more elements than the ${e.n} the $Elements header announces`);
-    const raw = this.raw;
-    for (let j = 0; j < kind.nodes; j++) raw[j] = next();
     e.tags[i] = tag;
     e.gmshTypes[i] = type;
     e.physical[i] = physical;
@@ -571,7 +595,7 @@ class ElementBuilder {
     const perm = kind.perm;
     const m = perm ? perm.length : kind.nodes;
     for (let j = 0; j < m; j++) {
-      const t = raw[perm ? perm[j] : j];
+      const t = src[at + (perm ? perm[j] : j)];
       const idx = this.nodes.map.get(t);
       if (idx < 0) invalid(`element ${tag} refers to node ${t}, which the $Nodes section does not have`);
       this.conn.push(idx);
@@ -586,6 +610,18 @@ class ElementBuilder {
   }
 }
 
+/** The physical group and elementary entity: the first two of an MSH 2.2 element's tags (0 if absent). */
+function physicalAndEntity(ntags: number, next: () => number): [number, number] {
+  let physical = 0;
+  let entity = 0;
+  for (let k = 0; k < ntags; k++) {
+    const v = next();
+    if (k === 0) physical = v;
+    else if (k === 1) entity = v;
+  }
+  return [physical, entity];
+}
+
 function readElements2(r: Reader, nodes: Nodes): Elements {
   const b = r.binary;
   const n = r.count('the number of elements', r.s.remaining / (b ? 12 : 8));
@@ -597,14 +633,8 @@ function readElements2(r: Reader, nodes: Nodes): Elements {
       const type = r.int('an element type');
       const kind = gmshElementKind(type);
       const ntags = r.count('the number of element tags', 64);
-      let physical = 0;
-      let entity = 0;
-      for (let k = 0; k < ntags; k++) {
-        const v = r.int('an element tag');
-        if (k === 0) physical = v;
-        else if (k === 1) entity = v;
-      }
-      out.add(tag, type, kind, physical, entity, () => r.int('a node tag'));
+      const [physical, entity] = physicalAndEntity(ntags, () => r.int('an element tag'));
+      out.add(tag, type, kind, physical, entity, out.readText(r, kind), 0);
     }
     return out.finish('$Elements');
   }
@@ -616,17 +646,12 @@ function readElements2(r: Reader, nodes: Nodes): Elements {
     const ntags = r.i32();
     if (m <= 0 || m > n - out.count) r.s.fail(`an element block of ${m} elements; ${n - out.count} are left to read`);
     if (ntags < 0 || ntags > 64) r.s.fail(`an element block with ${ntags} tags per element`);
+    // gmsh writes one block per element: read in place, no per-block array
     r.need(m * 4 * (1 + ntags + kind.nodes), `a block of ${m} elements of type ${type}`);
     for (let i = 0; i < m; i++) {
       const tag = r.i32();
-      let physical = 0;
-      let entity = 0;
-      for (let k = 0; k < ntags; k++) {
-        const v = r.i32();
-        if (k === 0) physical = v;
-        else if (k === 1) entity = v;
-      }
-      out.add(tag, type, kind, physical, entity, () => r.i32());
+      const [physical, entity] = physicalAndEntity(ntags, () => r.i32());
+      out.add(tag, type, kind, physical, entity, out.readBinary(r, kind), 0);
     }
   }
   return out.finish('$Elements');
@@ -647,10 +672,14 @@ function readElements4(r: Reader, nodes: Nodes, st: FileState): Elements {
     const physical = st.entityPhysical.get(key) ?? 0;
     const entity = st.entityParent.get(key) ?? entityTag;
     if (b) {
-      r.need(m * r.sizeT * (1 + kind.nodes), `element block ${k + 1}`);
-      for (let i = 0; i < m; i++) out.add(r.size(), type, kind, physical, entity, () => r.size());
+      const block = r.block(m * (1 + kind.nodes), r.sizeType(), `element block ${k + 1}`);
+      for (let i = 0; i < m; i++)
+        out.add(block[i * (1 + kind.nodes)], type, kind, physical, entity, block, i * (1 + kind.nodes) + 1);
     } else {
-      for (let i = 0; i < m; i++) out.add(r.int('an element tag'), type, kind, physical, entity, () => r.int('a node tag'));
+      for (let i = 0; i < m; i++) {
+        const tag = r.int('an element tag');
+        out.add(tag, type, kind, physical, entity, out.readText(r, kind), 0);
+      }
     }
   }
   return out.finish('$Elements');
