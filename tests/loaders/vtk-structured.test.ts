@@ -145,15 +145,23 @@ describe('structured datasets: geometry and values against VTK', () => {
     }
   });
 
-  it('COLOR_SCALARS: bytes as VTK stores them, ASCII floats scaled to 0-255', () => {
+  it('COLOR_SCALARS: bytes as VTK stores them, ASCII floats scaled to 0-255; SCALARS with 3 components', () => {
     const a = parseLegacyVtk(fixture('colors_ascii.vtk')).arrays;
     const b = parseLegacyVtk(fixture('colors_binary.vtk')).arrays;
-    expect(a.map((x) => [x.name, x.components])).toEqual([['rgb', 3]]);
-    expect(b.map((x) => [x.name, x.components])).toEqual([['rgb', 3]]);
-    const want = Array.from({ length: 18 }, (_, i) => [(i * 13) % 256, 255 - i * 7, 100 + i]).flat();
-    expect(Array.from(a[0].read())).toEqual(want);
-    expect(Array.from(b[0].read())).toEqual(want);
-    expect(loadMesh(fixture('colors_binary.vtk')).report.availableScalars).toEqual(['rgb (Magnitude)', 'rgb (X)', 'rgb (Y)', 'rgb (Z)']);
+    // legacy_vtk.py colors(): cell scalars uvw (float, 3), point colour scalars rgb (uint8, 3).
+    expect(a.map((x) => [x.name, x.association, x.components])).toEqual([['uvw', 'cell', 3], ['rgb', 'point', 3]]);
+    expect(b.map((x) => [x.name, x.association, x.components])).toEqual([['uvw', 'cell', 3], ['rgb', 'point', 3]]);
+    const rgb = Array.from({ length: 18 }, (_, i) => [(i * 13) % 256, 255 - i * 7, 100 + i]).flat();
+    expect(Array.from(a[1].read())).toEqual(rgb);
+    expect(Array.from(b[1].read())).toEqual(rgb);
+    const uvw = Array.from({ length: 4 }, (_, i) => [i + 0.5, 0 - i, 2 * i]).flat(); // 0 - i: Python writes 0, not -0
+    expect(Array.from(a[0].read())).toEqual(uvw);
+    expect(Array.from(b[0].read())).toEqual(uvw);
+    const m = loadMesh(fixture('colors_binary.vtk'));
+    expect(m.report.availableScalars).toEqual(['uvw (Magnitude)', 'uvw (X)', 'uvw (Y)', 'uvw (Z)', 'rgb (Magnitude)', 'rgb (X)', 'rgb (Y)', 'rgb (Z)']);
+    // Default: the magnitude of the first point vector, before any cell array.
+    expect(m.report.scalarName).toBe('rgb (Magnitude)');
+    expect(m.scalars[0]).toBe(Math.fround(Math.hypot(0, 255, 100)));
   });
 
   it('a grid one layer thick has quads only and is refused with one line', () => {

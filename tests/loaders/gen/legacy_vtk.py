@@ -154,13 +154,18 @@ def flat():
 
 
 def colors():
-    """uint8 RGB scalars: the writer's COLOR_SCALARS (floats in [0, 1] in ASCII, bytes in binary)."""
+    """uint8 RGB point scalars: the writer's COLOR_SCALARS (floats in [0, 1] in ASCII, bytes in binary)."""
     im = vtk.vtkImageData()
     im.SetDimensions(3, 3, 2)
     c = named(vtk.vtkUnsignedCharArray, 'rgb', 3)
     for i in range(im.GetNumberOfPoints()):
         c.InsertNextTuple3(i * 13 % 256, 255 - i * 7, 100 + i)
     im.GetPointData().SetScalars(c)
+    # Float scalars with 3 components: the writer's "SCALARS uvw float 3".
+    uvw = named(vtk.vtkFloatArray, 'uvw', 3)
+    for i in range(im.GetNumberOfCells()):
+        uvw.InsertNextTuple3(i + 0.5, -i, 2 * i)
+    im.GetCellData().SetScalars(uvw)
     return im
 
 
