@@ -512,8 +512,7 @@ function attribute(k: string, assoc: Assoc, n: number, r: LegacyReader, out: Sec
   const s = r.s;
   const where = assoc === 'point' ? 'POINT_DATA' : 'CELL_DATA';
   const add = (name: string, type: VtkType, components: number, what: string) => {
-    if (name === GHOST_ARRAY && components === 1 && isNumeric(type)) out.ghost[assoc] = r.values(type, n, what);
-    else if (isNumeric(type)) out.arrays.push({ name, association: assoc, ...(components > 1 ? { components } : {}), read: r.values(type, n * components, what) });
+    if (isNumeric(type)) keep(r, out, { assoc, name, type, components, n, what });
     else r.skip(type, n * components, what);
     r.metadata();
   };
@@ -581,6 +580,12 @@ function attribute(k: string, assoc: Assoc, n: number, r: LegacyReader, out: Sec
   }
 }
 
+/** A numeric array of `n` tuples: the ghost array, or a candidate scalar. */
+function keep(r: LegacyReader, out: Sections, a: { assoc: Assoc; name: string; type: DType; components: number; n: number; what: string }): void {
+  if (a.name === GHOST_ARRAY && a.components === 1) out.ghost[a.assoc] = r.values(a.type, a.n, a.what);
+  else out.arrays.push({ name: a.name, association: a.assoc, ...(a.components > 1 ? { components: a.components } : {}), read: r.values(a.type, a.n * a.components, a.what) });
+}
+
 function isNumeric(t: VtkType): t is DType {
   return t !== 'bit' && t !== 'string' && t !== 'variant';
 }
@@ -600,8 +605,7 @@ function field(r: LegacyReader, assoc: Assoc | undefined, n: number, out: Sectio
     const type = r.type(s.token(), `FIELD array '${name}'`);
     const what = `FIELD array '${name}'`;
     if (assoc && ntuples === n && ncomp >= 1 && isNumeric(type)) {
-      if (name === GHOST_ARRAY && ncomp === 1) out.ghost[assoc] = r.values(type, n, what);
-      else out.arrays.push({ name, association: assoc, ...(ncomp > 1 ? { components: ncomp } : {}), read: r.values(type, ntuples * ncomp, what) });
+      keep(r, out, { assoc, name, type, components: ncomp, n, what });
     } else {
       if (assoc && ntuples !== n) {
         out.warnings.push(`FIELD array '${name}' has ${ntuples} tuples, not the ${n} of its ${assoc === 'point' ? 'POINT_DATA' : 'CELL_DATA'}; ignored`);
