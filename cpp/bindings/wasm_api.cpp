@@ -17,8 +17,8 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
-#include <initializer_list>
 #include <exception>
+#include <initializer_list>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -40,49 +40,49 @@ constexpr uint32_t kAbiVersion = 4;
 
 // The one table of each f64 array: X(name as JS reads it, value). zs_get_stats
 // writes these from `s` (RenderStats) in this order.
-#define ZS_STATS_FIELDS(X)                                                      \
-  X(preprocessMs, s.preprocess_ms)                                              \
-  X(renderMs, s.render_ms)                                                      \
-  X(sortMs, s.sort_ms)                                                          \
-  X(orderReused, s.order_reused ? 1.0 : 0.0)                                    \
-  X(facesProjected, double(s.faces_projected))                                  \
-  X(intersections, double(s.intersections))                                     \
-  X(maxListLength, double(s.max_list_length))                                   \
-  X(thresholdDoublings, double(s.threshold_doublings))                          \
-  X(finalK, double(s.final_k))                                                  \
-  X(compositingPasses, double(s.compositing_passes))                            \
-  X(cellsKept, double(s.cells_kept))                                            \
-  X(cellsTotal, double(s.cells_total))                                          \
-  X(insertionDepth0, double(s.insertion_depth_histogram[0]))                    \
-  X(insertionDepth1, double(s.insertion_depth_histogram[1]))                    \
-  X(insertionDepth2, double(s.insertion_depth_histogram[2]))                    \
-  X(insertionDepth3, double(s.insertion_depth_histogram[3]))                    \
-  X(peakMemoryBytes, double(s.peak_memory_bytes))                               \
-  X(cellsSkippedInvisible, double(s.cells_skipped_invisible))                   \
-  X(cellsSkippedOffscreen, double(s.cells_skipped_offscreen))                   \
-  X(facesSkippedInvisible, double(s.faces_skipped_invisible))                   \
-  X(threadsUsed, double(s.threads_used))                                        \
-  X(collectMs, s.collect_ms)                                                    \
-  X(binMs, s.bin_ms)                                                            \
+#define ZS_STATS_FIELDS(X)                                    \
+  X(preprocessMs, s.preprocess_ms)                            \
+  X(renderMs, s.render_ms)                                    \
+  X(sortMs, s.sort_ms)                                        \
+  X(orderReused, s.order_reused ? 1.0 : 0.0)                  \
+  X(facesProjected, double(s.faces_projected))                \
+  X(intersections, double(s.intersections))                   \
+  X(maxListLength, double(s.max_list_length))                 \
+  X(thresholdDoublings, double(s.threshold_doublings))        \
+  X(finalK, double(s.final_k))                                \
+  X(compositingPasses, double(s.compositing_passes))          \
+  X(cellsKept, double(s.cells_kept))                          \
+  X(cellsTotal, double(s.cells_total))                        \
+  X(insertionDepth0, double(s.insertion_depth_histogram[0]))  \
+  X(insertionDepth1, double(s.insertion_depth_histogram[1]))  \
+  X(insertionDepth2, double(s.insertion_depth_histogram[2]))  \
+  X(insertionDepth3, double(s.insertion_depth_histogram[3]))  \
+  X(peakMemoryBytes, double(s.peak_memory_bytes))             \
+  X(cellsSkippedInvisible, double(s.cells_skipped_invisible)) \
+  X(cellsSkippedOffscreen, double(s.cells_skipped_offscreen)) \
+  X(facesSkippedInvisible, double(s.faces_skipped_invisible)) \
+  X(threadsUsed, double(s.threads_used))                      \
+  X(collectMs, s.collect_ms)                                  \
+  X(binMs, s.bin_ms)                                          \
   X(tilesMs, s.tiles_ms)
 
 // zs_get_load_report (and zs_set_mesh's report_out) write these from `r` (LoadReport).
-#define ZS_LOAD_REPORT_FIELDS(X)                                                \
-  X(points, double(r.points))                                                   \
-  X(cells, double(r.cells))                                                     \
-  X(tetra, double(r.tetra))                                                     \
-  X(pyramids, double(r.pyramids))                                               \
-  X(wedges, double(r.wedges))                                                   \
-  X(hexahedra, double(r.hexahedra))                                             \
-  X(invertedCellsReordered, double(r.inverted_cells_reordered))                 \
-  X(zeroVolumeCells, double(r.zero_volume_cells))                               \
-  X(collapsedTrianglesDropped, double(r.collapsed_triangles_dropped))           \
-  X(triangles, double(r.triangles))                                             \
-  X(boundaryTriangles, double(r.boundary_triangles))                            \
-  X(boundaryVertices, double(r.boundary_vertices))                              \
-  X(cellsKept, double(r.cells_kept))                                            \
-  X(preprocessMs, r.preprocess_ms)                                              \
-  X(cellsVolume, r.cells_volume)                                                \
+#define ZS_LOAD_REPORT_FIELDS(X)                                      \
+  X(points, double(r.points))                                         \
+  X(cells, double(r.cells))                                           \
+  X(tetra, double(r.tetra))                                           \
+  X(pyramids, double(r.pyramids))                                     \
+  X(wedges, double(r.wedges))                                         \
+  X(hexahedra, double(r.hexahedra))                                   \
+  X(invertedCellsReordered, double(r.inverted_cells_reordered))       \
+  X(zeroVolumeCells, double(r.zero_volume_cells))                     \
+  X(collapsedTrianglesDropped, double(r.collapsed_triangles_dropped)) \
+  X(triangles, double(r.triangles))                                   \
+  X(boundaryTriangles, double(r.boundary_triangles))                  \
+  X(boundaryVertices, double(r.boundary_vertices))                    \
+  X(cellsKept, double(r.cells_kept))                                  \
+  X(preprocessMs, r.preprocess_ms)                                    \
+  X(cellsVolume, r.cells_volume)                                      \
   X(enclosedVolume, r.enclosed_volume)
 
 // zs_set_camera reads these into `c` (Camera); projection: 0 orthographic, 1 perspective.
@@ -101,16 +101,16 @@ constexpr uint32_t kAbiVersion = 4;
   X(fovy, c.fovy)
 
 // The RenderOptions defaults the JS side starts from, from `o` (RenderOptions{}).
-#define ZS_OPTION_DEFAULTS(X)      \
-  X(width, o.width)                \
-  X(height, o.height)              \
-  X(integrator, int(o.integrator)) \
-  X(backgroundR, o.background[0])  \
-  X(backgroundG, o.background[1])  \
-  X(backgroundB, o.background[2])  \
-  X(initialK, o.initial_k)         \
-  X(reuseOrder, o.reuse_order)     \
-  X(threads, o.threads)            \
+#define ZS_OPTION_DEFAULTS(X)        \
+  X(width, o.width)                  \
+  X(height, o.height)                \
+  X(integrator, int(o.integrator))   \
+  X(backgroundR, o.background[0])    \
+  X(backgroundG, o.background[1])    \
+  X(backgroundB, o.background[2])    \
+  X(initialK, o.initial_k)           \
+  X(reuseOrder, o.reuse_order)       \
+  X(threads, o.threads)              \
   X(skipInvisible, o.skip_invisible) \
   X(memoryBudgetBytes, o.memory_budget_bytes)
 
@@ -171,9 +171,7 @@ int32_t record(Handle* h, const Status& s) {
   return static_cast<int32_t>(s.code);
 }
 
-int32_t fail(Handle* h, StatusCode code, const char* message) {
-  return record(h, Status::error(code, message));
-}
+int32_t fail(Handle* h, StatusCode code, const char* message) { return record(h, Status::error(code, message)); }
 
 // Runs a core call, turning any escaping exception into a Status: bad_alloc
 // (failed memory growth) and length_error (a vector larger than the 32-bit
@@ -187,26 +185,20 @@ int32_t guarded(Handle* h, F&& f) {
     h->last_code = StatusCode::OutOfMemory;
     try {
       h->last_message = "out of memory (WebAssembly memory could not grow)";
-    } catch (...) {
-      h->last_message.clear();
-    }
+    } catch (...) { h->last_message.clear(); }
     return static_cast<int32_t>(StatusCode::OutOfMemory);
   } catch (const std::length_error&) {
     // A std::vector asked for more than a 32-bit address space holds.
     h->last_code = StatusCode::OutOfMemory;
     try {
       h->last_message = "out of memory (a buffer this large does not fit in 32-bit WebAssembly memory)";
-    } catch (...) {
-      h->last_message.clear();
-    }
+    } catch (...) { h->last_message.clear(); }
     return static_cast<int32_t>(StatusCode::OutOfMemory);
   } catch (const std::exception& e) {
     h->last_code = StatusCode::Internal;
     try {
       h->last_message = std::string("internal error: ") + e.what();
-    } catch (...) {
-      h->last_message.clear();
-    }
+    } catch (...) { h->last_message.clear(); }
     return static_cast<int32_t>(StatusCode::Internal);
   } catch (...) {
     h->last_code = StatusCode::Internal;
@@ -253,9 +245,7 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_max_threads() {
 EMSCRIPTEN_KEEPALIVE Handle* zs_create() {
   try {
     return new Handle();
-  } catch (...) {
-    return nullptr;
-  }
+  } catch (...) { return nullptr; }
 }
 
 EMSCRIPTEN_KEEPALIVE void zs_destroy(Handle* h) { delete h; }
@@ -272,13 +262,11 @@ EMSCRIPTEN_KEEPALIVE const char* zs_last_error_message(const Handle* h) {
 // The arrays belong to the caller and may be freed as soon as this returns
 // (the core copies what it keeps). report_out, if not null, receives
 // kLoadReportFields values (ZS_LOAD_REPORT_FIELDS) on success.
-EMSCRIPTEN_KEEPALIVE int32_t zs_set_mesh(Handle* h, const double* points, const float* scalars,
-                                         uint32_t num_points, const uint8_t* cell_types,
-                                         uint32_t num_cells, const uint32_t* connectivity,
+EMSCRIPTEN_KEEPALIVE int32_t zs_set_mesh(Handle* h, const double* points, const float* scalars, uint32_t num_points,
+                                         const uint8_t* cell_types, uint32_t num_cells, const uint32_t* connectivity,
                                          uint32_t connectivity_size, double* report_out) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
-  if ((num_points && (!points || !scalars)) || (num_cells && !cell_types) ||
-      (connectivity_size && !connectivity))
+  if ((num_points && (!points || !scalars)) || (num_cells && !cell_types) || (connectivity_size && !connectivity))
     return fail(h, StatusCode::InvalidArgument, "mesh array pointer is null");
   return guarded(h, [&] {
     zsweep::MeshInput in;
@@ -304,8 +292,7 @@ EMSCRIPTEN_KEEPALIVE void zs_get_load_report(const Handle* h, double* out) {
 }
 
 // points: n * 5 values (s, r, g, b, tau), sorted by s.
-EMSCRIPTEN_KEEPALIVE int32_t zs_set_transfer_function(Handle* h, const double* points, uint32_t n,
-                                                      double scale) {
+EMSCRIPTEN_KEEPALIVE int32_t zs_set_transfer_function(Handle* h, const double* points, uint32_t n, double scale) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
   if (n && !points) return fail(h, StatusCode::InvalidArgument, "transfer function pointer is null");
   if (n > zsweep::limits::maxTransferFunctionPoints)  // before allocating n points
@@ -337,11 +324,9 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_set_camera(Handle* h, const double* values) {
   return guarded(h, [&] { return h->renderer.setCamera(c); });
 }
 
-EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t height,
-                                            int32_t integrator, double bg_r, double bg_g,
-                                            double bg_b, int32_t initial_k, int32_t reuse_order,
-                                            int32_t threads, int32_t skip_invisible,
-                                            double memory_budget_bytes) {
+EMSCRIPTEN_KEEPALIVE int32_t zs_set_options(Handle* h, int32_t width, int32_t height, int32_t integrator, double bg_r,
+                                            double bg_g, double bg_b, int32_t initial_k, int32_t reuse_order,
+                                            int32_t threads, int32_t skip_invisible, double memory_budget_bytes) {
   if (!h) return static_cast<int32_t>(StatusCode::InvalidArgument);
   if (integrator != 0 && integrator != 1 && integrator != 2)
     return fail(h, StatusCode::InvalidArgument, "integrator must be 0 (exact), 1 (paper) or 2 (table)");
@@ -371,9 +356,7 @@ EMSCRIPTEN_KEEPALIVE int32_t zs_render(Handle* h) {
 // Framebuffers of the last render (row 0 at the top); valid until the next
 // render or setOptions on this handle. Null before the first render.
 EMSCRIPTEN_KEEPALIVE const uint8_t* zs_rgba8(const Handle* h) { return h ? h->renderer.rgba8() : nullptr; }
-EMSCRIPTEN_KEEPALIVE const float* zs_rgba_float(const Handle* h) {
-  return h ? h->renderer.rgbaFloat() : nullptr;
-}
+EMSCRIPTEN_KEEPALIVE const float* zs_rgba_float(const Handle* h) { return h ? h->renderer.rgbaFloat() : nullptr; }
 EMSCRIPTEN_KEEPALIVE int32_t zs_width(const Handle* h) { return h ? h->renderer.width() : 0; }
 EMSCRIPTEN_KEEPALIVE int32_t zs_height(const Handle* h) { return h ? h->renderer.height() : 0; }
 

@@ -148,8 +148,8 @@ void integratePaper(const TFTable& tf, double s0, double s1, double len, RayAccu
   double* out[3] = {&acc.r, &acc.g, &acc.b};
   for (int c = 0; c < 3; ++c) {
     // C_n - C_c = 1/2 (c_c + c_n)(1 - O_c) dz - 1/24 (3 c_c o_c + 5 c_n o_c + c_c o_n + 3 c_n o_n) dz^2.
-    const double inc = 0.5 * (cf[c] + cn[c]) * (1.0 - Oc) * dz -
-                       dz2 * (3 * cf[c] * oc + 5 * cn[c] * oc + cf[c] * on + 3 * cn[c] * on);
+    const double inc =
+        0.5 * (cf[c] + cn[c]) * (1.0 - Oc) * dz - dz2 * (3 * cf[c] * oc + 5 * cn[c] * oc + cf[c] * on + 3 * cn[c] * on);
     // Clamp: the paper's opacity is linear in z, so past O = 1 its (1 - O) goes
     // negative and so can this increment; a pixel never loses colour.
     if (inc > 0) *out[c] += inc;

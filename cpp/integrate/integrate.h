@@ -58,7 +58,8 @@ void integrateTable(const TFTable& tf, double s0, double s1, double len, RayAccu
 // zeta: exp of the rounded (a + b) / 2). a or b NaN or > 1e200: opaque at the front
 // (wf = 1, wb = 0, zeta = 0).
 // Inline: the thin pieces, nearly all of a render, cost no call in the renderer.
-__attribute__((always_inline)) inline void linearSegmentWeights(double a, double b, double* wf, double* wb, double* zeta) {
+__attribute__((always_inline)) inline void linearSegmentWeights(double a, double b, double* wf, double* wb,
+                                                                double* zeta) {
   if (special::seriesWeights(a, b, wf, wb, zeta)) return;
   thickSegmentWeights(a, b, wf, wb, zeta);
 }

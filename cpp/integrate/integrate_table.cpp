@@ -37,14 +37,14 @@ const double kTableWeightError = 3e-4;
 
 namespace {
 
-constexpr int kSubM = 8;           // nodes per octave of m
-constexpr int kSubS = 8;           // nodes per unit of the sigma coordinate
-constexpr int kMExpMin = -7;       // m from 2^-7 ...
-constexpr int kMExpMax = 6;        // ... to 2^6 (the table is used up to m = 40)
-constexpr int kSExpMin = -20;      // sigma in [2^-20, 1 - 2^-20] (outside: clamped, error ~2^-20)
+constexpr int kSubM = 8;       // nodes per octave of m
+constexpr int kSubS = 8;       // nodes per unit of the sigma coordinate
+constexpr int kMExpMin = -7;   // m from 2^-7 ...
+constexpr int kMExpMax = 6;    // ... to 2^6 (the table is used up to m = 40)
+constexpr int kSExpMin = -20;  // sigma in [2^-20, 1 - 2^-20] (outside: clamped, error ~2^-20)
 constexpr int kNM = (kMExpMax - kMExpMin) * kSubM + 1;
 constexpr int kNS = (0 - 2 * kSExpMin) * kSubS + 1;
-constexpr int kRow = kNS + 2;      // one ghost node on each side
+constexpr int kRow = kNS + 2;  // one ghost node on each side
 
 // A smooth (C2) monotone log2-like coordinate: exponent + p(mantissa - 1), p a
 // cubic with p(0) = 0, p(1) = 1 and derivatives matched across octaves (p'(0) =

@@ -16,9 +16,7 @@ struct Value {
   double r, g, b, t;
 };
 
-inline Value pointValue(const TFTable& tf, size_t i) {
-  return {tf.r_[i], tf.g_[i], tf.b_[i], tf.tau_[i]};
-}
+inline Value pointValue(const TFTable& tf, size_t i) { return {tf.r_[i], tf.g_[i], tf.b_[i], tf.tau_[i]}; }
 
 // Linear interpolation between points i-1 and i, which have s_[i-1] < s_[i].
 inline Value lerpValue(const TFTable& tf, size_t i, double s) {
@@ -85,7 +83,6 @@ inline void composePiece(const Value& f, const Value& k, double len, RayAccum& a
   acc.T *= zeta;
 }
 
-
 // The walk over the breakpoints strictly inside a segment from s0 to s1
 // (s0 != s1, neither NaN) of path length len: piece(front, back, length) for
 // each piece before the last, from *front and *k as rightLimit (s0 < s1) or
@@ -149,7 +146,6 @@ void integrateSplit(const TFTable& tf, double s0, double s1, double len, RayAccu
   const Value back = valueIn(tf, k, s1);
   composePiece(front, back, len * (1.0 - x), acc, weights);
 }
-
 
 // Where a scalar falls in the transfer function: u = number of points with
 // s_[i] <= s, whether s is exactly at a point, and the value there.

@@ -49,7 +49,9 @@ inline int cellTriangles(const CellFaces& cf, const uint32_t* v, uint32_t out[kM
   for (int f = 0; f < cf.num_faces; ++f) {
     const int* lf = cf.face[f];
     if (cf.face_size[f] == 3) {
-      out[n][0] = v[lf[0]]; out[n][1] = v[lf[1]]; out[n][2] = v[lf[2]];
+      out[n][0] = v[lf[0]];
+      out[n][1] = v[lf[1]];
+      out[n][2] = v[lf[2]];
       ++n;
       continue;
     }
@@ -58,19 +60,25 @@ inline int cellTriangles(const CellFaces& cf, const uint32_t* v, uint32_t out[kM
     m = m < c ? m : c;
     m = m < d ? m : d;
     if (m == a || m == c) {  // diagonal a-c
-      out[n][0] = a; out[n][1] = b; out[n][2] = c;
-      out[n + 1][0] = a; out[n + 1][1] = c; out[n + 1][2] = d;
+      out[n][0] = a;
+      out[n][1] = b;
+      out[n][2] = c;
+      out[n + 1][0] = a;
+      out[n + 1][1] = c;
+      out[n + 1][2] = d;
     } else {  // diagonal b-d
-      out[n][0] = a; out[n][1] = b; out[n][2] = d;
-      out[n + 1][0] = b; out[n + 1][1] = c; out[n + 1][2] = d;
+      out[n][0] = a;
+      out[n][1] = b;
+      out[n][2] = d;
+      out[n + 1][0] = b;
+      out[n + 1][1] = c;
+      out[n + 1][2] = d;
     }
     n += 2;
   }
   return n;
 }
 
-inline bool triangleCollapsed(const uint32_t t[3]) {
-  return t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-}
+inline bool triangleCollapsed(const uint32_t t[3]) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 
 }  // namespace zsweep

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <new>
 #include <cstdio>
+#include <new>
 #include <string>
 
 namespace zsweep {
@@ -46,8 +46,12 @@ double referenceSign(uint8_t type) {
 void reorderInverted(uint8_t type, uint32_t* v) {
   switch (type) {
     case 10: std::swap(v[1], v[2]); break;
-    case 12: for (int i = 0; i < 4; ++i) std::swap(v[i], v[i + 4]); break;
-    case 13: for (int i = 0; i < 3; ++i) std::swap(v[i], v[i + 3]); break;
+    case 12:
+      for (int i = 0; i < 4; ++i) std::swap(v[i], v[i + 4]);
+      break;
+    case 13:
+      for (int i = 0; i < 3; ++i) std::swap(v[i], v[i + 3]);
+      break;
     case 14: std::swap(v[1], v[3]); break;
   }
 }
@@ -110,8 +114,7 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
         return invalid("point " + std::to_string(i) + " has coordinate " + fmtG(x) + ", beyond the supported +-" +
                        fmtG(kMaxCoordinate));
     }
-    if (!std::isfinite(in.scalars[i]))
-      return invalid("point " + std::to_string(i) + " has a non-finite scalar");
+    if (!std::isfinite(in.scalars[i])) return invalid("point " + std::to_string(i) + " has a non-finite scalar");
   }
   size_t pos = 0;
   LoadReport rep;
@@ -205,7 +208,9 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
   std::vector<uint32_t> group_offset(np + 1, 0);
   uint32_t tri[kMaxCellTriangles][3];
   auto sorted3 = [](const uint32_t t[3], uint32_t s[3]) {
-    s[0] = t[0]; s[1] = t[1]; s[2] = t[2];
+    s[0] = t[0];
+    s[1] = t[1];
+    s[2] = t[2];
     if (s[0] > s[1]) std::swap(s[0], s[1]);
     if (s[1] > s[2]) std::swap(s[1], s[2]);
     if (s[0] > s[1]) std::swap(s[0], s[1]);
@@ -213,14 +218,19 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
   for (size_t c = 0; c < nc; ++c) {
     int n = cellTriangles(*cellFaces(m.cell_types[c]), m.cellVertices(c), tri);
     for (int k = 0; k < n; ++k) {
-      if (triangleCollapsed(tri[k])) { ++rep.collapsed_triangles_dropped; continue; }
+      if (triangleCollapsed(tri[k])) {
+        ++rep.collapsed_triangles_dropped;
+        continue;
+      }
       uint32_t s[3];
       sorted3(tri[k], s);
       ++group_offset[s[0] + 1];
     }
   }
   for (size_t i = 0; i < np; ++i) group_offset[i + 1] += group_offset[i];
-  struct Entry { uint32_t b, c, slot, cell; };
+  struct Entry {
+    uint32_t b, c, slot, cell;
+  };
   std::vector<Entry> entries(group_offset[np]);
   {
     std::vector<uint32_t> fill(group_offset.begin(), group_offset.end() - 1);
@@ -271,7 +281,10 @@ Status buildMeshImpl(const MeshInput& in, Mesh* out, LoadReport* report) {
   std::vector<uint8_t> state(nc, kUndecided);
   for (size_t c = 0; c < nc; ++c)
     for (uint32_t s = slot_offset[c]; s < slot_offset[c + 1]; ++s)
-      if (slot_valid[s] && neighbor[s] == kNone) { state[c] = kEssential; break; }
+      if (slot_valid[s] && neighbor[s] == kNone) {
+        state[c] = kEssential;
+        break;
+      }
   for (size_t c = 0; c < nc; ++c) {
     if (state[c] != kUndecided) continue;
     state[c] = kDropped;
@@ -373,9 +386,11 @@ double outwardSign(uint8_t type) {
 size_t Mesh::memoryBytes() const {
   return points.capacity() * sizeof(double) + scalars.capacity() * sizeof(float) + cell_types.capacity() +
          (cell_offsets.capacity() + connectivity.capacity() + kept.capacity() + use_offsets.capacity() +
-          use_cells.capacity()) * sizeof(uint32_t) +
+          use_cells.capacity()) *
+             sizeof(uint32_t) +
          (kept_boundary_mask.capacity() + kept_owned_mask.capacity()) * sizeof(uint16_t) +
-         (kept_slot_offset.capacity() + kept_neighbors.capacity()) * sizeof(uint32_t) + cell_flags.capacity() + (kept_smin.capacity() + kept_smax.capacity()) * sizeof(float);
+         (kept_slot_offset.capacity() + kept_neighbors.capacity()) * sizeof(uint32_t) + cell_flags.capacity() +
+         (kept_smin.capacity() + kept_smax.capacity()) * sizeof(float);
 }
 
 Status buildMesh(const MeshInput& in, Mesh* out, LoadReport* report) {
@@ -383,8 +398,8 @@ Status buildMesh(const MeshInput& in, Mesh* out, LoadReport* report) {
   try {
     return buildMeshImpl(in, out, report);
   } catch (const std::bad_alloc&) {
-    return Status::error(StatusCode::OutOfMemory, "not enough memory to preprocess a mesh of " +
-                                                      std::to_string(in.num_cells) + " cells");
+    return Status::error(StatusCode::OutOfMemory,
+                         "not enough memory to preprocess a mesh of " + std::to_string(in.num_cells) + " cells");
   }
 #else
   return buildMeshImpl(in, out, report);

@@ -63,10 +63,15 @@ class PixelLists {
   // Bounding box of the pixels holding pending intersections (paper 3.3):
   // compositing scans only this box, and only the dense head-depth array.
   int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
-  void clearBox() { x0 = y0 = 1 << 30; x1 = y1 = -1; }
+  void clearBox() {
+    x0 = y0 = 1 << 30;
+    x1 = y1 = -1;
+  }
   void expandBox(int ax0, int ay0, int ax1, int ay1) {
-    x0 = std::min(x0, ax0); y0 = std::min(y0, ay0);
-    x1 = std::max(x1, ax1); y1 = std::max(y1, ay1);
+    x0 = std::min(x0, ax0);
+    y0 = std::min(y0, ay0);
+    x1 = std::max(x1, ax1);
+    y1 = std::max(y1, ay1);
   }
   double headZ(size_t p) const { return head_z_[p]; }
   uint32_t count(size_t p) const { return slots_[p].count; }

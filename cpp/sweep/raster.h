@@ -101,8 +101,12 @@ inline Edge makeEdge(double ax, double ay, double bx, double by, double rx, doub
 
 // Pixel index of a snapped coordinate, clamped in double first so no value
 // (however far off screen after a degenerate camera) overflows an int.
-inline int firstPixel(double q) { return int(std::ceil(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
-inline int lastPixel(double q) { return int(std::floor(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel)))); }
+inline int firstPixel(double q) {
+  return int(std::ceil(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel))));
+}
+inline int lastPixel(double q) {
+  return int(std::floor(std::min(1e9, std::max(-1e9, (q - kSubpixel / 2) / kSubpixel))));
+}
 typedef int32_t I4 __attribute__((vector_size(16)));
 // Bit c set where lane c is all ones (the lanes of a vector compare).
 inline uint32_t bitmask4(I4 v) {
@@ -148,8 +152,8 @@ inline bool finite3(const double a[3]) { return std::isfinite(a[0]) && std::isfi
 // would extrapolate wildly at).
 // Returns false if the triangle's snapped area is zero (it covers nothing).
 template <class Sink>
-ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2, int ix0,
-                                int iy0, int ix1, int iy1, Sink&& sink) {
+ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const RasterVertex& v1, const RasterVertex& v2,
+                                              int ix0, int iy0, int ix1, int iy1, Sink&& sink) {
   using namespace raster_detail;
   const RasterVertex* v[3] = {&v0, &v1, &v2};
   double qx[3], qy[3];
@@ -224,10 +228,15 @@ ZSWEEP_INLINE inline bool rasterTriangleInBox(const RasterVertex& v0, const Rast
       lanes(e[1], &l1, &h1, &d1, &t1);
       lanes(e[2], &l2, &h2, &d2, &t2);
       for (int r = 0; r <= ny; ++r) {
-        const uint64_t row = bitmask4((l0 > t0) & (l1 > t1) & (l2 > t2)) | bitmask4((h0 > t0) & (h1 > t1) & (h2 > t2)) << 4;
+        const uint64_t row = bitmask4((l0 > t0) & (l1 > t1) & (l2 > t2)) | bitmask4((h0 > t0) & (h1 > t1) & (h2 > t2))
+                                                                               << 4;
         m |= (row & cols) << (8 * r);
-        l0 += d0; l1 += d1; l2 += d2;
-        h0 += d0; h1 += d1; h2 += d2;
+        l0 += d0;
+        l1 += d1;
+        l2 += d2;
+        h0 += d0;
+        h1 += d1;
+        h2 += d2;
       }
     } else {
       double cx[3][8];
@@ -323,8 +332,10 @@ template <class Sink>
 inline bool rasterTriangle(const RasterVertex v[3], int rx0, int ry0, int rx1, int ry1, Sink&& sink) {
   int x0, y0, x1, y1;
   rasterBounds(v, &x0, &y0, &x1, &y1);
-  x0 = std::max(x0, rx0); y0 = std::max(y0, ry0);
-  x1 = std::min(x1, rx1); y1 = std::min(y1, ry1);
+  x0 = std::max(x0, rx0);
+  y0 = std::max(y0, ry0);
+  x1 = std::min(x1, rx1);
+  y1 = std::min(y1, ry1);
   if (x0 > x1 || y0 > y1) return false;
   return rasterTriangleInBox(v[0], v[1], v[2], x0, y0, x1, y1, static_cast<Sink&&>(sink));
 }

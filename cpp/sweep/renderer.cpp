@@ -1,10 +1,10 @@
 // zsweep::Renderer: owns the preprocessed mesh, the transfer function, the
 // camera and the framebuffer, and runs the sweep of sweep.cpp.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <new>
 #include <stdexcept>
-#include <algorithm>
 #include <string>
 
 #include "integrate/integrate.h"
@@ -42,10 +42,9 @@ Status checkResolvable(const Mesh& m, const Camera& cam, const View& view) {
   for (int k = 0; k < 3; ++k)
     far = std::max({far, std::fabs(m.bounds[2 * k]), std::fabs(m.bounds[2 * k + 1]), std::fabs(view.eye[k])});
   if (1.0 / view.scale < limits::minOrthoPixel * std::max(ext, 1e-15 * far))
-    return Status::error(StatusCode::InvalidCamera,
-                         "orthographic height " + fmtG(cam.height) + " makes a pixel smaller than " +
-                             fmtG(limits::minOrthoPixel) + " of the mesh size " + fmtG(ext) +
-                             "; make the height larger");
+    return Status::error(StatusCode::InvalidCamera, "orthographic height " + fmtG(cam.height) +
+                                                        " makes a pixel smaller than " + fmtG(limits::minOrthoPixel) +
+                                                        " of the mesh size " + fmtG(ext) + "; make the height larger");
   return Status::success();
 }
 
@@ -91,8 +90,7 @@ Status Renderer::setOptions(const RenderOptions& o) {
   auto bad = [](std::string m) { return Status::error(StatusCode::InvalidArgument, std::move(m)); };
   if (o.width < 1 || o.height < 1 || o.width > kMaxImageSize || o.height > kMaxImageSize)
     return bad("image size must be between 1 and " + std::to_string(kMaxImageSize) + " pixels per side");
-  if (o.integrator != Integrator::Exact && o.integrator != Integrator::Paper &&
-      int(o.integrator) != 2)
+  if (o.integrator != Integrator::Exact && o.integrator != Integrator::Paper && int(o.integrator) != 2)
     return bad("unknown integrator " + std::to_string(int(o.integrator)));
   for (double b : o.background)
     if (!(b >= 0 && b <= 1)) return bad("background components must be in [0, 1]");
@@ -119,8 +117,8 @@ Status Renderer::render() {
   if (I.options.memory_budget_bytes > 0) {
     const double need = Sweep::estimateFrameBytes(I.mesh, I.options) + double(I.mesh.memoryBytes());
     const double b = I.options.memory_budget_bytes;
-    const std::string budget = b >= 1048576 ? std::to_string(int64_t(b / 1048576)) + " MiB"
-                                            : std::to_string(int64_t(b)) + " bytes";
+    const std::string budget =
+        b >= 1048576 ? std::to_string(int64_t(b / 1048576)) + " MiB" : std::to_string(int64_t(b)) + " bytes";
     if (need > b)
       return Status::error(StatusCode::OutOfMemory,
                            "a " + std::to_string(I.options.width) + "x" + std::to_string(I.options.height) +
@@ -144,9 +142,8 @@ Status Renderer::render() {
 #if defined(__cpp_exceptions)
   const auto outOfMemory = [&] {
     I.sweep.releaseFrame();
-    return Status::error(StatusCode::OutOfMemory, "not enough memory to render a " +
-                                                      std::to_string(I.options.width) + "x" +
-                                                      std::to_string(I.options.height) + " image of this mesh");
+    return Status::error(StatusCode::OutOfMemory, "not enough memory to render a " + std::to_string(I.options.width) +
+                                                      "x" + std::to_string(I.options.height) + " image of this mesh");
   };
   try {
     I.sweep.render(I.mesh, I.tf, view, I.options, &s);

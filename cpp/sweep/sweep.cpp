@@ -83,7 +83,8 @@ double Sweep::estimateFrameBytes(const Mesh& mesh, const RenderOptions& opt) {
   // Unsorted and sorted face records, their events, tile ranges, and ~2 tile
   // entries (copies of the record) per face.
   const double per_face = 2 * sizeof(FaceRec) + sizeof(uint32_t) + 4 * sizeof(int16_t) + 2 * sizeof(FaceRec);
-  // Per worker: one tile's pixel states and list blocks for up to ~64 pending entries a pixel (x2: a grown block leaves its old one behind).
+  // Per worker: one tile's pixel states and list blocks for up to ~64 pending entries a pixel (x2: a grown block leaves
+  // its old one behind).
   const double tile_px = double(kTileSize) * kTileSize;
   const double per_worker = tile_px * (sizeof(PixelState) + sizeof(double) + 2 * 64 * sizeof(ListEntry) + 16);
   return n * per_vertex + faces * per_face + double(std::max(1, opt.threads)) * per_worker +
@@ -238,7 +239,10 @@ void Sweep::sortVertices(bool reuse, RenderStats* stats) {
       while (j > 0 && vq_[order_[j - 1]].z > zx) {
         order_[j] = order_[j - 1];
         --j;
-        if (++moves > budget) { ok = false; break; }
+        if (++moves > budget) {
+          ok = false;
+          break;
+        }
       }
       order_[j] = x;
     }
@@ -288,9 +292,7 @@ void Sweep::setupPerspective(const Mesh& mesh, const View& view) {
     int nt = cellTriangles(cf, v, tri);
     for (int t = 0; t < nt; ++t) {
       if (triangleCollapsed(tri[t])) continue;
-      best = std::min(best, pointTriangleDistance(eye, vq_[tri[t][0]],
-                                                  vq_[tri[t][1]],
-                                                  vq_[tri[t][2]]));
+      best = std::min(best, pointTriangleDistance(eye, vq_[tri[t][0]], vq_[tri[t][1]], vq_[tri[t][2]]));
     }
   }
   const double diag = std::sqrt((mesh.bounds[1] - mesh.bounds[0]) * (mesh.bounds[1] - mesh.bounds[0]) +
@@ -319,8 +321,8 @@ uint8_t Sweep::cellSides(const uint32_t* v, int n) const {
   return b;
 }
 
-ZSWEEP_INLINE inline void Sweep::scalarRange(const ScreenVertex& u0, const ScreenVertex& u1, const ScreenVertex& u2, double* smin,
-                                             double* smax) {
+ZSWEEP_INLINE inline void Sweep::scalarRange(const ScreenVertex& u0, const ScreenVertex& u1, const ScreenVertex& u2,
+                                             double* smin, double* smax) {
   // (min, -max) by pmin: no branch on which vertex holds them (see clampMin).
   using raster_detail::D2;
   const D2 r = raster_detail::clampMin(raster_detail::clampMin(D2{u0.s, -u0.s}, D2{u1.s, -u1.s}), D2{u2.s, -u2.s});
@@ -344,7 +346,9 @@ int Sweep::projectFace(const uint32_t t[3], RasterVertex out[][3], double* smin,
   // guard band that keeps snapped coordinates exact. The new edges lie
   // outside the image, so no sample sees them.
   const View& v = *view_;
-  struct Plane { double c, x, y, z; };
+  struct Plane {
+    double c, x, y, z;
+  };
   Plane planes[5];
   int np = 0;
   const double G = kGuardBand;
@@ -664,7 +668,10 @@ void Sweep::faceTiles(const uint32_t t[3], int16_t r[4]) const {
   int b[4];
   int x0, y0, x1, y1;
   if (simpleBounds(t, b)) {
-    x0 = b[0]; y0 = b[1]; x1 = b[2]; y1 = b[3];
+    x0 = b[0];
+    y0 = b[1];
+    x1 = b[2];
+    y1 = b[3];
   } else {
     RasterVertex tris[10][3];
     double smin, smax;
@@ -673,17 +680,27 @@ void Sweep::faceTiles(const uint32_t t[3], int16_t r[4]) const {
     for (int k = 0; k < nt; ++k) {
       int a0, b0, a1, b1;
       rasterBounds(tris[k], &a0, &b0, &a1, &b1);
-      x0 = std::min(x0, a0); y0 = std::min(y0, b0); x1 = std::max(x1, a1); y1 = std::max(y1, b1);
+      x0 = std::min(x0, a0);
+      y0 = std::min(y0, b0);
+      x1 = std::max(x1, a1);
+      y1 = std::max(y1, b1);
     }
-    x0 = std::max(x0, 0); y0 = std::max(y0, 0);
-    x1 = std::min(x1, width_ - 1); y1 = std::min(y1, height_ - 1);
+    x0 = std::max(x0, 0);
+    y0 = std::max(y0, 0);
+    x1 = std::min(x1, width_ - 1);
+    y1 = std::min(y1, height_ - 1);
   }
   if (x0 > x1 || y0 > y1) {
-    r[0] = 1; r[1] = 1; r[2] = 0; r[3] = 0;
+    r[0] = 1;
+    r[1] = 1;
+    r[2] = 0;
+    r[3] = 0;
     return;
   }
-  r[0] = int16_t(x0 / kTileSize); r[2] = int16_t(x1 / kTileSize);
-  r[1] = int16_t(y0 / kTileSize); r[3] = int16_t(y1 / kTileSize);
+  r[0] = int16_t(x0 / kTileSize);
+  r[2] = int16_t(x1 / kTileSize);
+  r[1] = int16_t(y0 / kTileSize);
+  r[3] = int16_t(y1 / kTileSize);
 }
 
 void Sweep::binFaces() {
@@ -803,12 +820,22 @@ struct Ray {
   bool has_last, inside;
   uint32_t last_flags;
   explicit Ray(const PixelState& px)
-      : last_z(px.last_z), last_s(px.last_s), last_tf(px.last_tf), has_last(px.has_last), inside(px.inside),
+      : last_z(px.last_z),
+        last_s(px.last_s),
+        last_tf(px.last_tf),
+        has_last(px.has_last),
+        inside(px.inside),
         last_flags(px.last_flags) {
-    acc.r = px.r; acc.g = px.g; acc.b = px.b; acc.T = px.T;
+    acc.r = px.r;
+    acc.g = px.g;
+    acc.b = px.b;
+    acc.T = px.T;
   }
   void store(PixelState& px) const {
-    px.r = acc.r; px.g = acc.g; px.b = acc.b; px.T = acc.T;
+    px.r = acc.r;
+    px.g = acc.g;
+    px.b = acc.b;
+    px.T = acc.T;
     px.last_z = last_z;
     px.last_s = float(last_s);
     px.last_tf = last_tf;
@@ -866,8 +893,8 @@ uint32_t walkSegments(const TFTable& tf, const TFLookup& lookup, Ray& ray, const
 // pair(a, b, wf, wb, zeta): the weights of two pieces at once where it can,
 // else false (then weights for each).
 template <class W, class Pair>
-uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const ListEntry* e, uint32_t n,
-                    double tscale, double zl, W weights, Pair pair) {
+uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const ListEntry* e, uint32_t n, double tscale,
+                    double zl, W weights, Pair pair) {
   constexpr uint32_t kBatch = 32;
   // A segment crossing up to kMaxCross breakpoints is cut into its pieces in
   // the batch; one crossing more, or one that starts or ends exactly at a
@@ -897,8 +924,12 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
     pa[np] = a;
     pb[np] = b;
     Piece& q = pc[np++];
-    q.fr = f.r; q.fg = f.g; q.fb = f.b;
-    q.kr = k.r; q.kg = k.g; q.kb = k.b;
+    q.fr = f.r;
+    q.fg = f.g;
+    q.fb = f.b;
+    q.kr = k.r;
+    q.kg = k.g;
+    q.kb = k.b;
     q.split = 0;
   };
   uint32_t i = 0;
@@ -952,8 +983,7 @@ uint32_t walkPieces(const TFTable& tf, const TFLookup& lookup, Ray& ray, const L
       ray.advance(nd, cur);
     }
     for (uint32_t k = 0; k < np; k += 2) {
-      if (k + 1 < np && !(pc[k].split | pc[k + 1].split) && pair(pa + k, pb + k, pwf + k, pwb + k, pzeta + k))
-        continue;
+      if (k + 1 < np && !(pc[k].split | pc[k + 1].split) && pair(pa + k, pb + k, pwf + k, pwb + k, pzeta + k)) continue;
       for (uint32_t j = k; j < std::min(k + 2, np); ++j)
         if (!pc[j].split) weights(pa[j], pb[j], &pwf[j], &pwb[j], &pzeta[j]);
     }
@@ -994,13 +1024,12 @@ uint32_t Sweep::composite(TileWorker& w, double zlimit, bool final) {
       });
     default:
       return compositeWith(w, zlimit, final, [&](Ray& ray, const ListEntry* e, uint32_t n, double tscale, double zl) {
-        return walkPieces(tf, lookup, ray, e, n, tscale, zl,
-                          [](double a, double b, double* wf, double* wb, double* zeta) ZSWEEP_INLINE {
-                            linearSegmentWeights(a, b, wf, wb, zeta);
-                          },
-                          [](const double* a, const double* b, double* wf, double* wb, double* zeta) ZSWEEP_INLINE {
-                            return special::seriesTier0Pair(a, b, wf, wb, zeta);
-                          });
+        return walkPieces(
+            tf, lookup, ray, e, n, tscale, zl,
+            [](double a, double b, double* wf, double* wb, double* zeta)
+                ZSWEEP_INLINE { linearSegmentWeights(a, b, wf, wb, zeta); },
+            [](const double* a, const double* b, double* wf, double* wb, double* zeta)
+                ZSWEEP_INLINE { return special::seriesTier0Pair(a, b, wf, wb, zeta); });
       });
   }
 }
@@ -1113,7 +1142,8 @@ void Sweep::renderTile(TileWorker& w, int tile, const RenderOptions& opt) {
       for (int ix = 0; ix < w.w; ++ix) {
         const size_t g = size_t(iy + w.oy) * width_ + ix + w.ox;
         uint32_t count;
-        if (!std::isnan(seed_z_[g])) w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside, &count);
+        if (!std::isnan(seed_z_[g]))
+          w.lists.insert(uint32_t(iy * w.w + ix), seed_z_[g], seed_s_[g], kFlipsInside, &count);
       }
   if (view_->perspective)
     sweepTileFaces<true>(w, tile);
@@ -1229,14 +1259,12 @@ void Sweep::render(const Mesh& mesh, const TFTable& tf, const View& view, const 
   const size_t kept_bytes = vq_.capacity() * sizeof(glm::dvec3) + sv_.capacity() * sizeof(ScreenVertex) +
                             pb_.capacity() * sizeof(PixelBounds) +
                             (order_.capacity() + rank_.capacity() + prev_order_.capacity()) * sizeof(uint32_t) +
-                            faces_.capacity() * sizeof(FaceRec) +
-                            tile_offsets_.capacity() * sizeof(uint32_t) + tile_faces_.capacity() * sizeof(FaceRec) +
-                            rgba8_.capacity() + rgbaf_.capacity() * sizeof(float) +
-                            seed_z_.capacity() * sizeof(double) + seed_s_.capacity() * sizeof(float) +
-                            visible_.capacity() + cell_skip_.capacity() + side_.capacity() +
-                            vertex_tfu_.capacity() * sizeof(uint16_t);
-  stats->peak_memory_bytes =
-      kept_bytes + std::max({lists_peak, sort_tmp_bytes_, collect_tmp_bytes_, bin_tmp_bytes_});
+                            faces_.capacity() * sizeof(FaceRec) + tile_offsets_.capacity() * sizeof(uint32_t) +
+                            tile_faces_.capacity() * sizeof(FaceRec) + rgba8_.capacity() +
+                            rgbaf_.capacity() * sizeof(float) + seed_z_.capacity() * sizeof(double) +
+                            seed_s_.capacity() * sizeof(float) + visible_.capacity() + cell_skip_.capacity() +
+                            side_.capacity() + vertex_tfu_.capacity() * sizeof(uint16_t);
+  stats->peak_memory_bytes = kept_bytes + std::max({lists_peak, sort_tmp_bytes_, collect_tmp_bytes_, bin_tmp_bytes_});
 }
 
 void Sweep::seedEyeCell(const Mesh& mesh, const View& view) {

@@ -63,7 +63,7 @@ class Sweep {
     RenderStats stats;
     uint32_t k = 0;  // the threshold K, from initial_k at each tile's start
     bool k_trigger = false;
-    uint32_t pending = 0;  // longest list since the last compositing pass
+    uint32_t pending = 0;              // longest list since the last compositing pass
     int ox = 0, oy = 0, w = 0, h = 0;  // the tile's rectangle
   };
 
@@ -128,7 +128,7 @@ class Sweep {
   const View* view_ = nullptr;
   Integrator integrator_ = Integrator::Exact;
   int width_ = 0, height_ = 0, tiles_x_ = 0, tiles_y_ = 0;
-  double zn_ = 0;  // perspective near plane (view depth), chosen so no face is lost
+  double zn_ = 0;               // perspective near plane (view depth), chosen so no face is lost
   std::vector<glm::dvec3> vq_;  // view-space vertices
   // What projecting a face needs of a vertex, in one record (faces visit
   // vertices in no useful memory order).
@@ -167,7 +167,7 @@ class Sweep {
   bool visibility_valid_ = false;
   std::vector<uint16_t> vertex_tfu_;
   bool tf_intervals_valid_ = false;
-  std::vector<uint8_t> side_;  // see sideBits
+  std::vector<uint8_t> side_;       // see sideBits
   std::vector<uint8_t> cell_skip_;  // per kept cell: 1 off screen, 2 invisible with invisible neighbours
   std::vector<uint8_t> rgba8_;
   std::vector<float> rgbaf_;

@@ -38,8 +38,8 @@ Status makeView(const Camera& cam, int width, int height, View* out) {
   glm::dvec3 r = glm::cross(f, up / ul);
   double rl = glm::length(r);
   if (!(rl > limits::minUpSine))
-    return bad("camera up vector is parallel to the view direction (sine of their angle " + fmtG(rl) +
-               ", at most " + fmtG(limits::minUpSine) + ")");
+    return bad("camera up vector is parallel to the view direction (sine of their angle " + fmtG(rl) + ", at most " +
+               fmtG(limits::minUpSine) + ")");
   r /= rl;
   View v;
   v.eye = eye;
@@ -58,8 +58,8 @@ Status makeView(const Camera& cam, int width, int height, View* out) {
     v.scale = height / cam.height;  // = width / (height_world * aspect)
   } else if (cam.projection == Projection::Perspective) {
     if (!(cam.fovy >= limits::minFovyDegrees && cam.fovy < limits::maxFovyDegrees))
-      return bad("perspective fovy must be in [" + fmtG(limits::minFovyDegrees) + ", " +
-                 fmtG(limits::maxFovyDegrees) + ") degrees (got " + fmtG(cam.fovy) + ")");
+      return bad("perspective fovy must be in [" + fmtG(limits::minFovyDegrees) + ", " + fmtG(limits::maxFovyDegrees) +
+                 ") degrees (got " + fmtG(cam.fovy) + ")");
     v.perspective = true;
     double t = std::tan(cam.fovy * M_PI / 360.0);
     v.focal = height / (2.0 * t);

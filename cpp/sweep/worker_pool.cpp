@@ -70,9 +70,7 @@ void WorkerPool::loop(int id, uint64_t seen) {
 #if defined(__cpp_exceptions)
     try {
       job(ctx, id);
-    } catch (...) {
-      err = std::current_exception();
-    }
+    } catch (...) { err = std::current_exception(); }
 #else
     job(ctx, id);
 #endif
@@ -101,9 +99,7 @@ void WorkerPool::run(Job job, void* ctx) {
 #if defined(__cpp_exceptions)
   try {
     job(ctx, 0);
-  } catch (...) {
-    err = std::current_exception();
-  }
+  } catch (...) { err = std::current_exception(); }
 #else
   job(ctx, 0);
 #endif

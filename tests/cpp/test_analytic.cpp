@@ -98,11 +98,14 @@ void checkImage(const std::string& name, const float* rgba, const uint8_t* rgba8
         err8 = std::max(err8, std::abs(int(rgba8[p + c]) - w8));
       }
       pc.max_8bit_err = std::max(pc.max_8bit_err, err8);
-      if (e.either()) ++pc.either;
-      else if (L > 0) ++pc.covered;
-      else ++pc.empty;
-      ASSERT_LE(err, float_tol) << name << ": pixel " << i << "," << j << " L " << L << " alpha "
-                                << rgba[p + 3] << " want " << want(L, 3)
+      if (e.either())
+        ++pc.either;
+      else if (L > 0)
+        ++pc.covered;
+      else
+        ++pc.empty;
+      ASSERT_LE(err, float_tol) << name << ": pixel " << i << "," << j << " L " << L << " alpha " << rgba[p + 3]
+                                << " want " << want(L, 3)
                                 << (rgba[p + 3] < want(L, 3) ? " (crack)" : " (double counted)");
       ASSERT_LE(err8, 1) << name << ": 8-bit, pixel " << i << "," << j;
     }
@@ -172,8 +175,7 @@ Expect besideRays(const Camera& cam, int W, int H, int i, int j, const double lo
   e.L = len(o);
   bool in_plane = false;
   for (int k = 0; k < 3; ++k)
-    if (std::fabs(d[k]) < 1e-12 && (std::fabs(o[k] - lo[k]) < 1e-9 || std::fabs(o[k] - hi[k]) < 1e-9))
-      in_plane = true;
+    if (std::fabs(d[k]) < 1e-12 && (std::fabs(o[k] - lo[k]) < 1e-9 || std::fabs(o[k] - hi[k]) < 1e-9)) in_plane = true;
   if (!in_plane) return e;
   // One pixel to the right and one up, in world units.
   double o00[3], o10[3], o01[3], r[3], u[3], dd[3];
@@ -207,8 +209,7 @@ TEST(Analytic, TetCubeAxisViewsPixelCentresOnEdgesAndVertices) {
       double ra, ua;
       Camera cam = axisCamera(axis, sign, &ra, &ua);
       auto expect = [&](int i, int j) { return besideRays(cam, 32, 32, i, j, lo, hi, true); };
-      checkBoth("tet cube, axis " + std::to_string(axis) + (sign > 0 ? "+" : "-"), m, cam, 32, 32, expect,
-                15 * 15);
+      checkBoth("tet cube, axis " + std::to_string(axis) + (sign > 0 ? "+" : "-"), m, cam, 32, 32, expect, 15 * 15);
     }
 }
 

@@ -70,18 +70,17 @@ INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay,
 TEST(FuzzDecoder, ValueTags) {
   const uint8_t bytes[] = {0, 16, 6, 4, 7, 1, 255};
   zsfuzz::Input in(bytes, sizeof bytes);
-  EXPECT_EQ(zsfuzz::value(in, zsfuzz::Kind::Coord), 2.0);  // small grid: int8 16 / 8
+  EXPECT_EQ(zsfuzz::value(in, zsfuzz::Kind::Coord), 2.0);           // small grid: int8 16 / 8
   EXPECT_TRUE(std::isnan(zsfuzz::value(in, zsfuzz::Kind::Coord)));  // kSpecials[4]
   EXPECT_TRUE(std::isnan(zsfuzz::value(in, zsfuzz::Kind::Coord)));  // tag 7: the previous value
-  EXPECT_EQ(zsfuzz::value(in, zsfuzz::Kind::Unit01), 1.0);  // 255 / 255
+  EXPECT_EQ(zsfuzz::value(in, zsfuzz::Kind::Unit01), 1.0);          // 255 / 255
   EXPECT_TRUE(in.empty());
   EXPECT_EQ(zsfuzz::value(in, zsfuzz::Kind::Coord), 0.0);  // past the end: zeros
 }
 
 TEST(FuzzDecoder, MeshCountsFollowTheBytes) {
   // 2 points (the second a copy), 1 tet, connectivity one short, ids 0 and 1 then repeats.
-  const uint8_t bytes[] = {0, 2, 0, 0, 0, 8, 0, 0, 0, 0, 0, 0, 0xFF, 0, 0, 1, 0, 0, 0xFF,
-                           0, 0, 0, 0, 1, 0, 3};
+  const uint8_t bytes[] = {0, 2, 0, 0, 0, 8, 0, 0, 0, 0, 0, 0, 0xFF, 0, 0, 1, 0, 0, 0xFF, 0, 0, 0, 0, 1, 0, 3};
   zsfuzz::Input in(bytes, sizeof bytes);
   const zsfuzz::MeshBuf m = zsfuzz::decodeMesh(in);
   ASSERT_EQ(m.numPoints(), 2u);

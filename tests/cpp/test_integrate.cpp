@@ -55,7 +55,7 @@ double exactError(const TransferFunction& tf, double s0, double s1, double len, 
 
 const double kDepths[] = {0, 1e-12, 1e-9, 1e-6, 1e-4, 1e-2, 0.1, 1, 5, 8, 10, 20, 40, 100, 1e3, 1e4, 1e6};
 // tau_f : tau_b shapes (scaled so that the mean optical depth is the target).
-const double kShapes[][2] = {{1, 1}, {1, 0}, {0, 1}, {1, 3}, {3, 1}, {1, 1e-3}, {1e-3, 1},
+const double kShapes[][2] = {{1, 1},        {1, 0},        {0, 1},    {1, 3},    {3, 1},     {1, 1e-3}, {1e-3, 1},
                              {1, 1 + 1e-9}, {1 + 1e-9, 1}, {1, 1.01}, {1.01, 1}, {1, 1e-12}, {1e-12, 1}};
 
 }  // namespace
@@ -79,9 +79,7 @@ TEST(IntegrateWeights, MatchLongDoubleQuadratureRelative) {
       const double ez = std::fabs(zeta - (double)rz) / std::max((double)rz, 1e-300);
       EXPECT_LE(ef, 1e-9) << "a=" << a << " b=" << b << " wf=" << wf << " ref=" << (double)rf;
       EXPECT_LE(eb, 1e-9) << "a=" << a << " b=" << b << " wb=" << wb << " ref=" << (double)rb;
-      if (rz > 1e-290L) {
-        EXPECT_LE(ez, 1e-12) << "a=" << a << " b=" << b;
-      }
+      if (rz > 1e-290L) { EXPECT_LE(ez, 1e-12) << "a=" << a << " b=" << b; }
       const double e = std::max(ef, eb);
       if (e > worst) worst = e, worstA = a, worstB = b;
       EXPECT_GE(wf, 0.0);
@@ -160,9 +158,7 @@ TEST(IntegrateSpecial, ErfcxAndDawsonKnownValues) {
       e = se / (std::sqrt(3.141592653589793238462643383279502884L) * x);
       f = sd / (2 * (LD)x);
     }
-    if (x > 0) {
-      EXPECT_NEAR(special::dawson(x) / (double)f, 1.0, 1e-14) << x;
-    }
+    if (x > 0) { EXPECT_NEAR(special::dawson(x) / (double)f, 1.0, 1e-14) << x; }
     EXPECT_NEAR(special::erfcx(x) / (double)e, 1.0, 1e-14) << x;
   }
   EXPECT_EQ(special::dawson(0.0), 0.0);
@@ -191,11 +187,11 @@ TEST(IntegrateExact, TwoPointTFAllDepthsShapesLengths) {
 TEST(IntegrateExact, BreakpointsInsideAndStep) {
   // Several breakpoints, one a step of tau by 1e8 (0.01 -> 1e6) with a colour jump.
   TransferFunction tf;
-  tf.points = {{0.0, 0.1, 0.9, 0.2, 0.5},  {0.2, 0.8, 0.1, 0.3, 2.0},  {0.35, 0.3, 0.3, 0.9, 0.0},
-               {0.5, 0.6, 0.5, 0.1, 0.01}, {0.5, 1.0, 0.0, 0.5, 1e6},  {0.7, 0.2, 0.8, 0.4, 3.0},
+  tf.points = {{0.0, 0.1, 0.9, 0.2, 0.5},  {0.2, 0.8, 0.1, 0.3, 2.0}, {0.35, 0.3, 0.3, 0.9, 0.0},
+               {0.5, 0.6, 0.5, 0.1, 0.01}, {0.5, 1.0, 0.0, 0.5, 1e6}, {0.7, 0.2, 0.8, 0.4, 3.0},
                {1.0, 0.5, 0.5, 0.5, 1.0}};
   Worst worst;
-  const double ranges[][2] = {{-0.1, 1.2}, {1.2, -0.1}, {0.2, 0.5}, {0.5, 0.2}, {0.5, 0.9}, {0.9, 0.5},
+  const double ranges[][2] = {{-0.1, 1.2},  {1.2, -0.1},  {0.2, 0.5},   {0.5, 0.2},  {0.5, 0.9},  {0.9, 0.5},
                               {0.36, 0.49}, {0.49, 0.51}, {0.51, 0.49}, {0.0, 0.35}, {0.35, 0.0}, {0.1, 0.6}};
   for (const auto& rg : ranges)
     for (double len : {1e-12, 1e-9, 1e-6, 1e-3, 0.01, 1.0, 100.0}) {
@@ -297,7 +293,8 @@ TEST(IntegrateExact, ChainOfThinSegmentsEqualsOneThick) {
     EXPECT_NEAR(chain.r, one.r, 1e-6) << n;
     EXPECT_NEAR(chain.g, one.g, 1e-6) << n;
     EXPECT_NEAR(chain.T, one.T, 1e-6) << n;
-    std::printf("[exact] chain of %d: |dr| %.3g |dT| %.3g\n", n, std::fabs(chain.r - one.r), std::fabs(chain.T - one.T));
+    std::printf("[exact] chain of %d: |dr| %.3g |dT| %.3g\n", n, std::fabs(chain.r - one.r),
+                std::fabs(chain.T - one.T));
   }
   // Linear scalar with breakpoints, split into many sub-segments.
   TransferFunction lin;
@@ -325,7 +322,8 @@ TEST(IntegratePaper, SmallDepthMatchesExact) {
   constColour.points = {{0, 0.6, 0.2, 0.9, 1.0}, {1, 0.6, 0.2, 0.9, 3.0}};
   constTau.points = {{0, 1, 0.2, 0, 2.0}, {1, 0, 0.7, 1, 2.0}};
   both.points = {{0, 1, 0.2, 0, 1.0}, {1, 0, 0.7, 1, 3.0}};
-  for (const Case& c : {Case{"constant colour", constColour}, Case{"constant tau", constTau}, Case{"both vary", both}}) {
+  for (const Case& c :
+       {Case{"constant colour", constColour}, Case{"constant tau", constTau}, Case{"both vary", both}}) {
     const TFTable t = mustBuild(c.tf);
     const TFPoint &p0 = c.tf.points[0], &p1 = c.tf.points[1];
     for (double depth : {1e-6, 1e-4, 1e-3}) {
@@ -341,13 +339,15 @@ TEST(IntegratePaper, SmallDepthMatchesExact) {
                               (p1.b - p0.b) * dtau * len / 6};
         const double d[3] = {p.r - e.r, p.g - e.g, p.b - e.b};
         double raw = std::fabs(p.T - e.T), resid = raw;
-        for (int k = 0; k < 3; ++k) raw = std::max(raw, std::fabs(d[k])), resid = std::max(resid, std::fabs(d[k] - pr[k]));
+        for (int k = 0; k < 3; ++k)
+          raw = std::max(raw, std::fabs(d[k])), resid = std::max(resid, std::fabs(d[k] - pr[k]));
         EXPECT_LE(resid, 1e-5) << c.name << " depth " << depth;
         if (dtau == 0 || (p0.r == p1.r && p0.g == p1.g && p0.b == p1.b)) {
           EXPECT_LE(raw, 1e-5) << c.name << " " << depth;
         }
-        std::printf("[paper] %-15s depth %g dir %d: max abs error vs exact %.3g, after the first-order model term %.3g\n",
-                    c.name, depth, dir, raw, resid);
+        std::printf(
+            "[paper] %-15s depth %g dir %d: max abs error vs exact %.3g, after the first-order model term %.3g\n",
+            c.name, depth, dir, raw, resid);
       }
     }
   }
@@ -429,8 +429,8 @@ TEST(IntegrateTable, SegmentsAgainstReference) {
           RefResult ref;
           integrateTable(t, dir, 1 - dir, len, acc);
           refSegment(refPoints(tf), dir, 1 - dir, len, ref);
-          const double ec = std::max({std::fabs(acc.r - (double)ref.r), std::fabs(acc.g - (double)ref.g),
-                                      std::fabs(acc.b - (double)ref.b)});
+          const double ec = std::max(
+              {std::fabs(acc.r - (double)ref.r), std::fabs(acc.g - (double)ref.g), std::fabs(acc.b - (double)ref.b)});
           const double eT = std::fabs(acc.T - (double)ref.T);
           // Two pieces, each off by at most 2 kTableWeightError times its opacity.
           EXPECT_LE(ec, 2 * kTableWeightError * (1 - (double)ref.T) + 1e-12) << D << " " << len << " " << dir;

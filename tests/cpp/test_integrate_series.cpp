@@ -61,8 +61,8 @@ struct TierWorst {
         std::snprintf(range, sizeof range, "%.6g < max(a, b) <= %.6g", lo, special::kSeriesTierMax[k]);
       else
         std::snprintf(range, sizeof range, "max(a, b) > %.6g", lo);
-      std::printf("[series] %s tier %d (%s): %5d points, worst relative error wf %.2e wb %.2e zeta %.2e\n", what,
-                  k, range, n[k], wf[k], wb[k], z[k]);
+      std::printf("[series] %s tier %d (%s): %5d points, worst relative error wf %.2e wb %.2e zeta %.2e\n", what, k,
+                  range, n[k], wf[k], wb[k], z[k]);
     }
   }
 };
@@ -99,8 +99,8 @@ TEST(IntegrateSeries, MatchesMpmathAtTierBoundsAndInside) {
         EXPECT_LE(e, tol) << what << " tier " << k << " a=" << r.a << " b=" << r.b << " value " << v;
         return e;
       }
-      EXPECT_LE(std::fabs(v - ref), 4 * std::numeric_limits<double>::denorm_min()) << what << " a=" << r.a
-                                                                                     << " b=" << r.b;
+      EXPECT_LE(std::fabs(v - ref), 4 * std::numeric_limits<double>::denorm_min())
+          << what << " a=" << r.a << " b=" << r.b;
       return 0.0;
     };
     const double ef = check(wf, r.wf, "wf", bound), eb = check(wb, r.wb, "wb", bound);

@@ -37,7 +37,7 @@ Arrays tetGrid(int n, double jitter, unsigned seed) {
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        uint32_t h[8] = {id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
+        uint32_t h[8] = {id(i, j, k),     id(i + 1, j, k),     id(i + 1, j + 1, k),     id(i, j + 1, k),
                          id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)};
         const int(*split)[4] = ((i + j + k) % 2 == 0) ? even : odd;
         for (int t = 0; t < 5; ++t) {
@@ -60,8 +60,10 @@ std::set<std::array<uint32_t, 3>> triangleSet(const Mesh& m, bool kept_only) {
       out.insert(k);
     }
   };
-  if (kept_only) for (uint32_t c : m.kept) add(c);
-  else for (size_t c = 0; c < m.numCells(); ++c) add(c);
+  if (kept_only)
+    for (uint32_t c : m.kept) add(c);
+  else
+    for (size_t c = 0; c < m.numCells(); ++c) add(c);
   return out;
 }
 
@@ -125,15 +127,51 @@ TEST(Mesh, ValidationNamesTheProblem) {
     EXPECT_EQ(st.code, code);
     EXPECT_NE(st.message.find(needle), std::string::npos) << st.message;
   };
-  { Arrays a = good; a.conn[7] = 999; expectError(a, StatusCode::InvalidMesh, "cell 1"); }
-  { Arrays a = good; a.conn[7] = 999; expectError(a, StatusCode::InvalidMesh, "point 999"); }
-  { Arrays a = good; a.points[4] = std::nan(""); expectError(a, StatusCode::InvalidMesh, "point 1"); }
-  { Arrays a = good; a.points[0] = INFINITY; expectError(a, StatusCode::InvalidMesh, "point 0"); }
-  { Arrays a = good; a.scalars[3] = std::nanf(""); expectError(a, StatusCode::InvalidMesh, "point 3 has a non-finite scalar"); }
-  { Arrays a = good; a.types[2] = 24; expectError(a, StatusCode::InvalidMesh, "cell 2 has unknown VTK type 24"); }
-  { Arrays a = good; a.conn.pop_back(); expectError(a, StatusCode::InvalidMesh, "cell 4"); }
-  { Arrays a; expectError(a, StatusCode::InvalidMesh, "no points"); }
-  { Arrays a = good; a.types.clear(); a.conn.clear(); expectError(a, StatusCode::InvalidMesh, "no cells"); }
+  {
+    Arrays a = good;
+    a.conn[7] = 999;
+    expectError(a, StatusCode::InvalidMesh, "cell 1");
+  }
+  {
+    Arrays a = good;
+    a.conn[7] = 999;
+    expectError(a, StatusCode::InvalidMesh, "point 999");
+  }
+  {
+    Arrays a = good;
+    a.points[4] = std::nan("");
+    expectError(a, StatusCode::InvalidMesh, "point 1");
+  }
+  {
+    Arrays a = good;
+    a.points[0] = INFINITY;
+    expectError(a, StatusCode::InvalidMesh, "point 0");
+  }
+  {
+    Arrays a = good;
+    a.scalars[3] = std::nanf("");
+    expectError(a, StatusCode::InvalidMesh, "point 3 has a non-finite scalar");
+  }
+  {
+    Arrays a = good;
+    a.types[2] = 24;
+    expectError(a, StatusCode::InvalidMesh, "cell 2 has unknown VTK type 24");
+  }
+  {
+    Arrays a = good;
+    a.conn.pop_back();
+    expectError(a, StatusCode::InvalidMesh, "cell 4");
+  }
+  {
+    Arrays a;
+    expectError(a, StatusCode::InvalidMesh, "no points");
+  }
+  {
+    Arrays a = good;
+    a.types.clear();
+    a.conn.clear();
+    expectError(a, StatusCode::InvalidMesh, "no cells");
+  }
 }
 
 TEST(Mesh, ZeroVolumeAndCollapsedCellsAreTolerated) {

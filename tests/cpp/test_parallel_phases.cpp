@@ -114,13 +114,19 @@ Camera camera(const zstest::Mesh& m, Shot v) {
   for (int k = 0; k < 3; ++k) cam.target[k] = c[k];
   if (v == Shot::Inside) {
     // The eye in the mesh, a little off its centre, looking across it.
-    cam.eye[0] = c[0] + 0.071 * ext; cam.eye[1] = c[1] - 0.043 * ext; cam.eye[2] = c[2] + 0.029 * ext;
-    cam.target[0] = c[0] + 0.5 * ext; cam.target[1] = c[1] + 0.2 * ext; cam.target[2] = c[2] - 0.3 * ext;
+    cam.eye[0] = c[0] + 0.071 * ext;
+    cam.eye[1] = c[1] - 0.043 * ext;
+    cam.eye[2] = c[2] + 0.029 * ext;
+    cam.target[0] = c[0] + 0.5 * ext;
+    cam.target[1] = c[1] + 0.2 * ext;
+    cam.target[2] = c[2] - 0.3 * ext;
     cam.projection = Projection::Perspective;
     cam.fovy = 70;
     return cam;
   }
-  cam.eye[0] = c[0] + 1.8 * ext; cam.eye[1] = c[1] + 1.5 * ext; cam.eye[2] = c[2] + 1.86 * ext;
+  cam.eye[0] = c[0] + 1.8 * ext;
+  cam.eye[1] = c[1] + 1.5 * ext;
+  cam.eye[2] = c[2] + 1.86 * ext;
   cam.height = 1.7 * ext;
   if (v == Shot::Perspective) {
     cam.projection = Projection::Perspective;
@@ -136,7 +142,10 @@ TransferFunction band(const zstest::Mesh& m) {
   const double lo = *mm.first, hi = *mm.second;
   const double a = lo + 0.5 * (hi - lo), b = lo + 0.7 * (hi - lo);
   TransferFunction tf;
-  tf.points = {{lo, 0, 0, 0, 0}, {a, 0.2, 0.4, 0.9, 0}, {0.5 * (a + b), 0.9, 0.8, 0.2, 3}, {b, 0.9, 0.1, 0.1, 0},
+  tf.points = {{lo, 0, 0, 0, 0},
+               {a, 0.2, 0.4, 0.9, 0},
+               {0.5 * (a + b), 0.9, 0.8, 0.2, 3},
+               {b, 0.9, 0.1, 0.1, 0},
                {hi, 1, 1, 1, 0}};
   return tf;
 }
@@ -329,9 +338,7 @@ TEST(WorkerPool, AnExceptionInAChunkReachesTheCaller) {
         pool.parallelFor(20, [&](size_t i) {
           if (i == bad) throw std::runtime_error("chunk " + std::to_string(i));
         });
-      } catch (const std::runtime_error& e) {
-        caught = std::string(e.what()) == "chunk " + std::to_string(bad);
-      }
+      } catch (const std::runtime_error& e) { caught = std::string(e.what()) == "chunk " + std::to_string(bad); }
       EXPECT_TRUE(caught) << "size " << size << ", failing chunk " << bad;
       // The pool still works.
       std::atomic<int> n{0};

@@ -39,7 +39,10 @@ TEST(Raster, FanAroundVertexOnPixelCentre) {
       // Some outer vertices exactly on pixel centres too.
       px[i] = cx + r * std::cos(ang[i]);
       py[i] = cy + r * std::sin(ang[i]);
-      if (i % 2 == 0) { px[i] = std::floor(px[i]) + 0.5; py[i] = std::floor(py[i]) + 0.5; }
+      if (i % 2 == 0) {
+        px[i] = std::floor(px[i]) + 0.5;
+        py[i] = std::floor(py[i]) + 0.5;
+      }
     }
     for (int i = 0; i < n; ++i) {
       int j = (i + 1) % n;

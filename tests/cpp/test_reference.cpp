@@ -76,7 +76,7 @@ TEST(Reference, PixelRays) {
   EXPECT_DOUBLE_EQ(o[2], 3);
   EXPECT_DOUBLE_EQ(d[2], -1);
   cam.projection = Projection::Perspective;
-  cam.fovy = 90;  // tan(45 deg) = 1
+  cam.fovy = 90;                           // tan(45 deg) = 1
   zsref::pixelRay(cam, 4, 2, 3, 1, o, d);  // u = 0.75, v = -0.5
   double n = std::sqrt(1.5 * 1.5 + 0.5 * 0.5 + 1);
   EXPECT_DOUBLE_EQ(o[0], 1);
@@ -199,8 +199,8 @@ TEST(Reference, FaceClassification) {
 
 // ---------------------------------------------------------------- uniform media
 // A uniform medium gives 1 - exp(-tau L) with L the chord through the box.
-void checkUniformBox(const zstest::Mesh& mesh, const double lo[3], const double hi[3], const Camera& cam,
-                     int W, int H, const char* what) {
+void checkUniformBox(const zstest::Mesh& mesh, const double lo[3], const double hi[3], const Camera& cam, int W, int H,
+                     const char* what) {
   const double tau = 0.45, col[3] = {0.9, 0.6, 0.3};
   zsref::Reference ref;
   ASSERT_TRUE(ref.setMesh(mesh.input()));
@@ -461,8 +461,7 @@ TEST(Reference, MixedMeshAxisRays) {
     return x > 0 && y > 0 && ((j == 0 && i >= 0 && i < 4) || (j == 1 && (i == 0 || i == 2)));
   };
   auto inFoot = [&](double x, double y) {  // strictly inside the xy footprint
-    return foot(x - 0.01, y - 0.01) && foot(x + 0.01, y - 0.01) && foot(x - 0.01, y + 0.01) &&
-           foot(x + 0.01, y + 0.01);
+    return foot(x - 0.01, y - 0.01) && foot(x + 0.01, y - 0.01) && foot(x - 0.01, y + 0.01) && foot(x + 0.01, y + 0.01);
   };
   int n = 0;
   for (int a = 1; a < 16; ++a)

@@ -38,8 +38,12 @@ Result renderWith(const zstest::Mesh& mesh, const TransferFunction& tf, const Ca
 
 Camera oblique(double cx, double cy, double cz, double dist, double height, bool persp) {
   Camera c;
-  c.target[0] = cx; c.target[1] = cy; c.target[2] = cz;
-  c.eye[0] = cx + 0.6 * dist; c.eye[1] = cy + 0.5 * dist; c.eye[2] = cz + 0.62 * dist;
+  c.target[0] = cx;
+  c.target[1] = cy;
+  c.target[2] = cz;
+  c.eye[0] = cx + 0.6 * dist;
+  c.eye[1] = cy + 0.5 * dist;
+  c.eye[2] = cz + 0.62 * dist;
   c.height = height;
   if (persp) {
     c.projection = Projection::Perspective;
@@ -52,7 +56,11 @@ Camera oblique(double cx, double cy, double cz, double dist, double height, bool
 TransferFunction narrowBand(double lo, double hi) {
   TransferFunction tf;
   const double a = lo + 0.55 * (hi - lo), b = lo + 0.65 * (hi - lo);
-  tf.points = {{lo, 0, 0, 0, 0}, {a, 0.2, 0.4, 0.9, 0}, {0.5 * (a + b), 0.9, 0.8, 0.2, 6}, {b, 0.9, 0.1, 0.1, 0}, {hi, 1, 1, 1, 0}};
+  tf.points = {{lo, 0, 0, 0, 0},
+               {a, 0.2, 0.4, 0.9, 0},
+               {0.5 * (a + b), 0.9, 0.8, 0.2, 6},
+               {b, 0.9, 0.1, 0.1, 0},
+               {hi, 1, 1, 1, 0}};
   return tf;
 }
 

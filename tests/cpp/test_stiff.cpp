@@ -31,12 +31,12 @@
 
 namespace {
 
+using zsstiff::Grid;
 using zsweep::Camera;
 using zsweep::Integrator;
 using zsweep::Projection;
 using zsweep::RenderOptions;
 using zsweep::TransferFunction;
-using zsstiff::Grid;
 
 constexpr double kExactBound = 1e-4;  // contract: exact integrator, per channel, float
 constexpr int kMaxDiff = 2;           // contract tests: 8-bit, any pixel and channel
@@ -61,8 +61,10 @@ Camera camera(const double eye[3], const double target[3], const double up[3], b
     c.up[k] = up[k];
   }
   c.projection = persp ? Projection::Perspective : Projection::Orthographic;
-  if (persp) c.fovy = size;
-  else c.height = size;
+  if (persp)
+    c.fovy = size;
+  else
+    c.height = size;
   return c;
 }
 
@@ -76,7 +78,7 @@ TransferFunction uniformTF(double tau, const double c[3]) {
 // Colour and tau varying, with a step.
 TransferFunction varyingTF(double scale) {
   TransferFunction tf;
-  tf.points = {{0.0, 0.1, 0.2, 0.9, 0.3}, {0.3, 0.2, 0.9, 0.5, 1.2}, {0.5, 0.95, 0.9, 0.2, 0.6},
+  tf.points = {{0.0, 0.1, 0.2, 0.9, 0.3}, {0.3, 0.2, 0.9, 0.5, 1.2},  {0.5, 0.95, 0.9, 0.2, 0.6},
                {0.5, 0.9, 0.4, 0.1, 2.0}, {0.75, 0.8, 0.1, 0.3, 0.9}, {1.0, 1.0, 1.0, 1.0, 1.6}};
   tf.scale = scale;
   return tf;
@@ -198,8 +200,8 @@ void runCase(const Case& c, const Oracle& want, double float_bound, const std::v
                   s.meanMax(), kMaxDiff, kMeanDiff, e.max);
     exact_note = buf;
     for (int ch = 0; ch < 4; ++ch) {
-      EXPECT_LE(s.max_diff[ch], kMaxDiff) << c.name << " channel " << ch << " worst pixel "
-                                          << s.worst_pixel[ch] % c.W << "," << s.worst_pixel[ch] / c.W;
+      EXPECT_LE(s.max_diff[ch], kMaxDiff) << c.name << " channel " << ch << " worst pixel " << s.worst_pixel[ch] % c.W
+                                          << "," << s.worst_pixel[ch] / c.W;
       EXPECT_LE(s.mean_diff[ch], kMeanDiff) << c.name << " channel " << ch;
     }
   } else {
@@ -209,10 +211,11 @@ void runCase(const Case& c, const Oracle& want, double float_bound, const std::v
                                   << (why ? std::string(" (") + why + ")" : std::string());
   }
   EXPECT_LE(table_vs_exact, kTableBound) << c.name << ": table integrator beyond its stated bound";
-  std::printf("[ stiff    ] %-38s %3dx%-3d | exact: %s | table-exact %.2e (bound %.1e) | paper: max %.2f/255, "
-              "mean %.3f/255, %.2f%% >1 level\n",
-              c.name.c_str(), c.W, c.H, exact_note.c_str(), table_vs_exact, kTableBound, 255 * p.max, 255 * p.mean,
-              100 * p.off);
+  std::printf(
+      "[ stiff    ] %-38s %3dx%-3d | exact: %s | table-exact %.2e (bound %.1e) | paper: max %.2f/255, "
+      "mean %.3f/255, %.2f%% >1 level\n",
+      c.name.c_str(), c.W, c.H, exact_note.c_str(), table_vs_exact, kTableBound, 255 * p.max, 255 * p.mean,
+      100 * p.off);
 }
 
 // Against the brute-force reference (8-bit contract bounds).
@@ -261,7 +264,8 @@ TEST(Stiff, OpticalDepthPerSegmentFrom1e12To1e6) {
   for (double tau : {1e-12, 1e-9, 1e-6, 1e-4, 1e-2, 1.0, 10.0, 1e2, 1e3, 1e4, 1e6}) {
     char b[16];
     std::snprintf(b, sizeof b, "%.0e", tau);
-    Case c{std::string("optical depth: uniform tau ") + b, &m, uniformTF(tau, kWarm), camera(eye, tgt, kUpZ, false, 7.5)};
+    Case c{std::string("optical depth: uniform tau ") + b, &m, uniformTF(tau, kWarm),
+           camera(eye, tgt, kUpZ, false, 7.5)};
     c.min_lit = tau >= 1e-2 ? 400 : 0;
     runCase(c, boxOracle(c.cam, c.W, c.H, lo, hi, tau, kWarm), kExactBound);
   }
@@ -269,7 +273,8 @@ TEST(Stiff, OpticalDepthPerSegmentFrom1e12To1e6) {
   for (double scale : {1e-12, 1e-6, 1e-2, 1.0, 1e2, 1e4, 1e6}) {
     char b[16];
     std::snprintf(b, sizeof b, "%.0e", scale);
-    Case c{std::string("optical depth: varying TF, scale ") + b, &m, varyingTF(scale), camera(eye, tgt, kUpZ, false, 7.5)};
+    Case c{std::string("optical depth: varying TF, scale ") + b, &m, varyingTF(scale),
+           camera(eye, tgt, kUpZ, false, 7.5)};
     c.min_lit = scale >= 1e-2 ? 400 : 0;
     runVsReference(c);
   }
@@ -290,7 +295,9 @@ TEST(Stiff, TauJumpsBy1e8AcrossOneTransferFunctionPoint) {
   const double lo[3] = {0, 0, 0}, hi[3] = {6, 2, 2}, hi1[3] = {x_jump, 2, 2};
   for (double width : {0.0, 1e-7}) {
     TransferFunction tf;
-    tf.points = {{-1, A[0], A[1], A[2], t1}, {0.5, A[0], A[1], A[2], t1}, {0.5 + width, B[0], B[1], B[2], t2},
+    tf.points = {{-1, A[0], A[1], A[2], t1},
+                 {0.5, A[0], A[1], A[2], t1},
+                 {0.5 + width, B[0], B[1], B[2], t2},
                  {2, B[0], B[1], B[2], t2}};
     Case c{width == 0 ? "tau x1e8 step at one TF point" : "tau x1e8 over a 1e-7 ramp", &m, tf, cam};
     c.min_lit = 400;
@@ -305,8 +312,10 @@ TEST(Stiff, TauJumpsBy1e8AcrossOneTransferFunctionPoint) {
       w.rgba[3] = -std::expm1(-(t1 * L1 + t2 * (L - L1)));
       return w;
     };
-    if (width == 0) runCase(c, want, kExactBound);
-    else runVsReference(c);  // the ramp has no simple closed form; the reference integrates it
+    if (width == 0)
+      runCase(c, want, kExactBound);
+    else
+      runVsReference(c);  // the ramp has no simple closed form; the reference integrates it
   }
 }
 
@@ -325,13 +334,16 @@ TEST(Stiff, TauZeroEverywhere) {
     }
     const double b0 = c.background[0], b1 = c.background[1], b2 = c.background[2];
     // Nothing absorbs or emits: exactly the background, alpha 0 (float rounding only).
-    runCase(c, [=](int, int) {
-      Want w;
-      w.rgba[0] = b0;
-      w.rgba[1] = b1;
-      w.rgba[2] = b2;
-      return w;
-    }, 1e-7);
+    runCase(
+        c,
+        [=](int, int) {
+          Want w;
+          w.rgba[0] = b0;
+          w.rgba[1] = b1;
+          w.rgba[2] = b2;
+          return w;
+        },
+        1e-7);
   }
 }
 
@@ -342,7 +354,8 @@ TEST(Stiff, ScalarConstantAcrossCells) {
   const Camera cam = camera(eye, tgt, kUpZ, true, 44);
   // On a step point (the later point holds), between points, and beyond both ends.
   TransferFunction tf;
-  tf.points = {{0.2, 0.1, 0.2, 0.9, 0.1}, {0.5, 0.9, 0.8, 0.1, 0.4}, {0.5, 0.3, 0.9, 0.3, 0.8}, {0.9, 1, 0.2, 0.2, 1.5}};
+  tf.points = {
+      {0.2, 0.1, 0.2, 0.9, 0.1}, {0.5, 0.9, 0.8, 0.1, 0.4}, {0.5, 0.3, 0.9, 0.3, 0.8}, {0.9, 1, 0.2, 0.2, 1.5}};
   struct Q {
     double s;
     const char* what;
@@ -536,8 +549,8 @@ TEST(Stiff, MeshesTinyAndHuge) {
              uniformTF(tau, kWarm), cam};
       u.min_lit = 400;
       runCase(u, boxOracle(cam, u.W, u.H, lo, hi, tau, kWarm), kExactBound);
-      Case v{std::string("mesh ") + b + " across" + (persp ? " persp" : " ortho") + ", varying", &m,
-             varyingTF(0.8 / k), cam};
+      Case v{std::string("mesh ") + b + " across" + (persp ? " persp" : " ortho") + ", varying", &m, varyingTF(0.8 / k),
+             cam};
       v.min_lit = 400;
       runVsReference(v);
     }

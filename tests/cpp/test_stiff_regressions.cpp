@@ -72,8 +72,10 @@ zsweep::Camera cam(const double eye[3], const double tgt[3], bool persp, double 
     c.up[k] = k == 2 ? 1 : 0;
   }
   c.projection = persp ? zsweep::Projection::Perspective : zsweep::Projection::Orthographic;
-  if (persp) c.fovy = size;
-  else c.height = size;
+  if (persp)
+    c.fovy = size;
+  else
+    c.height = size;
   return c;
 }
 

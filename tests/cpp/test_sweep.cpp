@@ -47,8 +47,12 @@ void setup(Renderer& r, const Scene& sc, int k, int size) {
   o.initial_k = k;
   ASSERT_TRUE(r.setOptions(o).ok());
   Camera cam;
-  cam.eye[0] = 0; cam.eye[1] = 0; cam.eye[2] = -10;
-  cam.target[0] = 0; cam.target[1] = 0; cam.target[2] = 0;
+  cam.eye[0] = 0;
+  cam.eye[1] = 0;
+  cam.eye[2] = -10;
+  cam.target[0] = 0;
+  cam.target[1] = 0;
+  cam.target[2] = 0;
   cam.height = 1.0;
   ASSERT_TRUE(r.setCamera(cam).ok());
 }
@@ -73,8 +77,8 @@ TEST(Sweep, ThresholdDoublesOnNeedlesAndImageIsUnchanged) {
   }
   EXPECT_EQ(differing, 0u);
   EXPECT_GT(lit, 0u);
-  std::printf("needles: K 4 -> %u after %u doublings, max list %u\n", a.stats().final_k,
-              a.stats().threshold_doublings, a.stats().max_list_length);
+  std::printf("needles: K 4 -> %u after %u doublings, max list %u\n", a.stats().final_k, a.stats().threshold_doublings,
+              a.stats().max_list_length);
 }
 
 TEST(Sweep, OrderReuseGivesTheSameImage) {
@@ -88,7 +92,9 @@ TEST(Sweep, OrderReuseGivesTheSameImage) {
   ASSERT_TRUE(b.setOptions(o).ok());
   ASSERT_TRUE(a.render().ok());
   Camera cam;
-  cam.eye[0] = 0.1; cam.eye[1] = 0; cam.eye[2] = -10;
+  cam.eye[0] = 0.1;
+  cam.eye[1] = 0;
+  cam.eye[2] = -10;
   cam.height = 1.0;
   ASSERT_TRUE(a.setCamera(cam).ok());
   ASSERT_TRUE(b.setCamera(cam).ok());
@@ -157,8 +163,12 @@ TEST(Sweep, ChangingTheTFOrTheMeshGivesAFreshRenderersImage) {
   RenderOptions o;
   o.width = o.height = 48;
   Camera cam;
-  cam.eye[0] = 9; cam.eye[1] = 7; cam.eye[2] = -8;
-  cam.target[0] = 2; cam.target[1] = 2; cam.target[2] = 2;
+  cam.eye[0] = 9;
+  cam.eye[1] = 7;
+  cam.eye[2] = -8;
+  cam.target[0] = 2;
+  cam.target[1] = 2;
+  cam.target[2] = 2;
   cam.projection = Projection::Perspective;
   cam.fovy = 40;
   auto prepare = [&](Renderer& f, const zstest::Mesh& m, const TransferFunction& tf) {
@@ -185,10 +195,11 @@ TEST(Sweep, ChangingTheTFOrTheMeshGivesAFreshRenderersImage) {
     lit += i % 4 == 3 && want2[i] > 0.01f;
     changed += first[i] != want2[i];
   }
-  EXPECT_GT(lit, 100);     // the view shows the mesh
+  EXPECT_GT(lit, 100);      // the view shows the mesh
   EXPECT_GT(changed, 100);  // and the new TF changes it
   ASSERT_TRUE(r.setMesh(m2.input()).ok());
   ASSERT_TRUE(r.render().ok());
   const std::vector<float> want3 = fresh(m2, t2);
-  for (size_t i = 0; i < want3.size(); ++i) ASSERT_EQ(r.rgbaFloat()[i], want3[i]) << "after the mesh change, value " << i;
+  for (size_t i = 0; i < want3.size(); ++i)
+    ASSERT_EQ(r.rgbaFloat()[i], want3[i]) << "after the mesh change, value " << i;
 }

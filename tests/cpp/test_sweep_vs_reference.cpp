@@ -19,8 +19,8 @@ using zsweep::Projection;
 using zsweep::RenderOptions;
 using zsweep::TransferFunction;
 
-constexpr int kMaxDiff = 2;         // 1/255 steps, any pixel and channel
-constexpr double kMeanDiff = 0.1;   // 1/255 steps, mean over all pixels, per channel
+constexpr int kMaxDiff = 2;        // 1/255 steps, any pixel and channel
+constexpr double kMeanDiff = 0.1;  // 1/255 steps, mean over all pixels, per channel
 
 // Three transfer functions with colour and opacity variation.
 TransferFunction tfWarm(double scale) {
@@ -47,8 +47,7 @@ TransferFunction tfBand(double scale) {
   return tf;
 }
 
-Camera makeCamera(const double eye[3], const double target[3], const double up[3], bool perspective,
-                  double size) {
+Camera makeCamera(const double eye[3], const double target[3], const double up[3], bool perspective, double size) {
   Camera c;
   for (int k = 0; k < 3; ++k) {
     c.eye[k] = eye[k];
@@ -56,17 +55,18 @@ Camera makeCamera(const double eye[3], const double target[3], const double up[3
     c.up[k] = up[k];
   }
   c.projection = perspective ? Projection::Perspective : Projection::Orthographic;
-  if (perspective) c.fovy = size;
-  else c.height = size;
+  if (perspective)
+    c.fovy = size;
+  else
+    c.height = size;
   return c;
 }
 
 using zstest::Rendered;
 
 // Renders with both and checks the tolerances; returns the reference image.
-zsref::Image compareWithReference(const std::string& name, const zstest::Mesh& mesh,
-                                  const TransferFunction& tf, const Camera& cam, int W, int H,
-                                  Rendered* sweep_out = nullptr) {
+zsref::Image compareWithReference(const std::string& name, const zstest::Mesh& mesh, const TransferFunction& tf,
+                                  const Camera& cam, int W, int H, Rendered* sweep_out = nullptr) {
   RenderOptions opt;
   opt.width = W;
   opt.height = H;
@@ -91,8 +91,8 @@ zsref::Image compareWithReference(const std::string& name, const zstest::Mesh& m
   std::printf("[ SvR      ] %-34s %dx%d, %d%% covered | %s | float max %.2e\n", name.c_str(), W, H,
               100 * visible / (W * H), s.str().c_str(), fmax);
   for (int c = 0; c < 4; ++c) {
-    EXPECT_LE(s.max_diff[c], kMaxDiff) << name << " channel " << c << " worst pixel " << s.worst_pixel[c] % W
-                                       << "," << s.worst_pixel[c] / W;
+    EXPECT_LE(s.max_diff[c], kMaxDiff) << name << " channel " << c << " worst pixel " << s.worst_pixel[c] % W << ","
+                                       << s.worst_pixel[c] / W;
     EXPECT_LE(s.mean_diff[c], kMeanDiff) << name << " channel " << c;
   }
   if (s.maxAll() > kMaxDiff || s.meanMax() > kMeanDiff) {
@@ -192,10 +192,10 @@ TEST(SweepVsReference, FarFromOrigin) {
     double size = persp ? 40 : 3.2;
     std::string tag = persp ? "persp" : "ortho";
     Rendered near_img, far_img;
-    zsref::Image refNear = compareWithReference("origin_" + tag, m, tf, makeCamera(eye, tgt, kUpZ, persp, size),
-                                                72, 72, &near_img);
-    zsref::Image refFar = compareWithReference("offset1e6_" + tag, far, tf,
-                                               makeCamera(eyeF, tgtF, kUpZ, persp, size), 72, 72, &far_img);
+    zsref::Image refNear =
+        compareWithReference("origin_" + tag, m, tf, makeCamera(eye, tgt, kUpZ, persp, size), 72, 72, &near_img);
+    zsref::Image refFar =
+        compareWithReference("offset1e6_" + tag, far, tf, makeCamera(eyeF, tgtF, kUpZ, persp, size), 72, 72, &far_img);
     ASSERT_EQ(near_img.rgba8.size(), far_img.rgba8.size());
     zstest::ChannelStats s = zstest::compareRGBA8(near_img.rgba8.data(), far_img.rgba8.data(), 72, 72);
     std::printf("[ SvR      ] sweep origin vs offset 1e6 (%s)     | %s\n", tag.c_str(), s.str().c_str());

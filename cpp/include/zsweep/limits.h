@@ -6,9 +6,9 @@
 #pragma once
 
 // X(name, value, what it bounds)
-#define ZSWEEP_LIMITS(X)                                                                           \
+#define ZSWEEP_LIMITS(X)                                                                            \
   X(maxCoordinate, 1e100, "largest |coordinate| of a mesh point and of the camera eye, target, up") \
-  X(maxTransferFunctionPoints, 4096, "most points of a transfer function")                         \
+  X(maxTransferFunctionPoints, 4096, "most points of a transfer function")                          \
   X(minFovyDegrees, 1e-6, "smallest perspective fovy in degrees (inclusive)")                       \
   X(maxFovyDegrees, 180, "perspective fovy in degrees must be below this")                          \
   X(minUpSine, 1e-12, "sine of the angle between up and the view direction must exceed this")       \

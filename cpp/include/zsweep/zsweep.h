@@ -41,10 +41,10 @@ int cellVertexCount(uint8_t vtk_type);
 
 // A mesh as plain arrays. Nothing is retained: setMesh copies what it keeps.
 struct MeshInput {
-  const double* points = nullptr;     // num_points * 3, xyz interleaved
-  const float* scalars = nullptr;     // num_points
+  const double* points = nullptr;  // num_points * 3, xyz interleaved
+  const float* scalars = nullptr;  // num_points
   size_t num_points = 0;
-  const uint8_t* cell_types = nullptr;  // num_cells VTK type ids (10, 12, 13, 14)
+  const uint8_t* cell_types = nullptr;     // num_cells VTK type ids (10, 12, 13, 14)
   const uint32_t* connectivity = nullptr;  // vertex ids of all cells, concatenated
   size_t connectivity_size = 0;
   size_t num_cells = 0;
@@ -57,10 +57,10 @@ struct LoadReport {
   size_t inverted_cells_reordered = 0;
   size_t zero_volume_cells = 0;
   size_t collapsed_triangles_dropped = 0;
-  size_t triangles = 0;           // unique face triangles after the quad split
+  size_t triangles = 0;  // unique face triangles after the quad split
   size_t boundary_triangles = 0;
   size_t boundary_vertices = 0;
-  size_t cells_kept = 0;          // after sparsification (paper section 3.5.1)
+  size_t cells_kept = 0;  // after sparsification (paper section 3.5.1)
   double preprocess_ms = 0;
   // Sum of |cell volume|, and the volume the boundary triangles enclose (the
   // region rays see as inside): far below cells_volume when cells overlap and
@@ -98,7 +98,8 @@ struct RenderOptions {
   int height = 512;
   Integrator integrator = Integrator::Exact;
   double background[3] = {0, 0, 0};
-  int initial_k = 32;       // list-length threshold K of the delayed compositing (32 measured best: fewer passes, lists still in cache)
+  int initial_k =
+      32;  // list-length threshold K of the delayed compositing (32 measured best: fewer passes, lists still in cache)
   bool reuse_order = true;  // start the vertex sort from the previous frame's order
   int threads = 1;          // threads of a frame (tiles, faces, binning; 1 = the calling thread only)
   // Leave out cells the transfer function makes invisible (tau = 0 over their

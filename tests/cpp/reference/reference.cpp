@@ -18,14 +18,10 @@ struct FaceTable {
 };
 
 const FaceTable kTetFaces = {4, {3, 3, 3, 3}, {{0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 2, 1}}};
-const FaceTable kPyramidFaces = {
-    5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
-const FaceTable kWedgeFaces = {
-    5, {3, 3, 4, 4, 4}, {{0, 1, 2}, {3, 5, 4}, {0, 3, 4, 1}, {1, 4, 5, 2}, {2, 5, 3, 0}}};
-const FaceTable kHexFaces = {6,
-                             {4, 4, 4, 4, 4, 4},
-                             {{0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 3, 2, 1},
-                              {4, 5, 6, 7}}};
+const FaceTable kPyramidFaces = {5, {4, 3, 3, 3, 3}, {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}}};
+const FaceTable kWedgeFaces = {5, {3, 3, 4, 4, 4}, {{0, 1, 2}, {3, 5, 4}, {0, 3, 4, 1}, {1, 4, 5, 2}, {2, 5, 3, 0}}};
+const FaceTable kHexFaces = {
+    6, {4, 4, 4, 4, 4, 4}, {{0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 3, 2, 1}, {4, 5, 6, 7}}};
 
 int vertexCount(uint8_t type) {
   switch (type) {
@@ -140,8 +136,7 @@ long double glPanel(const F& f, long double a, long double b) {
 }
 
 template <class F>
-long double glAdaptive(const F& f, long double a, long double b, long double whole, long double tol,
-                       int depth) {
+long double glAdaptive(const F& f, long double a, long double b, long double whole, long double tol, int depth) {
   long double m = (a + b) / 2;
   long double left = glPanel(f, a, m), right = glPanel(f, m, b);
   if (depth >= 30 || std::fabs(left + right - whole) <= tol) return left + right;
@@ -162,8 +157,7 @@ long double integrate(const F& f, long double a, long double b) {
 // behaviour where tau is 0 (start or end of the piece), so each half of [0, P]
 // is integrated in w with p = w^2 (resp. p = P - w^2). Beyond p = 80 the
 // integrand is below e^-80 and dropped.
-void integratePiece(const double va[4], const double vb[4], long double D, long double c[3],
-                    long double* T) {
+void integratePiece(const double va[4], const double vb[4], long double D, long double c[3], long double* T) {
   long double ta = va[3], tb = vb[3];
   long double alpha = D * ta, beta = D * (tb - ta);
   long double P = D * (ta + tb) / 2;
@@ -181,11 +175,20 @@ void integratePiece(const double va[4], const double vb[4], long double D, long 
     };
     if (P <= 160) {
       long double wmax = std::sqrt(P / 2);
-      auto front = [&](long double w) { long double p = w * w; return x_of_p(p) * std::exp(-p) * 2 * w; };
-      auto back = [&](long double w) { long double p = P - w * w; return x_of_p(p) * std::exp(-p) * 2 * w; };
+      auto front = [&](long double w) {
+        long double p = w * w;
+        return x_of_p(p) * std::exp(-p) * 2 * w;
+      };
+      auto back = [&](long double w) {
+        long double p = P - w * w;
+        return x_of_p(p) * std::exp(-p) * 2 * w;
+      };
       I = integrate(front, 0, wmax) + integrate(back, 0, wmax);
     } else {
-      auto front = [&](long double w) { long double p = w * w; return x_of_p(p) * std::exp(-p) * 2 * w; };
+      auto front = [&](long double w) {
+        long double p = w * w;
+        return x_of_p(p) * std::exp(-p) * 2 * w;
+      };
       I = integrate(front, 0, std::sqrt(80.0L));
     }
   }
@@ -254,8 +257,7 @@ void evalTransferFunction(const zsweep::TransferFunction& tf, double s, double r
   pieceValue(tf, lastAtOrBelow(tf, s), s, rgbt);
 }
 
-void pixelRay(const zsweep::Camera& cam, int width, int height, int i, int j, double origin[3],
-              double dir[3]) {
+void pixelRay(const zsweep::Camera& cam, int width, int height, int i, int j, double origin[3], double dir[3]) {
   CameraBasis b(cam);
   double a = static_cast<double>(width) / height;
   double u = 2.0 * (i + 0.5) / width - 1.0;
@@ -275,8 +277,8 @@ void pixelRay(const zsweep::Camera& cam, int width, int height, int i, int j, do
   }
 }
 
-void integrateSegment(const zsweep::TransferFunction& tf, double s0, double s1, double len,
-                      long double c[3], long double* T) {
+void integrateSegment(const zsweep::TransferFunction& tf, double s0, double s1, double len, long double c[3],
+                      long double* T) {
   c[0] = c[1] = c[2] = 0;
   *T = 1;
   if (!(len > 0)) return;
@@ -426,8 +428,7 @@ bool Reference::setMesh(const zsweep::MeshInput& mesh, std::string* error) {
   return true;
 }
 
-std::vector<Hit> Reference::traceCandidates(const RayFrame& fr, const uint32_t* cand,
-                                            size_t n) const {
+std::vector<Hit> Reference::traceCandidates(const RayFrame& fr, const uint32_t* cand, size_t n) const {
   std::vector<Hit> hits;
   for (size_t ci = 0; ci < n; ++ci) {
     uint32_t ti = cand ? cand[ci] : static_cast<uint32_t>(ci);
@@ -489,8 +490,7 @@ std::vector<Segment> Reference::insideSegments(const double origin[3], const dou
 }
 
 namespace {
-void shadeSegments(const zsweep::TransferFunction& tf, const std::vector<Segment>& segs,
-                   double rgba[4]) {
+void shadeSegments(const zsweep::TransferFunction& tf, const std::vector<Segment>& segs, double rgba[4]) {
   long double C[3] = {0, 0, 0}, T = 1;
   for (const Segment& s : segs) {
     long double c[3], Ts;
@@ -503,8 +503,8 @@ void shadeSegments(const zsweep::TransferFunction& tf, const std::vector<Segment
 }
 }  // namespace
 
-void Reference::shadeRay(const zsweep::TransferFunction& tf, const double origin[3],
-                         const double dir[3], double rgba[4]) const {
+void Reference::shadeRay(const zsweep::TransferFunction& tf, const double origin[3], const double dir[3],
+                         double rgba[4]) const {
   shadeSegments(tf, insideSegments(origin, dir), rgba);
 }
 
@@ -559,8 +559,7 @@ Image Reference::render(const zsweep::TransferFunction& tf, const zsweep::Camera
         bx = {1, 0, 1, 0};  // off screen
         continue;
       }
-      bx = {static_cast<int>(std::max(0.0, std::floor(i0) - 1)),
-            static_cast<int>(std::min(W - 1.0, std::ceil(i1) + 1)),
+      bx = {static_cast<int>(std::max(0.0, std::floor(i0) - 1)), static_cast<int>(std::min(W - 1.0, std::ceil(i1) + 1)),
             static_cast<int>(std::max(0.0, std::floor(j0) - 1)),
             static_cast<int>(std::min(H - 1.0, std::ceil(j1) + 1))};
     }

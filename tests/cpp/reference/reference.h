@@ -47,8 +47,8 @@ struct Segment {
 };
 
 struct FaceTriangle {
-  uint32_t v[3];  // sorted vertex ids
-  uint32_t cells; // number of cells using it
+  uint32_t v[3];   // sorted vertex ids
+  uint32_t cells;  // number of cells using it
 };
 
 // The contract's transfer function, evaluated directly: piecewise linear in s,
@@ -56,15 +56,14 @@ struct FaceTriangle {
 void evalTransferFunction(const zsweep::TransferFunction& tf, double s, double rgbt[4]);
 
 // The contract's pixel ray: origin and unit direction.
-void pixelRay(const zsweep::Camera& cam, int width, int height, int i, int j, double origin[3],
-              double dir[3]);
+void pixelRay(const zsweep::Camera& cam, int width, int height, int i, int j, double origin[3], double dir[3]);
 
 // Integrates one inside stretch (front to back: scalar s0 at the front, s1 at the
 // back, path length len) into colour c and transmittance T. Independent of
 // cpp/integrate: split at transfer-function breakpoints, then on each linear piece
 // the colour is integrated over optical depth by adaptive Gauss-Legendre.
-void integrateSegment(const zsweep::TransferFunction& tf, double s0, double s1, double len,
-                      long double c[3], long double* T);
+void integrateSegment(const zsweep::TransferFunction& tf, double s0, double s1, double len, long double c[3],
+                      long double* T);
 
 class Reference {
  public:
@@ -76,11 +75,9 @@ class Reference {
   // The inside stretches with t > 0, front to back.
   std::vector<Segment> insideSegments(const double origin[3], const double dir[3]) const;
   // Colour and alpha along one ray (unclamped, no background).
-  void shadeRay(const zsweep::TransferFunction& tf, const double origin[3], const double dir[3],
-                double rgba[4]) const;
+  void shadeRay(const zsweep::TransferFunction& tf, const double origin[3], const double dir[3], double rgba[4]) const;
 
-  Image render(const zsweep::TransferFunction& tf, const zsweep::Camera& cam,
-               const zsweep::RenderOptions& opt) const;
+  Image render(const zsweep::TransferFunction& tf, const zsweep::Camera& cam, const zsweep::RenderOptions& opt) const;
 
   const std::vector<FaceTriangle>& triangles() const { return tris_; }
   size_t boundaryTriangles() const { return num_boundary_; }

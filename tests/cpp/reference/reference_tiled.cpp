@@ -76,9 +76,9 @@ struct Projector {
 
 }  // namespace
 
-bool renderTiled(const zsweep::MeshInput& mesh, const zsweep::TransferFunction& tf,
-                 const zsweep::Camera& cam, const zsweep::RenderOptions& opt,
-                 const TiledOptions& topt, Image* out, TiledStats* stats, std::string* error) {
+bool renderTiled(const zsweep::MeshInput& mesh, const zsweep::TransferFunction& tf, const zsweep::Camera& cam,
+                 const zsweep::RenderOptions& opt, const TiledOptions& topt, Image* out, TiledStats* stats,
+                 std::string* error) {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;
@@ -137,10 +137,9 @@ bool renderTiled(const zsweep::MeshInput& mesh, const zsweep::TransferFunction& 
     } else if (!(i1 >= -2) || !(i0 <= W + 1) || !(j1 >= -2) || !(j0 <= H + 1)) {
       pbox[c] = {1, 0, 1, 0};
     } else {
-      pbox[c] = {static_cast<int>(std::max(0.0, std::floor(i0) - m)),
-                 static_cast<int>(std::min(W - 1.0, std::ceil(i1) + m)),
-                 static_cast<int>(std::max(0.0, std::floor(j0) - m)),
-                 static_cast<int>(std::min(H - 1.0, std::ceil(j1) + m))};
+      pbox[c] = {
+          static_cast<int>(std::max(0.0, std::floor(i0) - m)), static_cast<int>(std::min(W - 1.0, std::ceil(i1) + m)),
+          static_cast<int>(std::max(0.0, std::floor(j0) - m)), static_cast<int>(std::min(H - 1.0, std::ceil(j1) + m))};
     }
   }
 
@@ -190,12 +189,12 @@ bool renderTiled(const zsweep::MeshInput& mesh, const zsweep::TransferFunction& 
       lc.clear();
       for (size_t c = 0; c < mesh.num_cells; ++c) {
         const std::array<int, 4>& b = pbox[c];
-        if (b[0] <= b[1] && b[1] >= i0 && b[0] <= i1 && b[3] >= j0 && b[2] <= j1) lc.push_back(static_cast<uint32_t>(c));
+        if (b[0] <= b[1] && b[1] >= i0 && b[0] <= i1 && b[3] >= j0 && b[2] <= j1)
+          lc.push_back(static_cast<uint32_t>(c));
       }
       cell_pairs.fetch_add(lc.size());
       size_t seen = max_cells.load();
-      while (lc.size() > seen && !max_cells.compare_exchange_weak(seen, lc.size())) {
-      }
+      while (lc.size() > seen && !max_cells.compare_exchange_weak(seen, lc.size())) {}
       Image part;
       if (!lc.empty()) {
         used.clear();

@@ -34,9 +34,9 @@
 namespace zsref {
 
 struct TiledOptions {
-  int tile = 256;         // largest tile edge in pixels (cuts then move to sparse columns/rows)
-  int threads = 1;        // worker threads (1 = the calling thread only; WASM without pthreads: 1)
-  int margin = 0;         // extra pixels around each cell's box (exactness needs none)
+  int tile = 256;   // largest tile edge in pixels (cuts then move to sparse columns/rows)
+  int threads = 1;  // worker threads (1 = the calling thread only; WASM without pthreads: 1)
+  int margin = 0;   // extra pixels around each cell's box (exactness needs none)
 };
 
 struct TiledStats {
@@ -48,9 +48,8 @@ struct TiledStats {
 
 // Renders mesh as Reference::render(tf, cam, opt) would. False (and *error)
 // on invalid input.
-bool renderTiled(const zsweep::MeshInput& mesh, const zsweep::TransferFunction& tf,
-                 const zsweep::Camera& cam, const zsweep::RenderOptions& opt,
-                 const TiledOptions& topt, Image* out, TiledStats* stats = nullptr,
+bool renderTiled(const zsweep::MeshInput& mesh, const zsweep::TransferFunction& tf, const zsweep::Camera& cam,
+                 const zsweep::RenderOptions& opt, const TiledOptions& topt, Image* out, TiledStats* stats = nullptr,
                  std::string* error = nullptr);
 
 }  // namespace zsref

@@ -21,19 +21,22 @@ zsweep::Camera camera(const double eye[3], const double target[3], bool perspect
     c.up[k] = k == 2 ? 1 : 0;
   }
   c.projection = perspective ? zsweep::Projection::Perspective : zsweep::Projection::Orthographic;
-  if (perspective) c.fovy = size;
-  else c.height = size;
+  if (perspective)
+    c.fovy = size;
+  else
+    c.height = size;
   return c;
 }
 
 zsweep::TransferFunction tf() {
   zsweep::TransferFunction t;
-  t.points = {{0.1, 0.2, 0.4, 0.9, 0.3}, {0.4, 0.9, 0.6, 0.1, 2.5}, {0.4, 0.3, 0.9, 0.4, 0.8}, {0.9, 1.0, 0.2, 0.2, 1.6}};
+  t.points = {
+      {0.1, 0.2, 0.4, 0.9, 0.3}, {0.4, 0.9, 0.6, 0.1, 2.5}, {0.4, 0.3, 0.9, 0.4, 0.8}, {0.9, 1.0, 0.2, 0.2, 1.6}};
   return t;
 }
 
-void expectSame(const std::string& name, const zstest::Mesh& mesh, const zsweep::Camera& cam, int W, int H,
-                int tile, int threads, const double bg[3] = nullptr) {
+void expectSame(const std::string& name, const zstest::Mesh& mesh, const zsweep::Camera& cam, int W, int H, int tile,
+                int threads, const double bg[3] = nullptr) {
   zsweep::RenderOptions opt;
   opt.width = W;
   opt.height = H;
@@ -57,12 +60,12 @@ void expectSame(const std::string& name, const zstest::Mesh& mesh, const zsweep:
     }
     lit += i % 4 == 3 && want.rgba[i] > 0.05f;
   }
-  std::printf("[ tiled    ] %-26s %dx%d tile %d: %zu tiles, %zu cell-tile pairs, %zu values differ\n", name.c_str(),
-              W, H, tile, st.tiles, st.cell_tile_pairs, differ);
+  std::printf("[ tiled    ] %-26s %dx%d tile %d: %zu tiles, %zu cell-tile pairs, %zu values differ\n", name.c_str(), W,
+              H, tile, st.tiles, st.cell_tile_pairs, differ);
   EXPECT_GT(st.tiles, 1u) << name << ": the test needs several tiles";
   EXPECT_GT(lit, static_cast<size_t>(W) * H / 10) << name << ": too little of the mesh in view";
-  EXPECT_EQ(differ, 0u) << name << ": first difference at pixel " << first / 4 << " channel " << first % 4
-                        << ": tiled " << got.rgba[first] << ", render " << want.rgba[first];
+  EXPECT_EQ(differ, 0u) << name << ": first difference at pixel " << first / 4 << " channel " << first % 4 << ": tiled "
+                        << got.rgba[first] << ", render " << want.rgba[first];
 }
 
 TEST(ReferenceTiled, DelaunayOrthographicAndPerspective) {

@@ -31,8 +31,7 @@ struct Grid {
 namespace detail {
 
 inline double det3(const double* a, const double* b, const double* c) {
-  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-         a[2] * (b[0] * c[1] - b[1] * c[0]);
+  return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
 }
 
 // Ids of the grid points (and, for a seam, of their copies).
@@ -125,8 +124,10 @@ inline zstest::Mesh needles(int n) {
     const uint32_t w[3] = {b[0], b[1], b[2]};
     for (int r = 0; r < 3; ++r)
       for (int x = 0; x < 3; ++x) e[r][x] = m.points[3 * w[r] + x] - m.points[3 * apex + x];
-    if (detail::det3(e[0], e[1], e[2]) < 0) m.addCell(10, {apex, b[1], b[0], b[2]});
-    else m.addCell(10, {apex, b[0], b[1], b[2]});
+    if (detail::det3(e[0], e[1], e[2]) < 0)
+      m.addCell(10, {apex, b[1], b[0], b[2]});
+    else
+      m.addCell(10, {apex, b[0], b[1], b[2]});
   }
   return m;
 }

@@ -5,8 +5,8 @@
 
 namespace zstest {
 
-bool clipBox(const double o[3], const double d[3], const double lo[3], const double hi[3],
-             double tmin, double* t0, double* t1) {
+bool clipBox(const double o[3], const double d[3], const double lo[3], const double hi[3], double tmin, double* t0,
+             double* t1) {
   double a = tmin, b = 1e300;
   for (int k = 0; k < 3; ++k) {
     if (d[k] == 0) {
@@ -24,8 +24,7 @@ bool clipBox(const double o[3], const double d[3], const double lo[3], const dou
   return true;
 }
 
-bool clipTet(const double o[3], const double d[3], const double p[4][3], double tmin, double* t0,
-             double* t1) {
+bool clipTet(const double o[3], const double d[3], const double p[4][3], double tmin, double* t0, double* t1) {
   double a = tmin, b = 1e300;
   for (int f = 0; f < 4; ++f) {
     // Plane through the three vertices other than f, normal towards vertex f.
@@ -56,8 +55,10 @@ bool clipTet(const double o[3], const double d[3], const double p[4][3], double 
       continue;
     }
     double t = -no / nd;
-    if (nd > 0) a = std::max(a, t);
-    else b = std::min(b, t);
+    if (nd > 0)
+      a = std::max(a, t);
+    else
+      b = std::min(b, t);
   }
   if (!(b > a)) return false;
   *t0 = a;
@@ -84,16 +85,15 @@ long double expQuadIntegralErf(long double a, long double b, long double L) {
          (std::erf((a + b * L) / r) - std::erf(a / r));
 }
 
-long double linearStretch(long double a, long double b, long double p, long double q, long double L,
-                          long double* T) {
+long double linearStretch(long double a, long double b, long double p, long double q, long double L, long double* T) {
   long double phi = a * L + b * L * L / 2;
   *T = std::exp(-phi);
   long double J = q != 0 ? expQuadIntegral(a, b, L) : 0;
   return p * -std::expm1(-phi) + q * (-L * *T + J);
 }
 
-void linearStretchRGB(long double a, long double b, const long double p[3], const long double q[3],
-                      long double L, long double C[3], long double* T) {
+void linearStretchRGB(long double a, long double b, const long double p[3], const long double q[3], long double L,
+                      long double C[3], long double* T) {
   long double phi = a * L + b * L * L / 2;
   *T = std::exp(-phi);
   long double J = expQuadIntegral(a, b, L);

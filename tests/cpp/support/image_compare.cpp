@@ -9,13 +9,9 @@
 
 namespace zstest {
 
-int ChannelStats::maxAll() const {
-  return std::max({max_diff[0], max_diff[1], max_diff[2], max_diff[3]});
-}
+int ChannelStats::maxAll() const { return std::max({max_diff[0], max_diff[1], max_diff[2], max_diff[3]}); }
 
-double ChannelStats::meanMax() const {
-  return std::max({mean_diff[0], mean_diff[1], mean_diff[2], mean_diff[3]});
-}
+double ChannelStats::meanMax() const { return std::max({mean_diff[0], mean_diff[1], mean_diff[2], mean_diff[3]}); }
 
 std::string ChannelStats::str() const {
   std::ostringstream o;

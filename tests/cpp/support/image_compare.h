@@ -7,8 +7,8 @@
 namespace zstest {
 
 struct ChannelStats {
-  int max_diff[4] = {0, 0, 0, 0};     // in 1/255 steps
-  double mean_diff[4] = {0, 0, 0, 0}; // in 1/255 steps, over all pixels
+  int max_diff[4] = {0, 0, 0, 0};      // in 1/255 steps
+  double mean_diff[4] = {0, 0, 0, 0};  // in 1/255 steps, over all pixels
   int worst_pixel[4] = {-1, -1, -1, -1};
   int maxAll() const;
   double meanMax() const;  // largest per-channel mean

@@ -55,8 +55,7 @@ uint64_t Rng::next() {
 double Rng::uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
 
 double smoothField(double x, double y, double z) {
-  return 0.5 + 0.25 * std::sin(1.3 * x + 0.4) * std::cos(1.1 * y - 0.3) +
-         0.2 * std::sin(0.9 * z + 0.7 * x - 0.2 * y);
+  return 0.5 + 0.25 * std::sin(1.3 * x + 0.4) * std::cos(1.1 * y - 0.3) + 0.2 * std::sin(0.9 * z + 0.7 * x - 0.2 * y);
 }
 
 // ---------------------------------------------------------------- geometry
@@ -64,9 +63,7 @@ namespace {
 
 using V3 = std::array<double, 3>;
 
-V3 pointOf(const std::vector<double>& pts, uint32_t i) {
-  return {pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]};
-}
+V3 pointOf(const std::vector<double>& pts, uint32_t i) { return {pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]}; }
 V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 V3 cross(const V3& a, const V3& b) {
@@ -79,10 +76,8 @@ double orient(const V3& a, const V3& b, const V3& c, const V3& d) {
 // Outward faces in VTK order (vtkTetra, vtkPyramid, vtkWedge, vtkHexahedron).
 const std::vector<std::vector<int>>& facesOf(uint8_t type) {
   static const std::vector<std::vector<int>> tet = {{0, 1, 3}, {1, 2, 3}, {2, 0, 3}, {0, 2, 1}};
-  static const std::vector<std::vector<int>> pyr = {
-      {0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
-  static const std::vector<std::vector<int>> wed = {
-      {0, 1, 2}, {3, 5, 4}, {0, 3, 4, 1}, {1, 4, 5, 2}, {2, 5, 3, 0}};
+  static const std::vector<std::vector<int>> pyr = {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+  static const std::vector<std::vector<int>> wed = {{0, 1, 2}, {3, 5, 4}, {0, 3, 4, 1}, {1, 4, 5, 2}, {2, 5, 3, 0}};
   static const std::vector<std::vector<int>> hex = {{0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4},
                                                     {3, 7, 6, 2}, {0, 3, 2, 1}, {4, 5, 6, 7}};
   static const std::vector<std::vector<int>> none;
@@ -142,8 +137,13 @@ void addOriented(Mesh& m, uint8_t type, std::vector<uint32_t> ids) {
     switch (type) {
       case 10: std::swap(ids[2], ids[3]); break;
       case 14: std::swap(ids[1], ids[3]); break;
-      case 13: std::swap(ids[1], ids[2]); std::swap(ids[4], ids[5]); break;
-      case 12: for (int k = 0; k < 4; ++k) std::swap(ids[k], ids[k + 4]); break;
+      case 13:
+        std::swap(ids[1], ids[2]);
+        std::swap(ids[4], ids[5]);
+        break;
+      case 12:
+        for (int k = 0; k < 4; ++k) std::swap(ids[k], ids[k + 4]);
+        break;
     }
   }
   m.types.push_back(type);
@@ -255,8 +255,8 @@ Mesh delaunayMesh(int n, uint64_t seed, double lo, double hi) {
   }
   for (const Tet& t : tets) {
     if (t.v[0] < 0 || t.v[1] < 0 || t.v[2] < 0 || t.v[3] < 0) continue;
-    m.addCell(10, {static_cast<uint32_t>(t.v[0]), static_cast<uint32_t>(t.v[1]),
-                   static_cast<uint32_t>(t.v[2]), static_cast<uint32_t>(t.v[3])});
+    m.addCell(10, {static_cast<uint32_t>(t.v[0]), static_cast<uint32_t>(t.v[1]), static_cast<uint32_t>(t.v[2]),
+                   static_cast<uint32_t>(t.v[3])});
   }
   m.setScalars(smoothField);
   return m;
@@ -281,9 +281,7 @@ void addKuhnCube(Mesh& m, const uint32_t c[8]) {
 
 struct Grid {
   int n;
-  uint32_t id(int i, int j, int k) const {
-    return static_cast<uint32_t>(i + (n + 1) * (j + (n + 1) * k));
-  }
+  uint32_t id(int i, int j, int k) const { return static_cast<uint32_t>(i + (n + 1) * (j + (n + 1) * k)); }
 };
 
 }  // namespace
@@ -317,8 +315,8 @@ Mesh hexGrid(int n, double warp, uint64_t seed) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
         addOriented(m, 12,
-                    {g.id(i, j, k), g.id(i + 1, j, k), g.id(i + 1, j + 1, k), g.id(i, j + 1, k),
-                     g.id(i, j, k + 1), g.id(i + 1, j, k + 1), g.id(i + 1, j + 1, k + 1), g.id(i, j + 1, k + 1)});
+                    {g.id(i, j, k), g.id(i + 1, j, k), g.id(i + 1, j + 1, k), g.id(i, j + 1, k), g.id(i, j, k + 1),
+                     g.id(i + 1, j, k + 1), g.id(i + 1, j + 1, k + 1), g.id(i, j + 1, k + 1)});
   m.setScalars(smoothField);
   return m;
 }
@@ -356,8 +354,9 @@ Mesh mixedMesh(double jitter, uint64_t seed) {
   uint32_t c = m.addPoint(1.5 + rng.uniform(-jitter, jitter), 0.5 + rng.uniform(-jitter, jitter),
                           0.5 + rng.uniform(-jitter, jitter));
   auto hex = [&](int x, int y) {
-    addOriented(m, 12, {id(x, y, 0), id(x + 1, y, 0), id(x + 1, y + 1, 0), id(x, y + 1, 0),
-                        id(x, y, 1), id(x + 1, y, 1), id(x + 1, y + 1, 1), id(x, y + 1, 1)});
+    addOriented(m, 12,
+                {id(x, y, 0), id(x + 1, y, 0), id(x + 1, y + 1, 0), id(x, y + 1, 0), id(x, y, 1), id(x + 1, y, 1),
+                 id(x + 1, y + 1, 1), id(x, y + 1, 1)});
   };
   hex(0, 0);  // A
   hex(0, 1);  // A', shares a quad with A
@@ -456,7 +455,8 @@ MeshCheck checkMesh(const Mesh& m) {
       const auto& t = oriented[order[i]];
       for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
       r.enclosed_volume += dot(sub(pointOf(m.points, t[0]), ref),
-                               cross(sub(pointOf(m.points, t[1]), ref), sub(pointOf(m.points, t[2]), ref))) / 6;
+                               cross(sub(pointOf(m.points, t[1]), ref), sub(pointOf(m.points, t[2]), ref))) /
+                           6;
     } else if (cnt == 2) {
       ++r.interior_triangles;
       const Use& a = uses[order[i]];
@@ -522,8 +522,8 @@ bool isDelaunay(const Mesh& m, std::string* why) {
   for (size_t c = 0; c < m.numCells(); ++c) {
     if (m.types[c] != 10) continue;
     const uint32_t* ids = &m.conn[4 * c];
-    V3 a = pointOf(m.points, ids[0]), u = sub(pointOf(m.points, ids[1]), a),
-       w = sub(pointOf(m.points, ids[2]), a), x = sub(pointOf(m.points, ids[3]), a);
+    V3 a = pointOf(m.points, ids[0]), u = sub(pointOf(m.points, ids[1]), a), w = sub(pointOf(m.points, ids[2]), a),
+       x = sub(pointOf(m.points, ids[3]), a);
     V3 wx = cross(w, x), xu = cross(x, u), uw = cross(u, w);
     double den = 2 * dot(u, wx);
     V3 cc;

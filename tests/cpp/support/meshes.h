@@ -12,10 +12,10 @@
 namespace zstest {
 
 struct Mesh {
-  std::vector<double> points;     // xyz interleaved
-  std::vector<float> scalars;     // one per point
-  std::vector<uint8_t> types;     // VTK cell types (10, 12, 13, 14)
-  std::vector<uint32_t> conn;     // concatenated vertex ids, VTK order
+  std::vector<double> points;  // xyz interleaved
+  std::vector<float> scalars;  // one per point
+  std::vector<uint8_t> types;  // VTK cell types (10, 12, 13, 14)
+  std::vector<uint32_t> conn;  // concatenated vertex ids, VTK order
 
   size_t numPoints() const { return scalars.size(); }
   size_t numCells() const { return types.size(); }
