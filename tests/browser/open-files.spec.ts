@@ -154,9 +154,13 @@ test('time steps are listed with their times; choosing one reads it, keeping cam
   await expect(steps).toHaveValue(String(step0));
   const other = step0 === 4 ? 0 : 4;
   const image = await viewerImage(page);
+  const fetched: string[] = [];
+  page.on('request', (r) => fetched.push(new URL(r.url()).pathname));
   const n2 = await mark(page);
   await steps.selectOption(String(other));
   await loaded(page, n2);
+  // The worker kept the .pvd: only the new step's file is fetched.
+  expect(fetched).toEqual([`/data/series/pulse_${other}.vtu`]);
   const after = await state(page);
   expect(await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep)).toBe(other);
   expect(after.fileName).toBe('pulse.pvd');
@@ -165,6 +169,10 @@ test('time steps are listed with their times; choosing one reads it, keeping cam
   // The pulse moved: another image.
   expect(compare(await viewerImage(page), image, 0).maxChannelDiff).toBeGreaterThan(20);
   await expect(steps).toHaveValue(String(other));
+  // The same step read again (another cell conversion) fetches nothing.
+  await page.evaluate(() => window.__zsweep.viewer.reload({ higherOrder: 'corners' }).then(() => window.__zsweep.viewer.render()));
+  expect(await page.evaluate(() => window.__zsweep.viewer.loadReport!.mesh.timeStep)).toBe(other);
+  expect(fetched).toHaveLength(1);
 });
 
 test('a mesh accepted whose frame then fails is replaced by what was shown, with the error', async ({ page }) => {

@@ -24,6 +24,8 @@ interface OpenedFile {
   fileName: string;
   format?: MeshFormat;
   read: ReadRelated;
+  /** Forgets the files read before, except these (the ones of the mesh shown). */
+  keepOnly(paths: ReadonlySet<string>): void;
 }
 /** The file last loaded, kept to read another time step or scalar of it. */
 let opened: OpenedFile | null = null;
@@ -48,7 +50,8 @@ function openedFile(src: NonNullable<Extract<ToWorker, { type: 'load' }>['source
     if (problem) throw new Error(`${target.href}: ${problem}`);
     return new Uint8Array(await res.arrayBuffer());
   };
-  // Each file is read once per source: a time step read again needs no second fetch.
+  // The files of the mesh shown are kept, so another scalar or cell conversion reads none
+  // again; another time step reads its own (and only its own stay: memory is one step's).
   const cache = new Map<string, Promise<Uint8Array>>();
   const read: ReadRelated = (path) => {
     let p = cache.get(path);
@@ -59,7 +62,10 @@ function openedFile(src: NonNullable<Extract<ToWorker, { type: 'load' }>['source
     }
     return p;
   };
-  return { main: new Uint8Array(src.buffer), fileName: src.fileName, format: src.format, read };
+  const keepOnly = (paths: ReadonlySet<string>) => {
+    for (const path of cache.keys()) if (!paths.has(path)) cache.delete(path);
+  };
+  return { main: new Uint8Array(src.buffer), fileName: src.fileName, format: src.format, read, keepOnly };
 }
 
 function post(msg: FromWorker, transfer: Transferable[] = []): void {
@@ -133,7 +139,11 @@ async function handle(msg: ToWorker): Promise<void> {
       const t0 = performance.now();
       // The report counts the bytes of every file this mesh was read from.
       let bytes = source.main.byteLength;
-      const read: ReadRelated = (path) => source.read(path).then((b) => ((bytes += b.byteLength), b));
+      const used = new Set<string>();
+      const read: ReadRelated = (path) => {
+        used.add(path);
+        return source.read(path).then((b) => ((bytes += b.byteLength), b));
+      };
       let mesh;
       try {
         mesh = await openMesh(source.main, read, {
@@ -163,6 +173,7 @@ async function handle(msg: ToWorker): Promise<void> {
       progress('preprocess', 1);
       // The file shown is the one read again for another step or scalar.
       opened = source;
+      source.keepOnly(used);
       const report: LoadReport = {
         fileName: source.fileName,
         bytes,
