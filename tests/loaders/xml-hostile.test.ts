@@ -190,3 +190,11 @@ describe('fuzz: corrupted collection files', () => {
     expect(errors).toBeGreaterThanOrEqual(15);
   });
 });
+
+describe('found by fuzzing', () => {
+  it('NumberOfComponents="99999999999999999999" is an error, not billions of scalar labels (heap exhausted)', () => {
+    const t = new TextDecoder('latin1').decode(readFileSync(resolve(FIXTURES, 'xml/i_binary.vti')));
+    const bad = Uint8Array.from(t.replace('NumberOfComponents="6"', 'NumberOfComponents="99999999999999999999"'), (c) => c.charCodeAt(0));
+    expectZError(() => loadMesh(bad, { fileName: 'c.vti' }), 'PARSE_ERROR', `c.vti: VTI line 20: DataArray 'stress' has NumberOfComponents="99999999999999999999", more than zsweep reads (1024)`);
+  });
+});

@@ -149,6 +149,9 @@ function header(bytes: Uint8Array, off: number, f: FileInfo, i: number, what: ()
   return hi * 4294967296 + lo;
 }
 
+/** Most components a DataArray may have (VTK's vectors and tensors have 2 to 9). */
+const MAX_COMPONENTS = 1024;
+
 /** Bytes one decoded array may take: the WebAssembly memory limit (4 GiB). */
 export const MAX_ARRAY_BYTES = 2 ** 32;
 
@@ -206,6 +209,8 @@ class VtuReader {
     if (c === undefined) return 1;
     const n = Number(c);
     if (!Number.isInteger(n) || n < 1) this.fail(el, `${this.describe(el)} has NumberOfComponents="${c}"`);
+    // Each component becomes a scalar label: a corrupt count would make billions of them.
+    if (n > MAX_COMPONENTS) this.fail(el, `${this.describe(el)} has NumberOfComponents="${c}", more than zsweep reads (${MAX_COMPONENTS})`);
     return n;
   }
 
