@@ -178,3 +178,15 @@ describe('an array in only some parts (issue 17 item 5)', () => {
     expectZError(() => loadMesh(self, { fileName: 'loop.vtm', related: new Map([['loop.vtm', self]]) }), 'PARSE_ERROR', "'loop.vtm' names itself");
   });
 });
+
+describe('a .vtm block zsweep does not read', () => {
+  it('a PolyData (.vtp) surface block is left out with a warning; the volume blocks load', () => {
+    const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>
+<DataSet index="0" name="surface" file="s.vtp"/><DataSet index="1" name="volume" file="v.vtu"/></vtkMultiBlockDataSet></VTKFile>`);
+    const vtp = enc('<VTKFile type="PolyData"><PolyData><Piece NumberOfPoints="0" NumberOfPolys="0"/></PolyData></VTKFile>');
+    const m = loadMesh(vtm, { fileName: 'm.vtm', related: new Map([['s.vtp', vtp], ['v.vtu', tetVtu(0, { U: [1, 2, 3, 4] })]]) });
+    expect(m.report.blocks).toEqual(['volume']);
+    expect(m.report.cells).toBe(1);
+    expect(m.report.warnings).toEqual([`block 'surface' (s.vtp) left out: VTU: VTKFile type "PolyData" is not supported; expected UnstructuredGrid`]);
+  });
+});
