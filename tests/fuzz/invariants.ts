@@ -10,7 +10,14 @@ import { checkMesh } from '../../web/core/validate';
 import type { MeshData } from '../../web/core/types';
 import { loadMesh, type LoadMeshOptions } from '../../web/loaders/index';
 
-const LOADER_CODES = new Set(['PARSE_ERROR', 'UNSUPPORTED_FORMAT', 'INVALID_MESH', 'INVALID_ARGUMENT', 'OUT_OF_MEMORY']);
+const LOADER_CODES = new Set([
+  'PARSE_ERROR',
+  'UNSUPPORTED_FORMAT',
+  'INVALID_MESH',
+  'INVALID_ARGUMENT',
+  'OUT_OF_MEMORY',
+  'MISSING_FILE',
+]);
 const VCOUNT: Record<number, number> = { 10: 4, 12: 8, 13: 6, 14: 5 };
 /** A parse of at most 64 kB that takes longer than this is a hang (they take milliseconds). */
 const SLOW_MS = 3000;
@@ -103,24 +110,29 @@ function checkMeshData(d: MeshData): void {
   checkMesh(d); // what ZSweepRenderer.setMesh checks before the data crosses into WASM
 }
 
-/** The invariant for one input. Returns the outcome for the statistics. */
-export function checkLoad(bytes: Uint8Array, opts: LoadMeshOptions, vtuLike: boolean): string {
+/**
+ * The invariant for one input (with the files it names in opts.related). `inflates`: the
+ * format may hold zlib data (VTK XML). Returns the outcome for the statistics.
+ */
+export function checkLoad(bytes: Uint8Array, opts: LoadMeshOptions, inflates: boolean): string {
   // zlib may inflate 1032:1 and float32 data doubles as Float64Array; text and raw binary
   // data never expand by more than a small factor.
   const limit = 1 << 20;
-  const perByte = vtuLike ? 2100 : 64;
+  const perByte = inflates ? 2100 : 64;
+  let size = bytes.length;
+  for (const b of opts.related?.values() ?? []) size += b.length;
   const t0 = performance.now();
   let out: MeshData | undefined;
   let err: unknown;
   try {
-    out = guarded(limit + perByte * bytes.length, () => loadMesh(bytes, opts));
+    out = guarded(limit + perByte * size, () => loadMesh(bytes, opts));
   } catch (e) {
     err = e;
   }
   const ms = performance.now() - t0;
-  if (ms > SLOW_MS) throw new Error(`loadMesh took ${ms.toFixed(0)} ms on ${bytes.length} bytes`);
+  if (ms > SLOW_MS) throw new Error(`loadMesh took ${ms.toFixed(0)} ms on ${size} bytes`);
   if (err !== undefined) {
-    if (err instanceof HugeAllocation) throw new Error(`huge allocation for a ${bytes.length}-byte input: ${err.message}`);
+    if (err instanceof HugeAllocation) throw new Error(`huge allocation for a ${size}-byte input: ${err.message}`);
     if (!(err instanceof ZSweepError)) {
       const e = err as Error;
       throw new Error(`loadMesh threw ${e?.constructor?.name ?? typeof err}, not ZSweepError: ${e?.message}\n${e?.stack ?? ''}`);

@@ -4,9 +4,9 @@
  * and a small piece of each real mesh written out again in every format the loaders read.
  */
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { basename, dirname, join } from 'node:path';
 import fc from 'fast-check';
-import { loadMesh } from '../../web/loaders/index';
+import { COLLECTION_FORMATS, FORMATS, loadMesh, referencedFiles, type MeshFormat } from '../../web/loaders/index';
 import type { MeshData } from '../../web/core/types';
 import { FIXTURES, PUBLIC_DATA, REPO, SHARED_DATA } from '../loaders/helpers';
 import { writeLegacyVtk, writeToff, writeVtu } from '../loaders/serialize';
@@ -27,7 +27,12 @@ export function fcParams(defaultRuns: number): fc.Parameters<unknown> {
 
 export interface Seed {
   name: string;
+  /** Its file name (for the extension and sniffing) and the format that name selects. */
+  fileName: string;
+  format: MeshFormat;
   bytes: Uint8Array;
+  /** For a collection: the files it names, by path relative to its folder. */
+  related?: Map<string, Uint8Array>;
 }
 
 const VCOUNT: Record<number, number> = { 10: 4, 12: 8, 13: 6, 14: 5 };
@@ -78,74 +83,117 @@ export function submesh(m: MeshData, maxCells: number, start: number) {
   return { points, scalars, types: cells.map((c) => m.cellTypes[c]), cells: conn, scalarName: m.report.scalarName || 'scalar' };
 }
 
-/** Real mesh files, from the repository and (when present) the shared data. */
-function realFiles(): { name: string; path: string }[] {
-  const out = readdirSync(PUBLIC_DATA)
-    .filter((f) => /\.(off|vtk|vtu)$/i.test(f))
-    .sort()
-    .map((f) => ({ name: f, path: join(PUBLIC_DATA, f) }));
-  for (const rel of [
-    'fea_bracket/original/dataset.vtu',
-    'lox_post_small/original/post.vtk',
-    'notch_stress/original/notch_stress_fixed.vtk',
-  ]) {
-    const p = join(SHARED_DATA, rel);
-    if (existsSync(p)) out.push({ name: rel.replace(/\//g, '_'), path: p });
+/** A seed's group: one property per group (fuzzFormat in loaders.fuzz.test.ts). */
+export type SeedGroup = 'toff' | 'vtk' | 'vtu' | 'structured' | 'collection' | 'msh' | 'cells';
+
+/** The group of a file, by its extension (and folder: fixtures/cells holds the cell-type files). */
+function groupOf(path: string): { group: SeedGroup; format: MeshFormat } | undefined {
+  const format = formatOfName(path);
+  if (!format) return undefined;
+  if (/(^|\/)cells\//.test(path)) return { group: 'cells', format };
+  if (COLLECTION_FORMATS.has(format)) return { group: 'collection', format };
+  if (format === 'vti' || format === 'vts' || format === 'vtr') return { group: 'structured', format };
+  if (format === 'toff' || format === 'vtk' || format === 'vtu' || format === 'msh') return { group: format, format };
+  return undefined;
+}
+
+function formatOfName(path: string): MeshFormat | undefined {
+  const ext = /\.([^./]+)$/.exec(path)?.[1]?.toLowerCase();
+  for (const [f, exts] of Object.entries(FORMATS)) if (ext && (exts as readonly string[]).includes(ext)) return f as MeshFormat;
+  return undefined;
+}
+
+/** Every file under dir, as paths relative to it, sorted. */
+function walk(dir: string, rel = ''): string[] {
+  const out: string[] = [];
+  for (const e of readdirSync(join(dir, rel), { withFileTypes: true }).sort((a, b) => (a.name < b.name ? -1 : 1))) {
+    const r = rel ? `${rel}/${e.name}` : e.name;
+    if (e.isDirectory()) out.push(...walk(dir, r));
+    else if (e.isFile()) out.push(r);
   }
   return out;
 }
 
-let cached: Record<'toff' | 'vtk' | 'vtu', Seed[]> | undefined;
-
-/** Seeds by format. */
-export function meshSeeds(): Record<'toff' | 'vtk' | 'vtu', Seed[]> {
-  if (cached) return cached;
-  const s: Record<'toff' | 'vtk' | 'vtu', Seed[]> = { toff: [], vtk: [], vtu: [] };
-  const kind = (f: string) => (/\.vtu$/i.test(f) ? 'vtu' : /\.vtk$/i.test(f) ? 'vtk' : 'toff');
-  for (const f of readdirSync(FIXTURES).sort()) s[kind(f)].push({ name: `fixture ${f}`, bytes: readFileSync(join(FIXTURES, f)) });
-  for (const { name, path } of realFiles()) {
-    const bytes = readFileSync(path);
-    s[kind(name)].push({ name: `head of ${name}`, bytes: bytes.subarray(0, 12 * 1024) });
-    const m = loadMesh(bytes, { fileName: name, linearizeQuadratic: true });
-    for (const [i, start] of [0, Math.floor(m.cellTypes.length / 2)].entries()) {
-      const p = submesh(m, 30, start);
-      const tag = `${name} piece ${i}`;
-      const scal = { name: p.scalarName, type: 'float32' as const, ncomp: 1, values: p.scalars };
-      s.toff.push({ name: `${tag} as TOFF`, bytes: writeToff(p.points, p.scalars, p.cells) });
-      const legacy = {
-        points: p.points,
-        cellTypes: p.types,
-        cells: p.cells,
-        pointData: [{ kind: 'SCALARS' as const, array: scal }],
-      };
-      s.vtk.push({ name: `${tag} as VTK ASCII 4.2`, bytes: writeLegacyVtk(legacy, { binary: false, version: '4.2' }) });
-      s.vtk.push({
-        name: `${tag} as VTK BINARY 5.1`,
-        bytes: writeLegacyVtk(legacy, { binary: true, version: '5.1', idType: 'int64', pointType: 'float64' }),
-      });
-      s.vtk.push({ name: `${tag} as VTK BINARY 3.0`, bytes: writeLegacyVtk(legacy, { binary: true, version: '3.0' }) });
-      const vtu = { points: p.points, cellTypes: p.types, cells: p.cells, pointData: [scal] };
-      s.vtu.push({ name: `${tag} as VTU ascii`, bytes: writeVtu(vtu, { format: 'ascii' }) });
-      s.vtu.push({
-        name: `${tag} as VTU base64 zlib`,
-        bytes: writeVtu(vtu, { format: 'binary', compressed: true, blockSize: 256 }),
-      });
-      s.vtu.push({
-        name: `${tag} as VTU appended raw UInt64`,
-        bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', headerType: 'UInt64' }),
-      });
-      s.vtu.push({
-        name: `${tag} as VTU appended zlib one block`,
-        bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true }),
-      });
-      s.vtu.push({
-        name: `${tag} as VTU appended zlib big-endian`,
-        bytes: writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true, byteOrder: 'BigEndian', blockSize: 200 }),
-      });
+/** The files a collection names, recursively, read from its folder (keys as loadMesh's `related`). */
+export function relatedFromDisk(mainPath: string, bytes: Uint8Array): Map<string, Uint8Array> {
+  const dir = dirname(mainPath);
+  const related = new Map<string, Uint8Array>();
+  const queue: [string, Uint8Array][] = [[basename(mainPath), bytes]];
+  while (queue.length) {
+    const [key, b] = queue.shift()!;
+    for (const ref of referencedFiles(b, key)) {
+      if (related.has(ref) || !existsSync(join(dir, ref))) continue;
+      const r = readFileSync(join(dir, ref));
+      related.set(ref, r);
+      queue.push([ref, r]);
     }
   }
-  for (const list of Object.values(s))
-    for (const x of list) if (x.bytes.length > MAX_INPUT) x.bytes = x.bytes.subarray(0, MAX_INPUT);
+  return related;
+}
+
+/** Real mesh files, from the repository and (when present) the shared data. */
+function realFiles(): { name: string; path: string }[] {
+  const out = walk(PUBLIC_DATA)
+    .filter((f) => groupOf(f) && !COLLECTION_FORMATS.has(formatOfName(f)!))
+    .map((f) => ({ name: f.replace(/\//g, '_'), path: join(PUBLIC_DATA, f) }));
+  const formats = join(SHARED_DATA, 'formats');
+  if (existsSync(formats)) for (const f of walk(formats)) if (groupOf(f)) out.push({ name: `formats_${f.replace(/\//g, '_')}`, path: join(formats, f) });
+  return out;
+}
+
+/** The originals cut into small pieces written again in every format the writers know. */
+const PIECE_SOURCES = ['fea_bracket/original/dataset.vtu', 'lox_post_small/original/post.vtk', 'notch_stress/original/notch_stress_fixed.vtk'];
+
+let cached: Record<SeedGroup, Seed[]> | undefined;
+
+function push(s: Record<SeedGroup, Seed[]>, name: string, fileName: string, bytes: Uint8Array, related?: Map<string, Uint8Array>): void {
+  const g = groupOf(fileName);
+  if (g) s[g.group].push({ name, fileName: basename(fileName), format: g.format, bytes, related });
+}
+
+function pieces(s: Record<SeedGroup, Seed[]>, name: string, bytes: Uint8Array): void {
+  const m = loadMesh(bytes, { fileName: name, higherOrder: 'corners' });
+  for (const [i, start] of [0, Math.floor(m.cellTypes.length / 2)].entries()) {
+    const p = submesh(m, 30, start);
+    const tag = `${name} piece ${i}`;
+    const scal = { name: p.scalarName, type: 'float32' as const, ncomp: 1, values: p.scalars };
+    push(s, `${tag} as TOFF`, 'piece.off', writeToff(p.points, p.scalars, p.cells));
+    const legacy = { points: p.points, cellTypes: p.types, cells: p.cells, pointData: [{ kind: 'SCALARS' as const, array: scal }] };
+    push(s, `${tag} as VTK ASCII 4.2`, 'piece.vtk', writeLegacyVtk(legacy, { binary: false, version: '4.2' }));
+    const b51 = writeLegacyVtk(legacy, { binary: true, version: '5.1', idType: 'int64', pointType: 'float64' });
+    push(s, `${tag} as VTK BINARY 5.1`, 'piece.vtk', b51);
+    push(s, `${tag} as VTK BINARY 3.0`, 'piece.vtk', writeLegacyVtk(legacy, { binary: true, version: '3.0' }));
+    const vtu = { points: p.points, cellTypes: p.types, cells: p.cells, pointData: [scal] };
+    push(s, `${tag} as VTU ascii`, 'piece.vtu', writeVtu(vtu, { format: 'ascii' }));
+    push(s, `${tag} as VTU base64 zlib`, 'piece.vtu', writeVtu(vtu, { format: 'binary', compressed: true, blockSize: 256 }));
+    const raw64 = writeVtu(vtu, { format: 'appended', encoding: 'raw', headerType: 'UInt64' });
+    push(s, `${tag} as VTU appended raw UInt64`, 'piece.vtu', raw64);
+    push(s, `${tag} as VTU appended zlib one block`, 'piece.vtu', writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true }));
+    const be = writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true, byteOrder: 'BigEndian', blockSize: 200 });
+    push(s, `${tag} as VTU appended zlib big-endian`, 'piece.vtu', be);
+  }
+}
+
+/**
+ * Seeds by group: every loader fixture (collections with the files they name), the first
+ * 12 kB of every real file, and pieces of the originals written again.
+ */
+export function meshSeeds(): Record<SeedGroup, Seed[]> {
+  if (cached) return cached;
+  const s: Record<SeedGroup, Seed[]> = { toff: [], vtk: [], vtu: [], structured: [], collection: [], msh: [], cells: [] };
+  for (const f of walk(FIXTURES)) {
+    const g = groupOf(f);
+    if (!g) continue;
+    const path = join(FIXTURES, f);
+    const bytes = readFileSync(path);
+    push(s, `fixture ${f}`, f, bytes, g.group === 'collection' ? relatedFromDisk(path, bytes) : undefined);
+  }
+  for (const { name, path } of realFiles()) push(s, `head of ${name}`, name, readFileSync(path).subarray(0, 12 * 1024));
+  for (const rel of PIECE_SOURCES) {
+    const p = join(SHARED_DATA, rel);
+    if (existsSync(p)) pieces(s, rel.replace(/\//g, '_'), readFileSync(p));
+  }
+  for (const list of Object.values(s)) for (const x of list) if (x.bytes.length > MAX_INPUT) x.bytes = x.bytes.subarray(0, MAX_INPUT);
   return (cached = s);
 }
 
