@@ -284,6 +284,13 @@ describe('bad higher-order cells', () => {
   it('a polyhedron without faces, a Bezier cell', () => {
     expectZError(() => finalizeMesh(one(42, 4), {}), 'INVALID_MESH', 'polyhedron cell 0 has 0 faces; a polyhedron has at least 4');
     expectZError(() => finalizeMesh(one(79, 8), {}), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 79 (Bezier hexahedron), which zsweep does not render');
+    const poly = { ...one(42, 4), polyhedra: new Map([[0, [[0, 1, 2], [0, 1, 3], [1, 2, 3], [0, 2]]]]) };
+    expectZError(() => finalizeMesh(poly, {}), 'INVALID_MESH', 'cell 0 (polyhedron) has a face with 2 points');
+  });
+  it('a hidden higher-order cell is left out before its node count is checked', () => {
+    const m = finalizeMesh({ ...one(71, 11), cellTypes: Uint8Array.of(71, 10), offsets: Uint32Array.of(0, 11, 15), connectivity: Uint32Array.from([...Array(11).keys(), 0, 1, 2, 3]), hiddenCells: Uint8Array.of(1, 0) }, {});
+    expect(m.report.cells).toBe(1);
+    expect(m.report.warnings).toContain('1 hidden or duplicate ghost cells left out');
   });
 });
 
