@@ -284,6 +284,7 @@ describe('bad higher-order cells', () => {
   it('a polyhedron without faces, a Bezier cell', () => {
     expectZError(() => finalizeMesh(one(42, 4), {}), 'INVALID_MESH', 'polyhedron cell 0 has 0 faces; a polyhedron has at least 4');
     expectZError(() => finalizeMesh(one(79, 8), {}), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 79 (Bezier hexahedron), which zsweep does not render');
+    expectZError(() => finalizeMesh(one(74, 14), {}), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 74 (Lagrange pyramid), which zsweep does not render');
     const poly = { ...one(42, 4), polyhedra: new Map([[0, [[0, 1, 2], [0, 1, 3], [1, 2, 3], [0, 2]]]]) };
     expectZError(() => finalizeMesh(poly, {}), 'INVALID_MESH', 'cell 0 (polyhedron) has a face with 2 points');
   });
