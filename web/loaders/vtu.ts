@@ -77,6 +77,22 @@ class Base64Reader {
     let p = this.pos;
     const q = [0, 0, 0, 0];
     while (w < count) {
+      // Fast path: four plain base64 characters making three whole bytes of the output.
+      if (p + 4 <= end && w + 3 <= count) {
+        const c0 = B64[b[p]];
+        const c1 = B64[b[p + 1]];
+        const c2 = B64[b[p + 2]];
+        const c3 = B64[b[p + 3]];
+        if ((c0 | c1 | c2 | c3) >= 0) {
+          const v = (c0 << 18) | (c1 << 12) | (c2 << 6) | c3;
+          out[w] = v >>> 16;
+          out[w + 1] = (v >>> 8) & 255;
+          out[w + 2] = v & 255;
+          w += 3;
+          p += 4;
+          continue;
+        }
+      }
       let k = 0;
       let pad = 0;
       while (k < 4) {
