@@ -211,6 +211,18 @@ describe('Gmsh fixtures', () => {
     }
   });
 
+  it('ASCII files with CRLF line ends read the same', () => {
+    for (const v of ['pyr_o1_2.2_ascii', 'tet_o2_4.1_ascii']) {
+      const text = new TextDecoder().decode(readFixture(`gmsh/${v}.msh`));
+      const crlf = parseGmsh(enc(text.replace(/\n/g, '\r\n')), {});
+      const lf = parse(v);
+      expect(Array.from(crlf.points)).toEqual(Array.from(lf.points));
+      expect(Array.from(crlf.connectivity)).toEqual(Array.from(lf.connectivity));
+      expect(crlf.arrays.map((a) => Array.from(a.read()))).toEqual(lf.arrays.map((a) => Array.from(a.read())));
+      expect(crlf.blocks).toEqual(lf.blocks);
+    }
+  });
+
   it('pyramid14 is read as a 13-node pyramid, and says so', () => {
     const p = parse('pyr_o2_4.1_ascii');
     expect(p.cellTypes.filter((t) => t === 27).length).toBe(4);
