@@ -137,11 +137,12 @@ describe('smaller findings', () => {
   });
 });
 
+/** A small deterministic generator (xorshift32), so a failure can be replayed. */
+const rng = (seed: number) => () => ((seed ^= seed << 13), (seed ^= seed >>> 17), (seed ^= seed << 5), (seed >>> 0) / 2 ** 32);
+
 describe('fuzz: cut and corrupted VTK-written files give a mesh or a ZSweepError, nothing else', () => {
   const dir = resolve(FIXTURES, 'xml');
   const files = readdirSync(dir).filter((f) => /\.(vtu|vti|vts|vtr)$/.test(f));
-  /** A small deterministic generator (xorshift32), so a failure can be replayed. */
-  const rng = (seed: number) => () => ((seed ^= seed << 13), (seed ^= seed >>> 17), (seed ^= seed << 5), (seed >>> 0) / 2 ** 32);
 
   it.each(files)('%s', (name) => {
     const good = new Uint8Array(readFileSync(resolve(dir, name)));
@@ -170,7 +171,6 @@ describe('fuzz: cut and corrupted VTK-written files give a mesh or a ZSweepError
 
 describe('fuzz: corrupted collection files', () => {
   const dir = resolve(FIXTURES, 'xml');
-  const rng = (seed: number) => () => ((seed ^= seed << 13), (seed ^= seed >>> 17), (seed ^= seed << 5), (seed >>> 0) / 2 ** 32);
   it.each(['wavelet.pvti', 'wavelet.pvts', 'wavelet.pvtr', 'wavelet.pvtu', 'blocks.vtm', 'series.pvd'])('%s', (name) => {
     const good = new Uint8Array(readFileSync(resolve(dir, name)));
     const related = new Map(readdirSync(dir, { recursive: true }).map(String).filter((f) => /\.vt[uisr]$/.test(f)).map((f) => [f.replace(/\\/g, '/'), new Uint8Array(readFileSync(resolve(dir, f)))]));
