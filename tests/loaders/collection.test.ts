@@ -190,3 +190,29 @@ describe('a .vtm block zsweep does not read', () => {
     expect(m.report.warnings).toEqual([`block 'surface' (s.vtp) left out: VTU: VTKFile type "PolyData" is not supported; expected UnstructuredGrid`]);
   });
 });
+
+describe('merging more kinds of parts', () => {
+  it('polyhedra of two pieces keep their faces, shifted to the merged point ids', () => {
+    const pvtu = enc('<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid><Piece Source="a.vtu"/><Piece Source="b.vtu"/></PUnstructuredGrid></VTKFile>');
+    const poly = bytesOf('poly_vtk94.vtu');
+    const m = loadMesh(pvtu, { fileName: 'two.pvtu', related: new Map([['a.vtu', poly], ['b.vtu', poly]]) });
+    const one = load('poly_vtk94.vtu');
+    expect(m.report.fileCellCounts).toEqual({ polyhedron: 4, tetra: 2 });
+    expect(m.report.cells).toBe(2 * one.report.cells);
+    expect(m.report.cellCounts).toEqual(Object.fromEntries(Object.entries(one.report.cellCounts).map(([k, v]) => [k, 2 * v])));
+    expect(m.scalarRange).toEqual(one.scalarRange);
+  });
+
+  it('a .pvd step of several parts merges them', () => {
+    const pvd = enc(`<VTKFile type="Collection"><Collection>
+<DataSet timestep="1" part="0" file="a.vtu"/><DataSet timestep="1" part="1" file="b.vtu"/><DataSet timestep="2" part="0" file="c.vtu"/>
+</Collection></VTKFile>`);
+    const related = new Map([['a.vtu', tetVtu(0, { U: [1, 2, 3, 4] })], ['b.vtu', tetVtu(2, { U: [5, 6, 7, 8] })]]);
+    expect(referencedFiles(pvd, 'x.pvd')).toEqual(['a.vtu', 'b.vtu']);
+    const m = loadMesh(pvd, { fileName: 'x.pvd', related });
+    expect(m.report.timeSteps).toEqual([{ index: 0, time: 1, file: 'a.vtu' }, { index: 1, time: 2, file: 'c.vtu' }]);
+    expect(m.report.blocks).toEqual(['a.vtu', 'b.vtu']);
+    expect(Array.from(m.scalars)).toEqual([1, 2, 3, 4, 5, 6, 7, 8]);
+    expectZError(() => loadMesh(pvd, { fileName: 'x.pvd', related, timeStep: 1 }), 'MISSING_FILE', "'c.vtu', named by 'x.pvd', was not found");
+  });
+});
