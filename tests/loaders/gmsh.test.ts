@@ -340,9 +340,13 @@ describe('Gmsh hand-written files', () => {
     expectZError(
       () => parseGmsh(enc(s), {}),
       'UNSUPPORTED_FORMAT',
-      'Gmsh element type 31 (56-node tetrahedron (order 5)) is not read',
+      'Gmsh element type 31 (Tetrahedron 56, order 5) is not read: zsweep reads volume elements of order 1 and 2',
     );
-    expectZError(() => parseGmsh(enc(s.replace(' 31 ', ' 250 ')), {}), 'UNSUPPORTED_FORMAT', 'unknown Gmsh element type 250');
+    expectZError(
+      () => parseGmsh(enc(s.replace(' 31 ', ' 250 ')), {}),
+      'UNSUPPORTED_FORMAT',
+      'Gmsh element type 250 is not read: zsweep reads',
+    );
   });
 
   it('a truncated file names the section', () => {

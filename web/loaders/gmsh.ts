@@ -105,26 +105,26 @@ const GMSH_TO_VTK: Readonly<Record<number, ElementKind>> = {
 
 const MAX_NODES = Math.max(...Object.values(GMSH_TO_VTK).map((k) => k.nodes));
 
-/** Higher-order volume elements, named in the refusal. */
-const HIGHER_ORDER: Readonly<Record<number, string>> = {
-  31: '56-node tetrahedron (order 5)',
-  93: '125-node hexahedron (order 4)',
-  90: '40-node prism (order 3)',
-  91: '75-node prism (order 4)',
-  118: '30-node pyramid (order 3)',
-  119: '55-node pyramid (order 4)',
+/** Other volume elements gmsh writes often, named in the refusal (names as gmsh gives them). */
+const NOT_READ: Readonly<Record<number, string>> = {
+  31: 'Tetrahedron 56, order 5',
+  32: 'Tetrahedron 22, order 4 incomplete',
+  35: 'Polyhedron',
+  90: 'Prism 40, order 3',
+  91: 'Prism 75, order 4',
+  93: 'Hexahedron 125, order 4',
+  99: 'Hexahedron 32, order 3 incomplete',
+  118: 'Pyramid 30, order 3',
+  119: 'Pyramid 55, order 4',
 };
+
+const READ = 'zsweep reads volume elements of order 1 and 2, tetrahedra of order 3 and 4, hexahedra of order 3';
 
 export function gmshElementKind(type: number): ElementKind {
   const k = GMSH_TO_VTK[type];
   if (k) return k;
-  const high = HIGHER_ORDER[type];
-  throw new ZSweepError(
-    'UNSUPPORTED_FORMAT',
-    high
-      ? `Gmsh element type ${type} (${high}) is not read: zsweep reads volume elements of order 1 and 2, tetrahedra of order 3 and 4, hexahedra of order 3`
-      : `unknown Gmsh element type ${type}`,
-  );
+  const name = NOT_READ[type];
+  throw new ZSweepError('UNSUPPORTED_FORMAT', `Gmsh element type ${type}${name ? ` (${name})` : ''} is not read: ${READ}`);
 }
 
 function invalid(msg: string): never {
