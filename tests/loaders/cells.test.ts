@@ -126,8 +126,9 @@ describe('higher-order cells subdivide at their nodes (vtkCellTypeSource blocks,
     const t = Number(name.slice(0, 2));
     const file = parseVtu(bytes);
     const order = name.includes('_o') ? Number(name.split('_o')[1]) : 2;
-    // Pieces per cell: order^3 (a pyramid: 6 pyramids and 4 tetras; the quadratic-linear wedge 4).
-    const per = t === 27 || t === 37 ? 10 : t === 31 ? 4 : order ** 3;
+    // Pieces per cell: order^3 (the quadratic pyramid: 6 pyramids and 4 tetras, the 19-node one
+    // 6 pyramids and 16 tetras; the quadratic-linear wedge 4).
+    const per = t === 27 ? 10 : t === 37 ? 22 : t === 31 ? 4 : order ** 3;
     expect(m.report.cells).toBe(file.cellTypes.length * per);
     expect(m.report.conversions[0]).toMatch(new RegExp(`^${file.cellTypes.length} .* cells \\(VTK ${t}\\) subdivided at their nodes into `));
     for (let i = 0; i < m.report.points; i++) {

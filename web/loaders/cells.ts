@@ -167,15 +167,29 @@ function derivedWeights(type: number, p: LatticePoint, n: number): [LatticePoint
 /**
  * The quadratic pyramid (vtkQuadraticPyramid): the base split at its centre (node 13, derived
  * for 27, the 19-node pyramid's own) into 4 pyramids under the mid-edge nodes, the top pyramid,
- * the inverted one between them and 4 tetrahedra, all at the cell's nodes.
+ * the inverted one between them and 4 tetrahedra, all at the cell's nodes. Reference positions:
+ * base 2 x 2, height 2; the 19-node pyramid's nodes 14-17 at the centroids of its triangle
+ * faces 0-1-4, 1-2-4, 2-3-4, 3-0-4 and 18 at its centroid.
  */
 const PYRAMID_REFERENCE: number[][] = [
   [0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 0], [1, 1, 2],
   [1, 0, 0], [2, 1, 0], [1, 2, 0], [0, 1, 0], [0.5, 0.5, 1], [1.5, 0.5, 1], [1.5, 1.5, 1], [0.5, 1.5, 1], [1, 1, 0],
+  [1, 1 / 3, 2 / 3], [5 / 3, 1, 2 / 3], [1, 5 / 3, 2 / 3], [1 / 3, 1, 2 / 3], [1, 1, 0.5],
 ];
-const PYRAMID_PIECES = [
-  [0, 5, 13, 8, 9], [5, 1, 6, 13, 10], [13, 6, 2, 7, 11], [8, 13, 7, 3, 12], [9, 10, 11, 12, 4], [9, 12, 11, 10, 13],
-  [5, 13, 9, 10], [6, 13, 10, 11], [7, 13, 11, 12], [8, 13, 12, 9],
+const PYRAMID_CORNERS_AND_TOP = [[0, 5, 13, 8, 9], [5, 1, 6, 13, 10], [13, 6, 2, 7, 11], [8, 13, 7, 3, 12], [9, 10, 11, 12, 4]];
+/** The tetrahedra between the corner pyramids, each on the middle triangle of a side face. */
+const PYRAMID_SIDE_TETS = [[5, 13, 9, 10], [6, 13, 10, 11], [7, 13, 11, 12], [8, 13, 12, 9]];
+const PYRAMID_PIECES = [...PYRAMID_CORNERS_AND_TOP, [9, 12, 11, 10, 13], ...PYRAMID_SIDE_TETS];
+/**
+ * The 19-node pyramid uses its face and body nodes too: each side tetra fanned to the node of
+ * its face (14-17, inside its middle triangle), and the inverted pyramid to the body node 18
+ * (a pyramid over the mid-height square and 4 tetrahedra down to the base centre).
+ */
+const TRIQUADRATIC_PYRAMID_PIECES = [
+  ...PYRAMID_CORNERS_AND_TOP,
+  ...PYRAMID_SIDE_TETS.flatMap(([m, c, a, b], f) => [[m, b, 14 + f, c], [b, a, 14 + f, c], [a, m, 14 + f, c]]),
+  [9, 10, 11, 12, 18],
+  [13, 9, 10, 18], [13, 10, 11, 18], [13, 11, 12, 18], [13, 12, 9, 18],
 ];
 /** vtkQuadraticPyramid's shape functions at the base centre: corners -1/4, base mid-edges 1/2. */
 const PYRAMID_BASE_CENTRE = { ids: [0, 1, 2, 3, 5, 6, 7, 8], weights: [-0.25, -0.25, -0.25, -0.25, 0.5, 0.5, 0.5, 0.5] };
@@ -215,7 +229,7 @@ function fileIndexOf(family: string, k: number, i: number): number {
 function buildSubdivision(type: number, h: HigherOrderType, k: number): Subdivision {
   if (h.family === 'pyramid') {
     const derived = type === 27 ? [PYRAMID_BASE_CENTRE] : [];
-    const pieces = PYRAMID_PIECES.map((v) => ({ type: v.length === 5 ? 14 : 10, v: [...v] }));
+    const pieces = (type === 27 ? PYRAMID_PIECES : TRIQUADRATIC_PYRAMID_PIECES).map((v) => ({ type: v.length === 5 ? 14 : 10, v: [...v] }));
     return pack(k, pieces, PYRAMID_REFERENCE, 8 / 3, derived);
   }
   const n = h.order ?? orderOf(h.family, k);
