@@ -1,17 +1,21 @@
 /**
- * Gmsh .msh 2.2 and 4.1, ASCII and binary (the MSH format of the Gmsh manual).
- * - Sections: $MeshFormat, $PhysicalNames, $Entities (4.1), $Nodes, $Elements, $NodeData,
- *   $ElementData, $ElementNodeData; any other section is skipped up to its $End marker.
+ * Gmsh .msh 2.2 and 4.1, ASCII and binary in either byte order (the MSH format of the Gmsh
+ * manual; 2.0 and 2.1, which 2.2 extends, read as 2.2; other versions refused).
+ * - Sections: $MeshFormat, $PhysicalNames, $Entities and $PartitionedEntities (4.1), $Nodes,
+ *   $Elements, $NodeData, $ElementData, $ElementNodeData; any other section is skipped up to
+ *   its $End marker. A mesh written twice (gmsh.view.write appends it) is read once.
  * - Node and element tags are arbitrary integers (sparse, any order, up to 2^53): they map to
  *   dense indices in file order (TagMap).
- * - Elements: linear and second-order volume elements become VTK cells in VTK's node order
- *   (GMSH_TO_VTK, checked against gmsh's and VTK's reference elements by
- *   tests/loaders/gen/gmsh_fixtures.py); points, lines, triangles and quadrangles pass as
- *   their VTK types so that cells.ts counts and leaves them out; higher orders are refused.
+ * - Elements: volume elements of order 1 and 2, tetrahedra of order 3 and 4 and hexahedra of
+ *   order 3 (VTK's Lagrange cells) become VTK cells in VTK's node order (GMSH_TO_VTK, checked
+ *   against gmsh's and VTK's reference elements by tests/loaders/gen/gmsh_fixtures.py);
+ *   points, lines, triangles and quadrangles pass as VTK types that cells.ts counts and
+ *   leaves out; other element types are refused, named.
  * - Data: each view is an array with its components; views of one name at several time
  *   steps are the file's time steps (the last by default). ElementData is per element;
  *   ElementNodeData is averaged at the nodes. Physical groups and elementary entities are
- *   the cell arrays "gmsh:physical" and "gmsh:geometrical" (meshio's names).
+ *   the cell arrays "gmsh:physical" and "gmsh:geometrical" (meshio's names); the physical
+ *   names are the report's blocks.
  * Counts are checked against the bytes left before anything is allocated from them.
  */
 import { ZSweepError } from '../core/errors';
@@ -361,7 +365,7 @@ function readMeshFormat(r: Reader): 2 | 4 {
   const fileType = r.int('the file type (0 ASCII, 1 binary)');
   const dataSize = r.int('the data size');
   let major: 2 | 4;
-  if (/^2(\.[012])?$/.test(version)) major = 2;
+  if (/^2\.[012]$/.test(version)) major = 2;
   else if (version === '4.1') major = 4;
   else {
     throw new ZSweepError(
