@@ -174,11 +174,17 @@ TEST(TransferFunctionLimit, AtTheLimitRendersPastItIsRefused) {
   EXPECT_NE(s.message.find(std::to_string(n + 1) + " points"), std::string::npos) << s.message;
 }
 
-TEST(LoadReportVolumes, ConformingMeshEnclosesItsCells) {
-  zstest::Mesh m = scene();
+// The core's load report of m (which must be accepted).
+static LoadReport reportOf(const zstest::Mesh& m) {
   Renderer r;
   LoadReport rep;
-  ASSERT_TRUE(r.setMesh(m.input(), &rep).ok());
+  const Status s = r.setMesh(m.input(), &rep);
+  EXPECT_TRUE(s.ok()) << s.message;
+  return rep;
+}
+
+TEST(LoadReportVolumes, ConformingMeshEnclosesItsCells) {
+  const LoadReport rep = reportOf(scene());
   EXPECT_NEAR(rep.cells_volume, 64.0, 1e-9);
   EXPECT_NEAR(rep.enclosed_volume, 64.0, 1e-9);
 }
@@ -191,9 +197,7 @@ TEST(LoadReportVolumes, CellsThatOverlapAndCancelEncloseNothing) {
     m.types.push_back(m.types[c]);
     m.conn.insert(m.conn.end(), m.conn.begin() + long(4 * c), m.conn.begin() + long(4 * c + 4));
   }
-  Renderer r;
-  LoadReport rep;
-  ASSERT_TRUE(r.setMesh(m.input(), &rep).ok());
+  const LoadReport rep = reportOf(m);
   EXPECT_NEAR(rep.cells_volume, 16.0, 1e-9);
   EXPECT_NEAR(rep.enclosed_volume, 0.0, 1e-9);
 }
@@ -202,9 +206,7 @@ TEST(LoadReportVolumes, FlatCellsHaveNoVolume) {
   zstest::Mesh m;
   for (int i = 0; i < 4; ++i) m.addPoint(i & 1, i >> 1, 0);
   m.addCell(10, {0, 1, 2, 3});
-  Renderer r;
-  LoadReport rep;
-  ASSERT_TRUE(r.setMesh(m.input(), &rep).ok());
+  const LoadReport rep = reportOf(m);
   EXPECT_EQ(rep.zero_volume_cells, 1u);
   EXPECT_EQ(rep.cells_volume, 0.0);
 }
