@@ -216,3 +216,19 @@ describe('merging more kinds of parts', () => {
     expectZError(() => loadMesh(pvd, { fileName: 'x.pvd', related, timeStep: 1 }), 'MISSING_FILE', "'c.vtu', named by 'x.pvd', was not found");
   });
 });
+
+describe('amplification', () => {
+  it('a .pvtu naming one file 20,000 times is refused, not parsed 20,000 times', () => {
+    const pvtu = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${'<Piece Source="a.vtu"/>'.repeat(20000)}</PUnstructuredGrid></VTKFile>`);
+    const t0 = performance.now();
+    expectZError(() => loadMesh(pvtu, { fileName: 'amp.pvtu', related: new Map([['a.vtu', bytesOf('wavelet_tets.vtu')]]) }), 'INVALID_MESH', 'amp.pvtu: the file names 20000 pieces, more than zsweep merges (10000)');
+    console.log(`[bench] 20,000 references to one file refused in ${(performance.now() - t0).toFixed(0)} ms`);
+  });
+
+  it('a file named by several blocks is parsed once and merged as often', () => {
+    const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${[0, 1, 2].map((i) => `<DataSet index="${i}" name="b${i}" file="a.vtu"/>`).join('')}</vtkMultiBlockDataSet></VTKFile>`);
+    const m = loadMesh(vtm, { fileName: 'same.vtm', related: new Map([['a.vtu', tetVtu(0, { U: [1, 2, 3, 4] })]]) });
+    expect(m.report.blocks).toEqual(['b0', 'b1', 'b2']);
+    expect(Array.from(m.scalars)).toEqual([1, 2, 3, 4, 1, 2, 3, 4, 1, 2, 3, 4]);
+  });
+});

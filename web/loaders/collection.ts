@@ -10,9 +10,9 @@
  */
 import { ZSweepError } from '../core/errors';
 import { cellTypeName } from './celltypes';
-import { resolveRelative } from './index';
+import { MAX_RELATED_FILES, resolveRelative } from './index';
 import type { NumArray, ParsedMesh, ScalarArrayInfo, TimeStepInfo } from './mesh';
-import { assembleGrid, extentOf, gridOf, imageGeometry } from './vtu';
+import { assembleGrid, extentOf, gridOf, imageGeometry, MAX_ARRAY_BYTES } from './vtu';
 import type { GridFile, GridPiece } from './vtu';
 import { lineOf, parseXml } from './xml';
 import type { XmlElement } from './xml';
@@ -105,6 +105,8 @@ function badPointId(m: ParsedMesh, name: string, c: number, i: number, pn: numbe
 
 /** Concatenates parts into one mesh: points and cells appended, point ids shifted by the points before. */
 export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'pieces' | 'blocks', wanted?: string): ParsedMesh {
+  // As many parts as openMesh reads files (read at call time: index.ts imports this module).
+  if (parts.length > MAX_RELATED_FILES) throw new ZSweepError('INVALID_MESH', `the file names ${parts.length} ${kind}, more than zsweep merges (${MAX_RELATED_FILES})`);
   let np = 0;
   let nc = 0;
   let nconn = 0;
@@ -112,6 +114,9 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     np += mesh.points.length / 3;
     nc += mesh.cellTypes.length;
     nconn += mesh.connectivity.length;
+  }
+  if (Math.max(np * 24, nconn * 4) > MAX_ARRAY_BYTES) {
+    throw new ZSweepError('INVALID_MESH', `the ${parts.length} ${kind} hold ${np} points and ${nconn} point ids together, more than one mesh may take (${MAX_ARRAY_BYTES} bytes an array)`);
   }
   const points = new Float64Array(np * 3);
   const offsets = new Uint32Array(nc + 1);
@@ -290,7 +295,15 @@ export function parseCollection(bytes: Uint8Array, key: string, format: Collecti
   OPENING.add(key);
   try {
     const d = openDoc(bytes, format);
-    const open = (ref: string) => opts.open(resolveRelative(key, ref));
+    // A file named many times is parsed once (a small collection naming one file 10^5 times
+    // must not cost 10^5 parses); merging copies is bounded by mergeParts' size check.
+    const parsed = new Map<string, ParsedMesh>();
+    const open = (ref: string) => {
+      const path = resolveRelative(key, ref);
+      let m = parsed.get(path);
+      if (!m) parsed.set(path, (m = opts.open(path)));
+      return m;
+    };
     if (format === 'vtm') return parseVtm(d, open, opts.scalar);
     if (format === 'pvd') return parsePvd(d, open, opts);
     return parseParallel(d, format, open, opts.scalar);
