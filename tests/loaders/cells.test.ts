@@ -325,11 +325,13 @@ describe('cells with nodes off the lattice, and high orders', () => {
     checkFaces(m);
   };
 
-  it('the 15-node Lagrange tetra: 8 tetras at its order-2 nodes, its 5 face and body nodes unused', () => {
+  it('the 15-node Lagrange tetra: 24 tetras (each face in 6 around its node, fanned to the body node)', () => {
     const m = finalizeMesh(oneCell(71, vtk['71_n15']), {});
-    expect(m.report.cellCounts.tetra).toBe(8);
+    expect(m.report.cellCounts.tetra).toBe(24);
     check(m, 1 / 6);
-    expect(m.report.conversions[0]).toBe('1 Lagrange tetrahedron cells (VTK 71) subdivided at their nodes into 8 tetra (5 face and body nodes of each left unused)');
+    expect(m.report.conversions[0]).toBe('1 Lagrange tetrahedron cells (VTK 71) subdivided at their nodes into 24 tetra');
+    // Every node is a vertex of some piece.
+    expect(new Set(m.connectivity).size).toBe(15);
   });
 
   it('the 21-node Lagrange wedge: 8 wedges at its order-2 nodes (its quad-face nodes are 17-19)', () => {

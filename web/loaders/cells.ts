@@ -191,6 +191,20 @@ const TRIQUADRATIC_PYRAMID_PIECES = [
   [9, 10, 11, 12, 18],
   [13, 9, 10, 18], [13, 10, 11, 18], [13, 11, 12, 18], [13, 12, 9, 18],
 ];
+/**
+ * VTK's 15-node Lagrange tetra: the 10 nodes of order 2, face nodes 10-13 (faces 0-1-2, 0-1-3,
+ * 1-2-3, 0-2-3) and body node 14, at these positions. As vtkHigherOrderTetra subdivides it,
+ * each face is split into 6 triangles around its face node (corner, mid-edge, face node),
+ * each fanned to the body node: 24 tetras.
+ */
+const TET15_REFERENCE: number[][] = [
+  [0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [0.5, 0, 0], [0.5, 0.5, 0], [0, 0.5, 0], [0, 0, 0.5], [0.5, 0, 0.5], [0, 0.5, 0.5],
+  [1 / 3, 1 / 3, 0], [1 / 3, 0, 1 / 3], [1 / 3, 1 / 3, 1 / 3], [0, 1 / 3, 1 / 3], [0.25, 0.25, 0.25],
+];
+/** Each face as its ring corner, mid-edge, corner, ... and its face node. */
+const TET15_FACES = [[[0, 4, 1, 5, 2, 6], 10], [[0, 4, 1, 8, 3, 7], 11], [[1, 5, 2, 9, 3, 8], 12], [[0, 6, 2, 9, 3, 7], 13]] as const;
+const TET15_PIECES = TET15_FACES.flatMap(([ring, face]) => ring.map((v, i) => [v, ring[(i + 1) % 6], face, 14]));
+
 /** vtkQuadraticPyramid's shape functions at the base centre: corners -1/4, base mid-edges 1/2. */
 const PYRAMID_BASE_CENTRE = { ids: [0, 1, 2, 3, 5, 6, 7, 8], weights: [-0.25, -0.25, -0.25, -0.25, 0.5, 0.5, 0.5, 0.5] };
 
@@ -232,14 +246,14 @@ function buildSubdivision(type: number, h: HigherOrderType, k: number): Subdivis
     const pieces = (type === 27 ? PYRAMID_PIECES : TRIQUADRATIC_PYRAMID_PIECES).map((v) => ({ type: v.length === 5 ? 14 : 10, v: [...v] }));
     return pack(k, pieces, PYRAMID_REFERENCE, 8 / 3, derived);
   }
+  if (h.family === 'tet' && k === 15) return pack(k, TET15_PIECES.map((v) => ({ type: 10, v: [...v] })), TET15_REFERENCE, 1 / 6, []);
   const n = h.order ?? orderOf(h.family, k);
   const nk = h.orderK ?? n;
   const lattice = h.family === 'tet' ? tetNodes(n) : h.family === 'hex' ? hexNodes(n) : wedgeNodes(n, nk);
   const key = (p: number[]) => (p[2] * (n + 1) + p[1]) * (n + 1) + p[0];
   // Local id of each lattice point: the file's node, or a derived point past the file's nodes
   // for the lattice points the file does not give (face and body centres of 25, 26, 33).
-  // The 15-node tetra's and 21-node wedge's extra face and body nodes lie off the lattice and
-  // are left unused.
+  // The 21-node wedge's extra face and body nodes lie off the lattice and are left unused.
   const given = Math.min(k, lattice.length);
   const local = new Map<number, number>();
   const ref: Vec[] = [];
