@@ -361,6 +361,12 @@ describe('Gmsh hand-written files', () => {
     );
   });
 
+  it('an endless word or line is a PARSE_ERROR, not a string of that length', () => {
+    expectZError(() => parseGmsh(enc('$MeshFormat\n' + '4'.repeat(1 << 17)), {}), 'PARSE_ERROR', 'Gmsh $MeshFormat');
+    const longName = tet41([1, 2, 3, 4], [1, 2, 3, 4], '$NodeData\n1\n"' + 'x'.repeat(1 << 21) + '"\n');
+    expectZError(() => parseGmsh(enc(longName), {}), 'PARSE_ERROR', 'Gmsh $NodeData', 'a line of more than');
+  });
+
   it('huge counts are refused before allocating', () => {
     expectZError(
       () => parseGmsh(enc(HEAD22 + '$Nodes\n4000000000\n1 0 0 0\n$EndNodes\n'), {}),
