@@ -382,6 +382,21 @@ describe('Gmsh hand-written files', () => {
     );
   });
 
+  it('ElementData of a triangle next to a tetrahedron: per file cell, the triangle left out by loadMesh', () => {
+    const s =
+      HEAD22 +
+      '$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n' +
+      '$Elements\n2\n10 2 2 5 1 1 2 3\n20 4 2 6 1 1 2 3 4\n$EndElements\n' +
+      '$ElementData\n1\n"e"\n1\n0\n3\n0\n1\n2\n10 100\n20 7\n$EndElementData\n';
+    const p = parseGmsh(enc(s), {});
+    expect(Array.from(p.cellTypes)).toEqual([5, 10]);
+    expect(Array.from(p.arrays.find((a) => a.name === 'e')!.read())).toEqual([100, 7]);
+    expect(Array.from(p.arrays.find((a) => a.name === 'gmsh:physical')!.read())).toEqual([5, 6]);
+    const d = loadMesh(enc(s), { fileName: 't.msh', scalar: 'e' });
+    expect(d.report.cells).toBe(1);
+    expect(Array.from(d.scalars)).toEqual([7, 7, 7, 7]);
+  });
+
   it('time steps: the last by default, timeStep chooses, out of range is INVALID_ARGUMENT', () => {
     const view = (step: number, time: number, k: number): string =>
       `$NodeData\n1\n"s"\n1\n${time}\n3\n${step}\n1\n4\n1 ${k}\n2 ${k}\n3 ${k}\n4 ${k}\n$EndNodeData\n`;
