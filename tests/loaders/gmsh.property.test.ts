@@ -34,12 +34,17 @@ interface Encoding {
   version: '2.2' | '4.1';
   binary: boolean;
   little: boolean;
+  /** Bytes of a size_t in 4.1 binary (the header's data size); 8 unless given. */
+  sizeT?: 4 | 8;
 }
 
 /** Bytes of a .msh file, assembled from text and binary pieces. */
 class Out {
   private parts: Uint8Array[] = [];
-  constructor(private readonly little: boolean) {}
+  constructor(
+    private readonly little: boolean,
+    private readonly sizeT: 4 | 8 = 8,
+  ) {}
   text(s: string): void {
     this.parts.push(new TextEncoder().encode(s));
   }
@@ -55,7 +60,7 @@ class Out {
     for (const n of v) this.num(n, 4, 'i');
   }
   size(...v: number[]): void {
-    for (const n of v) this.num(n, 8, 'u');
+    for (const n of v) this.num(n, this.sizeT, 'u');
   }
   f64(...v: number[]): void {
     for (const n of v) this.num(n, 8, 'd');
@@ -85,9 +90,9 @@ function runs(m: Mesh): { type: number; cells: Mesh['cells'] }[] {
 const g = (x: number): string => String(x);
 
 function writeGmsh(m: Mesh, e: Encoding): Uint8Array {
-  const o = new Out(e.little);
+  const o = new Out(e.little, e.sizeT);
   const b = e.binary;
-  o.text(`$MeshFormat\n${e.version} ${b ? 1 : 0} 8\n`);
+  o.text(`$MeshFormat\n${e.version} ${b ? 1 : 0} ${e.sizeT ?? 8}\n`);
   if (b) {
     o.i32(1);
     o.text('\n');
@@ -217,11 +222,12 @@ const ENCODINGS: Encoding[] = [
   { version: '4.1', binary: false, little: true },
   { version: '4.1', binary: true, little: true },
   { version: '4.1', binary: true, little: false },
+  { version: '4.1', binary: true, little: true, sizeT: 4 },
 ];
 
 describe('Gmsh round trip', () => {
   for (const e of ENCODINGS) {
-    const name = `MSH ${e.version} ${e.binary ? `binary ${e.little ? 'little' : 'big'}-endian` : 'ASCII'}`;
+    const name = `MSH ${e.version} ${e.binary ? `binary ${e.little ? 'little' : 'big'}-endian` : 'ASCII'}${e.sizeT ? `, size_t of ${e.sizeT} bytes` : ''}`;
     it(`${name}: random meshes read back to their arrays`, () => {
       fc.assert(
         fc.property(meshArb(2 ** 31 - 1), (m) => {
