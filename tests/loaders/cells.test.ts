@@ -384,3 +384,19 @@ describe('the Cells__ files of pyvista/vtk-data, one cell of each type', () => {
     expectZError(() => loadMesh(readShared(`formats/${name}`), { fileName: name }), 'UNSUPPORTED_FORMAT', `${name}: the file has no 3D cells (1 ${what})`);
   });
 });
+
+describe('cells left out', () => {
+  const legacy = (types: number[], cells: string) =>
+    new TextEncoder().encode(
+      `# vtk DataFile Version 4.2\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 5 float\n0 0 0 1 0 0 0 1 0 0 0 1 1 1 1\n` +
+        `CELLS ${types.length} ${cells.trim().split(/\s+/).length}\n${cells}\nCELL_TYPES ${types.length}\n${types.join('\n')}\n`,
+    );
+  it('an empty cell (VTK 0, as VTK writes blanked cells) next to a tetra is left out with a count', () => {
+    const m = loadMesh(legacy([0, 10, 5], '0\n4 0 1 2 3\n3 1 2 4'));
+    expect(Array.from(m.cellTypes)).toEqual([10]);
+    expect(m.report.warnings.join('\n')).toContain('2 lower-dimensional cells left out (1 empty cell, 1 triangle)');
+  });
+  it('a file of empty cells and triangles only is refused, naming what it has', () => {
+    expectZError(() => loadMesh(legacy([0, 5], '0\n3 1 2 4'), { fileName: 'flat.vtk' }), 'UNSUPPORTED_FORMAT', /^flat\.vtk: the file has no 3D cells \(1 empty cell, 1 triangle\)/);
+  });
+});

@@ -580,7 +580,11 @@ function subdivide(sub: Subdivision, conn: Uint32Array, s: number, c: number, ou
   }
 }
 
-/** Vertex, lines, surfaces and their quadratic and higher-order forms: left out next to 3D cells. */
+/**
+ * Vertex, lines, surfaces and their quadratic and higher-order forms: left out next to 3D
+ * cells. So is the empty cell (0), which VTK writes for the blanked cells of a structured grid
+ * it converts to an unstructured one.
+ */
 export const LOWER_DIMENSIONAL: ReadonlySet<number> = new Set([
-  1, 2, 3, 4, 5, 6, 7, 8, 9, 21, 22, 23, 28, 30, 34, 35, 36, 51, 52, 53, 54, 60, 61, 62, 63, 68, 69, 70, 75, 76, 77,
+  0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 21, 22, 23, 28, 30, 34, 35, 36, 51, 52, 53, 54, 60, 61, 62, 63, 68, 69, 70, 75, 76, 77,
 ]);
