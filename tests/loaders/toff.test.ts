@@ -55,11 +55,12 @@ describe('TOFF: the SPX dataset', () => {
 
 describe('TOFF: layout variants', () => {
   const body = '0 0 0 1\n1 0 0 2\n0 1 0 3\n0 0 1 4\n1 1 1 5\n0 1 1 6\n';
-  it('takes the header on one line or two, comments, blank lines and CRLF', () => {
+  it('takes the header on one line or two, comments, blank lines, CRLF and CR-only line ends', () => {
     const a = loadMesh(enc(`6 1\n${body}0 1 2 3\n`), { format: 'toff' });
     const b = loadMesh(enc(`# a comment\n\n6\n   \n# another\n1\n${body}\n0 1 2 3\n`), { format: 'toff' });
     const c = loadMesh(enc(`6 1\r\n${body.replace(/\n/g, '\r\n')}0 1 2 3\r\n`), { format: 'toff' });
-    for (const m of [b, c]) {
+    const d = loadMesh(enc(`# old Mac\r6\r1\r${body.replace(/\n/g, '\r')}0 1 2 3\r`), { format: 'toff' });
+    for (const m of [b, c, d]) {
       expect(Array.from(m.points)).toEqual(Array.from(a.points));
       expect(Array.from(m.scalars)).toEqual([1, 2, 3, 4, 5, 6]);
       expect(Array.from(m.connectivity)).toEqual([0, 1, 2, 3]);

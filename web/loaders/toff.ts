@@ -48,6 +48,7 @@ function lineNumbers(s: TextScanner, out: Float64Array, max: number, what: strin
 
 export function parseToff(bytes: Uint8Array): ParsedMesh {
   const s: TextScanner = new TextScanner(bytes, 'TOFF');
+  s.detectLineEnds(); // old Mac files end lines with CR alone
   const vals = new Float64Array(MAX_IDS + 1);
 
   if (!nextContentLine(s)) throw new ZSweepError('PARSE_ERROR', 'TOFF: the file holds no header (it is empty or only comments)');
