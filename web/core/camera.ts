@@ -1,5 +1,6 @@
 /** Camera moves shared by the command line, the viewer and the benchmarks, and the default
  *  camera framing a mesh's bounds (the viewer's resetCamera, the CLI without --camera). */
+import { ZSweepError } from './errors';
 import type { CameraJSON } from './types';
 
 /** Rotates v about the unit axis k by angle radians (Rodrigues). */
@@ -16,7 +17,11 @@ export function rotateCamera(c: CameraJSON, deg: number): CameraJSON {
   const ul = Math.hypot(c.up[0], c.up[1], c.up[2]);
   const k = c.up.map((v) => v / ul);
   const v = [c.eye[0] - c.target[0], c.eye[1] - c.target[1], c.eye[2] - c.target[2]];
-  const r = rotateAbout(v, k, (deg * Math.PI) / 180);
+  if (!Number.isFinite(deg)) {
+    throw new ZSweepError('INVALID_ARGUMENT', `a rotation must be a finite number of degrees, got ${deg}`);
+  }
+  // Whole turns off first: 1e308 degrees in radians overflows to Infinity (and NaN eyes).
+  const r = rotateAbout(v, k, ((deg % 360) * Math.PI) / 180);
   return { ...c, eye: [c.target[0] + r[0], c.target[1] + r[1], c.target[2] + r[2]] };
 }
 
