@@ -36,8 +36,15 @@ const COMPONENT_NAMES: Record<number, string[]> = {
   9: ['XX', 'XY', 'XZ', 'YX', 'YY', 'YZ', 'ZX', 'ZY', 'ZZ'],
 };
 
+/** Most components an array may have (VTK's readers have no limit; ParaView lists them all). */
+export const MAX_COMPONENTS = 1024;
+
 function componentsOf(a: ScalarArrayInfo): number {
-  return a.components ?? 1;
+  const n = a.components ?? 1;
+  if (!Number.isInteger(n) || n < 1 || n > MAX_COMPONENTS) {
+    throw new ZSweepError('UNSUPPORTED_FORMAT', `array '${a.name}' has ${n} components; zsweep reads 1 to ${MAX_COMPONENTS}`);
+  }
+  return n;
 }
 
 /** Every choice the file offers, in file order, with its label. */

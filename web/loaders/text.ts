@@ -256,8 +256,10 @@ export class TextScanner {
     }
     if (!digits) {
       // nan, inf, infinity (any case, optional sign)
+      // At most 9 letters ("infinity" and one more): a long run of letters is not read whole.
       let e = p;
-      while (e < n && ((b[e] | 32) >= 97 && (b[e] | 32) <= 122)) e++;
+      const stop = Math.min(n, p + 9);
+      while (e < stop && ((b[e] | 32) >= 97 && (b[e] | 32) <= 122)) e++;
       const word = latin1(b, p, e).toLowerCase();
       if ((e >= n || isSpaceByte(b[e])) && (word === 'nan' || word === 'inf' || word === 'infinity')) {
         this.pos = e;
