@@ -87,7 +87,14 @@ async function nodeFs(): Promise<typeof import('node:fs/promises')> {
 }
 
 async function nodeReadFile(url: URL): Promise<Uint8Array> {
-  return new Uint8Array(await (await nodeFs()).readFile(url));
+  const fs = await nodeFs();
+  try {
+    return new Uint8Array(await fs.readFile(url));
+  } catch (e) {
+    const code = (e as NodeJS.ErrnoException).code;
+    const why = code === 'ENOENT' ? 'no such file' : code === 'EISDIR' ? 'is a directory' : (e as Error).message;
+    throw new ZSweepError('INVALID_ARGUMENT', `cannot read the WebAssembly module ${url.href}: ${why}`);
+  }
 }
 
 async function nodeFileExists(url: URL): Promise<boolean> {

@@ -1,6 +1,7 @@
 /** The zsweep viewer: one owner object per canvas. The WASM renderer lives in a Web
  *  Worker; this side keeps the accepted state (mesh report, transfer function, camera),
  *  schedules frames (latest request wins) and turns worker replies into promises and events. */
+import { OPTION_DEFAULTS } from '../core/abi';
 import { ZSweepError } from '../core/errors';
 import { parseCamera, parseTransferFunction } from '../core/validate';
 import type { CameraJSON, IntegratorName, RenderStats, TransferFunctionJSON } from '../core/types';
@@ -177,8 +178,8 @@ export class Viewer extends EventTarget {
     const coreOptions: CoreOptions = {
       integrator: options.integrator ?? 'exact',
       background: options.background ?? [0, 0, 0],
-      initialK: options.initialK ?? 32,
-      reuseOrder: options.reuseOrder ?? true,
+      initialK: options.initialK ?? OPTION_DEFAULTS.initialK,
+      reuseOrder: options.reuseOrder ?? OPTION_DEFAULTS.reuseOrder === 1,
       threads: options.threads ?? 0,
     };
     const useOffscreen = (options.offscreen ?? true) && typeof canvas.transferControlToOffscreen === 'function';
