@@ -344,7 +344,9 @@ export function meshWarnings(r: CoreLoadReport): string[] {
     out.push(`${r.zeroVolumeCells} of ${r.cells} cells have zero volume and add nothing to the image`);
   }
   // Rays are inside between boundary crossings: faces shared by overlapping cells are not boundary.
-  if (cellsVolume > 0 && enclosed < 0.99 * cellsVolume) {
+  // A zero-volume cell has no outward side, so its faces count with either sign: with such
+  // cells the enclosed volume says nothing (a flat cell on a good one's face gave 0).
+  if (r.zeroVolumeCells === 0 && cellsVolume > 0 && enclosed < 0.99 * cellsVolume) {
     const pct = Math.max(0, (100 * enclosed) / cellsVolume);
     out.push(
       `the mesh's boundary encloses ${pct.toPrecision(3)}% of its cells' volume (${enclosed.toPrecision(6)} of ${cellsVolume.toPrecision(6)}): ` +
