@@ -208,7 +208,7 @@ function showMesh(r: LoadReport): void {
     `Parse ${r.parseMs.toFixed(0)} ms, preprocess ${r.preprocessMs.toFixed(0)} ms; ${r.core.boundaryTriangles.toLocaleString('en')} boundary of ${r.core.triangles.toLocaleString('en')} triangles`,
     ...(r.mesh.blocks?.length ? [`${r.mesh.blocks.length} blocks or pieces: ${r.mesh.blocks.join(', ')}`] : []),
     ...r.mesh.conversions,
-    ...r.mesh.warnings.map((w) => `Warning: ${w}`),
+    ...[...r.mesh.warnings, ...(r.core.warnings ?? [])].map((w) => `Warning: ${w}`),
   ];
   meshInfo.textContent = lines.join('\n');
   scalarSelect.replaceChildren(...r.mesh.availableScalars.map((n) => new Option(n, n, false, n === r.mesh.scalarName)));
