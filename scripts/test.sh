@@ -32,7 +32,7 @@ step "C++ format" bash scripts/lint-cpp.sh
 # The same gtest suite compiled to WebAssembly (single-threaded), under Node.
 step "gtest as WASM under Node" node build/wasm-tests/cpp/bindings/zsweep_tests_wasm.cjs \
   --gtest_output="json:$PWD/$results/gtest-wasm.json"
-step "type check" npx tsc --noEmit -p .
+step "type check" npm run typecheck
 # eslint (typescript-eslint) and prettier --check (eslint.config.js, .prettierrc).
 step "lint" npm run lint
 step "vitest unit" npx vitest run --exclude 'tests/wasm/**' --exclude 'tests/cli/**' \

@@ -163,6 +163,7 @@ export function svgPlot(results, info) {
       );
     }
     // The contract's test tolerance (2/255 max) and the 1-level line.
+    /** @type {[number, string][]} */
     const lineAt =
       pi === 0
         ? [

@@ -31,6 +31,7 @@ const CACHE = join(REPO, 'bench/cache');
 const ROTATE_DEG = 0.5; // per frame: small, so the previous vertex order is reused
 
 function parseArgs(argv) {
+  /** @type {{ quick: boolean; build: boolean; out: string | null; [k: string]: any }} */
   const a = { quick: false, build: true, out: null };
   for (let i = 0; i < argv.length; i++) {
     const k = argv[i];
@@ -264,6 +265,7 @@ async function main() {
             const img = readFloatImage(job.imagePath);
             const err = imageError(img, refImage, size, size);
             // Against this runner's exact image: the integrator alone, same geometry.
+            /** @type {ReturnType<typeof imageError> | null} */
             let vsExact = null;
             if (set.integrator === 'exact' && set.threads === 1 && set.skipInvisible) sameRunner.exact = img;
             else if (sameRunner.exact) vsExact = imageError(img, sameRunner.exact, size, size);
@@ -328,6 +330,7 @@ async function main() {
     references: requests.map((q, i) => ({ scene: q.label, size: q.width, ms: refs[i].ms, cached: refs[i].cached })),
     wallSeconds: (Date.now() - t0) / 1000,
   };
+  if (!args.out) throw new Error('no --out directory');
   mkdirSync(args.out, { recursive: true });
   const files = writeReport(
     { info, results, skipped, stiff },

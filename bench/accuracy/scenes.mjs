@@ -30,7 +30,7 @@ function frame(bounds, dir, projection, fovy = 36, up = [0, 0, 1], fill = 1) {
  * @typedef {{
  *   id: string, title: string, cells: string,
  *   source: { file: string } | { generate: () => import('../lib/scene.mjs').MeshArrays },
- *   tf: import('../lib/scene.mjs').TransferFunction,
+ *   tf: import('../lib/scene.mjs').TransferFunction | null, // null: another scene's, set below
  *   camera: (bounds: number[]) => import('../lib/scene.mjs').Camera,
  *   quick?: boolean,  // part of --quick
  * }} Scene
@@ -148,5 +148,7 @@ export const SCENES = [
   },
 ];
 
-SCENES.find((s) => s.id === 'bluntfin_hex').tf = SCENES.find((s) => s.id === 'bluntfin_tet').tf;
-SCENES.find((s) => s.id === 'inside').tf = { ...SCENES.find((s) => s.id === 'mixed4').tf, scale: 0.4 };
+/** The scene with this id (the list above has it). */
+const scene = (id) => /** @type {Scene} */ (SCENES.find((s) => s.id === id));
+scene('bluntfin_hex').tf = scene('bluntfin_tet').tf;
+scene('inside').tf = { .../** @type {import('../lib/scene.mjs').TransferFunction} */ (scene('mixed4').tf), scale: 0.4 };

@@ -38,7 +38,7 @@ function runReference(binary, jobFile, threads) {
   return new Promise((resolve, reject) => {
     execFile(binary, [jobFile, '--threads', String(threads)], { maxBuffer: 1 << 20 }, (err, stdout, stderr) => {
       if (err) reject(new Error(`zsweep_reference_native: ${String(stderr).trim() || err.message}`));
-      else resolve(JSON.parse(String(stdout).trim().split('\n').pop()));
+      else resolve(JSON.parse(String(stdout).trim().split('\n').pop() ?? ''));
     });
   });
 }

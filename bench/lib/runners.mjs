@@ -262,6 +262,7 @@ async function chromiumRunner(options) {
       'Cache-Control': 'no-store',
     };
     if (req.method === 'PUT' && uploads.has(url.pathname)) {
+      /** @type {Buffer[]} */
       const chunks = [];
       req.on('data', (c) => chunks.push(c));
       req.on('end', () => {
@@ -270,7 +271,8 @@ async function chromiumRunner(options) {
       });
       return;
     }
-    let file = null;
+    /** @type {string | undefined} */
+    let file;
     if (meshes.has(url.pathname)) file = meshes.get(url.pathname);
     else {
       const f = normPath(join(PAGE_DIR, decodeURIComponent(url.pathname === '/' ? '/index.html' : url.pathname)));
@@ -283,8 +285,8 @@ async function chromiumRunner(options) {
     res.writeHead(200, { ...headers, 'Content-Type': TYPES[extname(file)] ?? 'application/octet-stream' });
     createReadStream(file).pipe(res);
   });
-  await new Promise((r) => server.listen(0, '127.0.0.1', r));
-  const base = `http://127.0.0.1:${server.address().port}`;
+  await new Promise((r) => server.listen(0, '127.0.0.1', () => r(undefined)));
+  const base = `http://127.0.0.1:${/** @type {import('node:net').AddressInfo} */ (server.address()).port}`;
   const browserServer = await chromium.launchServer({
     executablePath: options.executablePath ?? '/usr/bin/chromium',
     args: CHROMIUM_ARGS,

@@ -35,6 +35,7 @@ export async function runWasmJob(ZSweepRenderer, meshArrays, job, now, createOpt
       reuseOrder: job.reuseOrder !== false,
     });
     const frames = [];
+    /** @type {Float32Array | null} */
     let image = null;
     for (let f = 0; f < job.cameras.length; f++) {
       r.setCamera(job.cameras[f]);

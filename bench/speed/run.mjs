@@ -255,10 +255,12 @@ async function main() {
   const cfg = readScenes();
   const names = opt('--scenes', cfg.scenes.map((s) => s.name).join(',')).split(',');
   const size = cfg.size;
+  /** @type {Record<string, any>} */
   const info = { ...(await machine()), size, rotateDeg: cfg.rotateDeg };
   const useVtk = !flag('--no-vtk') && vtkAvailable();
   if (!existsSync(NATIVE)) throw new Error(`${NATIVE} missing (bench/speed/run.sh builds it)`);
   mkdirSync(BENCH_CACHE, { recursive: true });
+  /** @type {Awaited<ReturnType<typeof startBrowser>> | null} */
   let browser = null;
   if (!flag('--no-browser')) {
     browser = await startBrowser({ isolated: true });
@@ -287,10 +289,11 @@ async function main() {
         `  ${renderer} x${threads}: first ${fmt(row.firstS)} s, median ${fmt(row.medianS)} s, ${fmt(row.peakMB, 0)} MB, err ${row.error ? `${row.error.max}/${fmt(row.error.mean, 3)}` : 'n/a'}`,
       );
     };
+    const chromium = browser;
     const configs = [
       ...[1, 2, 4].map((t) => ({ renderer: 'zsweep native', threads: t, run: () => runNative(scene, meshBin, size, t) })),
       { renderer: 'zsweep WASM Node', threads: 1, run: () => runNode(scene, meshBin, size, 1, 'single') },
-      ...(browser
+      ...(chromium
         ? [
             ['single', 1],
             ['pthreads', 2],
@@ -301,7 +304,8 @@ async function main() {
         renderer: `zsweep WASM Chromium (${build === 'single' ? 'single-thread' : 'pthread'} module)`,
         threads: t,
         run: async () => {
-          const r = await browser.run({
+          if (!chromium) throw new Error('no browser'); // the rows exist only with one
+          const r = await chromium.run({
             meshFile: meshBin,
             tf: scene.tf.contract,
             cameras: scene.cameras,
@@ -316,6 +320,7 @@ async function main() {
         },
       })),
     ];
+    /** @type {any[][]} */
     const rounds = configs.map(() => []);
     for (let k = 0; k < REPEAT; k++) for (let c = 0; c < configs.length; c++) rounds[c].push(await configs[c].run());
     configs.forEach((c, i) => add(c.renderer, c.threads, mergeRounds(rounds[i])));

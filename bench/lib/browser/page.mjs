@@ -5,7 +5,8 @@ import { ZSweepRenderer } from '../../../web/index';
 import { decodeMesh } from '../scene.mjs';
 import { probeWasm, runWasmJob } from '../wasm-session.mjs';
 
-window.zsBench = {
+// Typed loosely: bench/speed/browser/bench.ts declares the speed page's window.zsBench.
+/** @type {any} */ (window).zsBench = {
   probe: () => probeWasm(ZSweepRenderer),
   async run(job) {
     const res = await fetch(job.meshUrl);
@@ -13,7 +14,7 @@ window.zsBench = {
     const mesh = decodeMesh(new Uint8Array(await res.arrayBuffer()));
     const out = await runWasmJob(ZSweepRenderer, mesh, job, () => performance.now());
     if (job.imageUrl && out.image) {
-      const put = await fetch(job.imageUrl, { method: 'PUT', body: out.image });
+      const put = await fetch(job.imageUrl, { method: 'PUT', body: /** @type {BodyInit} */ (out.image) });
       if (!put.ok) throw new Error(`image upload: HTTP ${put.status}`);
     }
     const { image, ...rest } = out;

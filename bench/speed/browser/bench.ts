@@ -17,7 +17,7 @@ interface Job {
 }
 
 async function fetchMesh(url: string): Promise<MeshData> {
-  return parseMeshBin(await (await fetch(url)).arrayBuffer(), url) as MeshData;
+  return parseMeshBin(await (await fetch(url)).arrayBuffer(), url) as unknown as MeshData;
 }
 
 function toBase64(bytes: Uint8Array): string {
@@ -30,7 +30,7 @@ async function run(job: Job) {
   const mesh = await fetchMesh(job.meshUrl);
   const r = await ZSweepRenderer.create({ build: job.build });
   try {
-    const frames = [];
+    const frames: (ReturnType<ZSweepRenderer['render']> & { wallMs: number })[] = [];
     let setMeshMs = 0;
     for (let i = 0; i < job.cameras.length; i++) {
       const t0 = performance.now();
@@ -47,7 +47,7 @@ async function run(job: Job) {
       await new Promise((res) => setTimeout(res, 0));
     }
     const pixels = toBase64(new Uint8Array(r.readPixels().buffer));
-    let fullSort = null;
+    let fullSort: (ReturnType<ZSweepRenderer['render']> & { wallMs: number }) | null = null;
     if (job.fullSort) {
       r.setOptions({ reuseOrder: false });
       const t0 = performance.now();

@@ -21,7 +21,9 @@ export async function startBrowser({ isolated = true } = {}) {
     optimizeDeps: { noDiscovery: true, include: [] },
   });
   await server.listen();
-  const { port } = server.httpServer.address();
+  const address = server.httpServer?.address();
+  if (!address || typeof address === 'string') throw new Error('the Vite server has no port');
+  const { port } = address;
   const browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
     args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'],

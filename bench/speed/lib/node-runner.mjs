@@ -28,8 +28,8 @@ let fullSort = null;
 if (job.fullSort) {
   r.setOptions({ reuseOrder: false });
   const t0 = performance.now();
-  fullSort = { wallMs: performance.now() - t0, ...r.render() };
-  fullSort.wallMs = performance.now() - t0;
+  const stats = r.render();
+  fullSort = { wallMs: performance.now() - t0, ...stats };
 }
 const out = {
   build: r.build,

@@ -2,7 +2,7 @@
 export interface PairedRenderer {
   setMesh(mesh: unknown): unknown;
   setTransferFunction(tf: unknown): unknown;
-  setOptions(o: { width: number; height: number; integrator: string; threads: number }): unknown;
+  setOptions(o: { width: number; height: number; integrator: 'exact'; threads: number }): unknown;
   setCamera(c: unknown): unknown;
   render(): { renderMs: number; threadsUsed?: number };
 }
