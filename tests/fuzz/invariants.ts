@@ -24,6 +24,14 @@ const SLOW_MS = 3000;
 
 export class HugeAllocation extends Error {}
 
+/** What a file whose points its header implies may allocate, whatever its size. */
+const IMPLIED_BYTES = 256 << 20;
+
+function isImageData(b: Uint8Array): boolean {
+  const text = new TextDecoder('latin1').decode(b);
+  return text.includes('STRUCTURED_POINTS') || text.includes('ImageData');
+}
+
 // Typed arrays and ArrayBuffers made while a load runs are counted through Proxies on the
 // global constructors (a Proxy keeps instanceof and the instances' type as they were).
 const CTOR_NAMES = [
@@ -117,10 +125,15 @@ function checkMeshData(d: MeshData): void {
 export function checkLoad(bytes: Uint8Array, opts: LoadMeshOptions, inflates: boolean): string {
   // zlib may inflate 1032:1 and float32 data doubles as Float64Array; text and raw binary
   // data never expand by more than a small factor.
-  const limit = 1 << 20;
-  const perByte = inflates ? 2100 : 64;
   let size = bytes.length;
   for (const b of opts.related?.values() ?? []) size += b.length;
+  // Image data (.vti, .pvti's pieces, legacy STRUCTURED_POINTS) has points its header
+  // implies, not bytes: an extent of 10^6 points is a few characters. Those loads may
+  // allocate up to IMPLIED_BYTES (the loaders' own limit is 4 GB of coordinates: see
+  // fuzz/README.md, finding 7).
+  const implied = [bytes, ...(opts.related?.values() ?? [])].some(isImageData);
+  const limit = implied ? IMPLIED_BYTES : 1 << 20;
+  const perByte = inflates ? 2100 : 64;
   const t0 = performance.now();
   let out: MeshData | undefined;
   let err: unknown;

@@ -30,7 +30,10 @@ const optionsArb: fc.Arbitrary<LoadMeshOptions> = fc.record({
     },
   ),
   higherOrder: fc.constantFrom(undefined, 'subdivide' as const, 'corners' as const),
-  timeStep: fc.oneof({ weight: 9, arbitrary: fc.constant(undefined) }, { weight: 1, arbitrary: fc.constantFrom(0, 1, 2, -1, 1e9) }),
+  timeStep: fc.oneof(
+    { weight: 9, arbitrary: fc.constant(undefined) },
+    { weight: 1, arbitrary: fc.constantFrom(0, 1, 2, -1, 1e9) },
+  ),
 });
 
 /** The VTK XML formats may hold zlib data, which inflates up to 1032:1. */
@@ -70,7 +73,11 @@ function fuzzGroup(name: string, seeds: Seed[], all: Seed[], withFormat: boolean
         (i, muts, target, opts) => {
           const seed = seeds[i];
           const { bytes, related } = mutated(seed, muts, target, all);
-          const o: LoadMeshOptions = { ...opts, related, ...(withFormat ? { format: seed.format } : { fileName: seed.fileName }) };
+          const o: LoadMeshOptions = {
+            ...opts,
+            related,
+            ...(withFormat ? { format: seed.format } : { fileName: seed.fileName }),
+          };
           const r = checkLoad(bytes, o, inflates(seed));
           outcomes.set(r, (outcomes.get(r) ?? 0) + 1);
         },

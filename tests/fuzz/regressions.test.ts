@@ -6,6 +6,7 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { REPO } from '../loaders/helpers';
+import { FORMATS, type MeshFormat } from '../../web/loaders/index';
 import { checkLoad } from './invariants';
 
 const dir = join(REPO, 'fuzz/regressions/loaders');
@@ -18,8 +19,8 @@ describe('loader fuzz regressions', () => {
   for (const f of files) {
     it(f, () => {
       const bytes = readFileSync(join(dir, f));
-      checkLoad(bytes, { fileName: f }, /\.vtu$/.test(f));
-      for (const format of ['toff', 'vtk', 'vtu'] as const) checkLoad(bytes, { format }, true);
+      checkLoad(bytes, { fileName: f }, /\.(p?vt[uisr]|vtm|pvd)$/.test(f));
+      for (const format of Object.keys(FORMATS) as MeshFormat[]) checkLoad(bytes, { format }, true);
     });
   }
 });

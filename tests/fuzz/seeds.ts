@@ -137,16 +137,27 @@ function realFiles(): { name: string; path: string }[] {
     .filter((f) => groupOf(f) && !COLLECTION_FORMATS.has(formatOfName(f)!))
     .map((f) => ({ name: f.replace(/\//g, '_'), path: join(PUBLIC_DATA, f) }));
   const formats = join(SHARED_DATA, 'formats');
-  if (existsSync(formats)) for (const f of walk(formats)) if (groupOf(f)) out.push({ name: `formats_${f.replace(/\//g, '_')}`, path: join(formats, f) });
+  if (existsSync(formats))
+    for (const f of walk(formats)) if (groupOf(f)) out.push({ name: `formats_${f.replace(/\//g, '_')}`, path: join(formats, f) });
   return out;
 }
 
 /** The originals cut into small pieces written again in every format the writers know. */
-const PIECE_SOURCES = ['fea_bracket/original/dataset.vtu', 'lox_post_small/original/post.vtk', 'notch_stress/original/notch_stress_fixed.vtk'];
+const PIECE_SOURCES = [
+  'fea_bracket/original/dataset.vtu',
+  'lox_post_small/original/post.vtk',
+  'notch_stress/original/notch_stress_fixed.vtk',
+];
 
 let cached: Record<SeedGroup, Seed[]> | undefined;
 
-function push(s: Record<SeedGroup, Seed[]>, name: string, fileName: string, bytes: Uint8Array, related?: Map<string, Uint8Array>): void {
+function push(
+  s: Record<SeedGroup, Seed[]>,
+  name: string,
+  fileName: string,
+  bytes: Uint8Array,
+  related?: Map<string, Uint8Array>,
+): void {
   const g = groupOf(fileName);
   if (g) s[g.group].push({ name, fileName: basename(fileName), format: g.format, bytes, related });
 }
@@ -158,7 +169,12 @@ function pieces(s: Record<SeedGroup, Seed[]>, name: string, bytes: Uint8Array): 
     const tag = `${name} piece ${i}`;
     const scal = { name: p.scalarName, type: 'float32' as const, ncomp: 1, values: p.scalars };
     push(s, `${tag} as TOFF`, 'piece.off', writeToff(p.points, p.scalars, p.cells));
-    const legacy = { points: p.points, cellTypes: p.types, cells: p.cells, pointData: [{ kind: 'SCALARS' as const, array: scal }] };
+    const legacy = {
+      points: p.points,
+      cellTypes: p.types,
+      cells: p.cells,
+      pointData: [{ kind: 'SCALARS' as const, array: scal }],
+    };
     push(s, `${tag} as VTK ASCII 4.2`, 'piece.vtk', writeLegacyVtk(legacy, { binary: false, version: '4.2' }));
     const b51 = writeLegacyVtk(legacy, { binary: true, version: '5.1', idType: 'int64', pointType: 'float64' });
     push(s, `${tag} as VTK BINARY 5.1`, 'piece.vtk', b51);
@@ -168,7 +184,12 @@ function pieces(s: Record<SeedGroup, Seed[]>, name: string, bytes: Uint8Array): 
     push(s, `${tag} as VTU base64 zlib`, 'piece.vtu', writeVtu(vtu, { format: 'binary', compressed: true, blockSize: 256 }));
     const raw64 = writeVtu(vtu, { format: 'appended', encoding: 'raw', headerType: 'UInt64' });
     push(s, `${tag} as VTU appended raw UInt64`, 'piece.vtu', raw64);
-    push(s, `${tag} as VTU appended zlib one block`, 'piece.vtu', writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true }));
+    push(
+      s,
+      `${tag} as VTU appended zlib one block`,
+      'piece.vtu',
+      writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true }),
+    );
     const be = writeVtu(vtu, { format: 'appended', encoding: 'raw', compressed: true, byteOrder: 'BigEndian', blockSize: 200 });
     push(s, `${tag} as VTU appended zlib big-endian`, 'piece.vtu', be);
   }
@@ -193,7 +214,8 @@ export function meshSeeds(): Record<SeedGroup, Seed[]> {
     const p = join(SHARED_DATA, rel);
     if (existsSync(p)) pieces(s, rel.replace(/\//g, '_'), readFileSync(p));
   }
-  for (const list of Object.values(s)) for (const x of list) if (x.bytes.length > MAX_INPUT) x.bytes = x.bytes.subarray(0, MAX_INPUT);
+  for (const list of Object.values(s))
+    for (const x of list) if (x.bytes.length > MAX_INPUT) x.bytes = x.bytes.subarray(0, MAX_INPUT);
   return (cached = s);
 }
 
