@@ -267,6 +267,8 @@ for (const isolated of [true, false]) {
         [from, to] as const,
       );
 
+    // The viewer's interaction listens on the canvas (so "none left" below means something).
+    expect((await canvasListeners(page)).length).toBeGreaterThan(listenersBefore.length);
     const t0 = Date.now();
     const step = (what: string) =>
       process.env.ZSWEEP_SOAK_DEBUG && console.log(`${((Date.now() - t0) / 1000).toFixed(1)} s: ${what}`);
