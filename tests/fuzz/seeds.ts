@@ -6,7 +6,7 @@
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { basename, dirname, join } from 'node:path';
 import fc from 'fast-check';
-import { COLLECTION_FORMATS, FORMATS, loadMesh, referencedFiles, type MeshFormat } from '../../web/loaders/index';
+import { COLLECTION_FORMATS, FORMATS, detectFormat, loadMesh, referencedFiles, type MeshFormat } from '../../web/loaders/index';
 import type { MeshData } from '../../web/core/types';
 import { FIXTURES, PUBLIC_DATA, REPO, SHARED_DATA } from '../loaders/helpers';
 import { writeLegacyVtk, writeToff, writeVtu } from '../loaders/serialize';
@@ -97,10 +97,10 @@ function groupOf(path: string): { group: SeedGroup; format: MeshFormat } | undef
   return undefined;
 }
 
+/** The format loadMesh gives the file by its name; undefined for an extension no format has. */
 function formatOfName(path: string): MeshFormat | undefined {
-  const ext = /\.([^./]+)$/.exec(path)?.[1]?.toLowerCase();
-  for (const [f, exts] of Object.entries(FORMATS)) if (ext && (exts as readonly string[]).includes(ext)) return f as MeshFormat;
-  return undefined;
+  const ext = /\.([^./]+)$/.exec(path)?.[1]?.toLowerCase() ?? '';
+  return (Object.values(FORMATS).flat() as string[]).includes(ext) ? detectFormat(new Uint8Array(0), path) : undefined;
 }
 
 /** Every file under dir, as paths relative to it, sorted. */
