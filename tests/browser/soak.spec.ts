@@ -5,7 +5,7 @@
 // (memory never shrinks, so a mesh or framebuffer kept per cycle would grow it), its JS heap
 // after a forced GC is back within a small margin of the first cycle's, the core's
 // peakMemoryBytes does not creep, every failed load is a ZSweepError that leaves the mesh
-// shown; after dispose no Worker is left and the canvas has no listener left.
+// shown; after dispose no Worker is left and no listener is left on the canvas, document or window.
 // Both module builds: the pthread one (the page is cross-origin isolated) and the
 // single-thread one (served without COOP/COEP).
 import { expect, test, type CDPSession, type Page } from '@playwright/test';
@@ -177,13 +177,17 @@ class Workers {
   }
 }
 
-/** Event listeners on the element the page keeps as window.__soakCanvas (DOMDebugger). */
-async function canvasListeners(page: Page): Promise<string[]> {
+/** Event listeners (DOMDebugger) on the canvas the page keeps as window.__soakCanvas, on document and on window. */
+async function listeners(page: Page): Promise<Record<'canvas' | 'document' | 'window', string[]>> {
   const cdp = await page.context().newCDPSession(page);
-  const { result } = await cdp.send('Runtime.evaluate', { expression: 'window.__soakCanvas' });
-  const { listeners } = await cdp.send('DOMDebugger.getEventListeners', { objectId: result.objectId! });
+  const on = async (expression: string) => {
+    const { result } = await cdp.send('Runtime.evaluate', { expression });
+    const { listeners } = await cdp.send('DOMDebugger.getEventListeners', { objectId: result.objectId! });
+    return listeners.map((l) => l.type).sort();
+  };
+  const out = { canvas: await on('window.__soakCanvas'), document: await on('document'), window: await on('window') };
   await cdp.detach();
-  return listeners.map((l) => l.type).sort();
+  return out;
 }
 
 for (const isolated of [true, false]) {
@@ -209,7 +213,7 @@ for (const isolated of [true, false]) {
       w.__soakCanvas = canvas;
       w.__soakMesh = new Uint8Array(await (await fetch(mesh)).arrayBuffer());
     }, MESH);
-    const listenersBefore = await canvasListeners(page);
+    const listenersBefore = await listeners(page);
     await page.evaluate((size) => {
       const w = window as unknown as Record<string, unknown> & {
         __soak: { createViewer: (c: HTMLCanvasElement, o: object) => unknown };
@@ -268,7 +272,7 @@ for (const isolated of [true, false]) {
       );
 
     // The viewer's interaction listens on the canvas (so "none left" below means something).
-    expect((await canvasListeners(page)).length).toBeGreaterThan(listenersBefore.length);
+    expect((await listeners(page)).canvas.length).toBeGreaterThan(listenersBefore.canvas.length);
     const t0 = Date.now();
     const step = (what: string) =>
       process.env.ZSWEEP_SOAK_DEBUG && console.log(`${((Date.now() - t0) / 1000).toFixed(1)} s: ${what}`);
@@ -318,10 +322,11 @@ for (const isolated of [true, false]) {
     expect(Math.max(...rest.peaks), "the core's peakMemoryBytes").toBeLessThanOrEqual(Math.max(...first.peaks, ...half.peaks));
     expect(workers.live.size, 'workers while the viewer lives').toBe(started);
 
-    // Dispose: every worker goes (the viewer's and its pool), the canvas keeps no listener.
+    // Dispose: every worker goes (the viewer's and its pool); the canvas, document and window
+    // have the listeners they had before the viewer.
     await page.evaluate(() => (window as unknown as { __soakViewer: { dispose: () => void } }).__soakViewer.dispose());
     await expect.poll(() => workers.live.size, { timeout: 10_000 }).toBe(0);
-    expect(await canvasListeners(page)).toEqual(listenersBefore);
+    expect(await listeners(page)).toEqual(listenersBefore);
     const afterDispose = await page.evaluate(() =>
       (window as unknown as { __soakViewer: { render: () => Promise<unknown> } }).__soakViewer.render().then(
         () => 'rendered',
