@@ -1,6 +1,7 @@
-// ESLint (flat config) for the TypeScript and JavaScript sources: eslint's recommended rules
-// and typescript-eslint's strict set (no type information: it parses with typescript 6 from
-// the tools/lint workspace, see its package.json, and tsc 7 does the type checking).
+// ESLint (flat config) for the TypeScript and JavaScript sources: eslint's recommended rules,
+// typescript-eslint's strict set, and three rules on promises that need type information
+// (typescript-eslint runs typescript 6 from the tools/lint workspace, see its package.json;
+// tsc 7 does the type checking proper).
 // Formatting is prettier's (`npm run lint` runs both).
 import { globals, js, tseslint } from 'zsweep-lint';
 
@@ -38,6 +39,18 @@ export default tseslint.config(
       eqeqeq: ['error', 'always', { null: 'ignore' }],
       'no-var': 'error',
       'prefer-const': 'error',
+    },
+  },
+  // With type information (typescript 6's checker over tsconfig.json): promises that are
+  // neither awaited nor handed on, and promises where a callback's return is ignored, lose
+  // their errors.
+  {
+    files: ['web/**/*.ts', 'tests/**/*.ts'],
+    languageOptions: { parserOptions: { projectService: true, tsconfigRootDir: import.meta.dirname } },
+    rules: {
+      '@typescript-eslint/no-floating-promises': 'error',
+      '@typescript-eslint/no-misused-promises': 'error',
+      '@typescript-eslint/await-thenable': 'error',
     },
   },
   // Browser code: the viewer, widgets, demo and the workers; and the Node scripts whose

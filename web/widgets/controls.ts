@@ -229,7 +229,8 @@ export class TransferFunctionFileControls implements Widget {
     this.input.accept = '.json,application/json';
     this.input.className = 'zs-visually-hidden';
     this.input.id = uid('zs-tf-load');
-    this.input.addEventListener('change', async () => {
+    // Every failure is handed to onError, so the listener need not wait for the promise.
+    const loadChosen = async () => {
       const file = this.input.files?.[0];
       this.input.value = '';
       if (!file) return;
@@ -239,7 +240,8 @@ export class TransferFunctionFileControls implements Widget {
         const e = err instanceof ZSweepError ? err : new ZSweepError('INVALID_TRANSFER_FUNCTION', String(err));
         opts.onError?.(e);
       }
-    });
+    };
+    this.input.addEventListener('change', () => void loadChosen());
     const load = document.createElement('label');
     load.htmlFor = this.input.id;
     load.className = 'zs-button';
