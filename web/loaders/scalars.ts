@@ -6,8 +6,10 @@
  * used by a point and a cell array gets " (point)" / " (cell)" appended to each label.
  * Default: the first one-component point array, else the magnitude of the first vector point
  * array, else the first cell array (averaged to points), else a constant 0 (reported).
- * Cell data is averaged to points as ParaView's Cell Data to Point Data does; derived points
- * (centroids, face centres) get the weighted mean of their file points.
+ * Cell data is averaged to points as ParaView's Cell Data to Point Data does: the mean over the
+ * file cells around a point, each counted once. Derived points (centroids, face centres) get,
+ * of point data, the weighted mean of their file points; of cell data, the mean over the file
+ * cells around them too (a centroid: its cell's value).
  */
 import { ZSweepError } from '../core/errors';
 import type { LinearCells } from './cells';
@@ -177,14 +179,21 @@ export function computeScalars(arrays: ScalarArrayInfo[], wanted: string | undef
     const v = tupleValues(array.read(), ncomp, component, ctx.nFileCells, label);
     const sum = new Float64Array(ctx.npoints);
     const cnt = new Uint32Array(ctx.npoints);
+    // Each file cell counts once per point, however many pieces it became (ParaView counts
+    // file cells). A cell's pieces are contiguous, so the last cell seen at a point suffices.
+    const last = new Int32Array(ctx.npoints).fill(-1);
     const conn = lin.connectivity;
     const starts = vertexStarts(lin.cellTypes);
     for (let c = 0; c < lin.cellTypes.length; c++) {
-      const x = v[lin.sourceCell[c]];
-      if (!Number.isFinite(x)) throw new ZSweepError('INVALID_MESH', `cell scalar '${label}' at cell ${lin.sourceCell[c]} is ${x}`);
+      const src = lin.sourceCell[c];
+      const x = v[src];
+      if (!Number.isFinite(x)) throw new ZSweepError('INVALID_MESH', `cell scalar '${label}' at cell ${src} is ${x}`);
       for (let w = starts[c]; w < starts[c + 1]; w++) {
-        sum[conn[w]] += x;
-        cnt[conn[w]]++;
+        const q = conn[w];
+        if (last[q] === src) continue;
+        last[q] = src;
+        sum[q] += x;
+        cnt[q]++;
       }
     }
     for (let i = 0; i < ctx.npoints; i++) if (cnt[i] > 0) values[i] = toFloat32(sum[i] / cnt[i], label, `point ${i} (averaged)`);
