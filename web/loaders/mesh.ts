@@ -157,7 +157,7 @@ function checkStructure(p: ParsedMesh, nFilePoints: number): void {
 
 /**
  * Positions of the file points followed by the derived points some cell uses. File points
- * keep their ids (and stay in the bounds) unless `dropUnused`: then only used ones remain.
+ * keep their ids unless `dropUnused`: then only used ones remain.
  */
 function compactPoints(
   filePoints: Float64Array,
@@ -242,19 +242,22 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
   conversions.push(...scalar.conversions);
   const scalars = scalar.values;
 
+  // Points no rendered cell uses keep their ids but are ignored: they set neither the bounds
+  // nor the scalar range (a stray point, a hidden cell's, one a cell-data mean left at 0).
+  const rendered = new Uint8Array(used);
+  for (let i = 0; i < lin.connectivity.length; i++) rendered[lin.connectivity[i]] = 1;
   let smin = Infinity;
   let smax = -Infinity;
+  const bounds: MeshData['bounds'] = [Infinity, -Infinity, Infinity, -Infinity, Infinity, -Infinity];
   for (let i = 0; i < used; i++) {
+    if (!rendered[i]) continue;
     const v = scalars[i];
     if (v < smin) smin = v;
     if (v > smax) smax = v;
-  }
-  const bounds: MeshData['bounds'] = [Infinity, -Infinity, Infinity, -Infinity, Infinity, -Infinity];
-  for (let i = 0; i < used; i++) {
     for (let a = 0; a < 3; a++) {
-      const v = points[3 * i + a];
-      if (v < bounds[2 * a]) bounds[2 * a] = v;
-      if (v > bounds[2 * a + 1]) bounds[2 * a + 1] = v;
+      const x = points[3 * i + a];
+      if (x < bounds[2 * a]) bounds[2 * a] = x;
+      if (x > bounds[2 * a + 1]) bounds[2 * a + 1] = x;
     }
   }
 
