@@ -187,7 +187,6 @@ export function parseArgs(argv: string[]): CliArgs {
   if (Math.abs(rotate) > 360) throw new UsageError(`--rotate must be between -360 and 360 degrees, got ${value('--rotate')}`);
   if (given.has('--rotate') && !given.has('--frames')) throw new UsageError('--rotate needs --frames N (N > 1) to have an effect');
   const stats = path('--stats');
-  if (stats !== undefined && stats === out) throw new UsageError('--stats and --out name the same file');
   return {
     command,
     ...mesh,

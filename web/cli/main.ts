@@ -12,7 +12,7 @@ import { USAGE, UsageError, parseArgs } from './args';
 import type { RenderArgs } from './args';
 import { formatInfo, infoJson } from './info';
 import { CliError, inputError, readJson, readMesh } from './input';
-import { checkOutput, writeAll } from './output';
+import { checkDistinct, checkOutput, writeAll } from './output';
 
 export { rotateCamera };
 
@@ -86,7 +86,10 @@ function defaults(args: RenderArgs, mesh: MeshData, given: { tf?: TransferFuncti
 
 async function render(args: RenderArgs, io: Io): Promise<void> {
   await checkOutput('--out', args.out);
-  if (args.stats) await checkOutput('--stats', args.stats);
+  if (args.stats) {
+    await checkOutput('--stats', args.stats);
+    await checkDistinct(['--out', args.out], ['--stats', args.stats]);
+  }
   const scene = await readScene(args);
   const mesh = await readMesh(args);
   warn(io, mesh.report.warnings);

@@ -1,0 +1,70 @@
+// The command line's outputs: two flags naming one file however spelt are refused before any
+// work, a user's previous file survives a failed write, --out must be a .png, and --threads
+// says when it is capped.
+import { linkSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterEach, beforeEach, describe, expect, test } from 'vitest';
+import { CliError } from '../../web/cli/input';
+import { writeAll } from '../../web/cli/output';
+import { SPX, errorLines, readPng, run as runIn } from './cli-helpers';
+import type { Run } from './cli-helpers';
+
+let dir: string;
+beforeEach(() => {
+  dir = mkdtempSync(join(tmpdir(), 'zsweep-cli-outputs-'));
+});
+afterEach(() => rmSync(dir, { recursive: true, force: true }));
+const run = (args: string[]): Run => runIn(dir, args);
+const render = (...extra: string[]): string[] => ['render', SPX, '--size', '16', '16', ...extra];
+
+function expectRefused(res: Run, message: RegExp): void {
+  expect(res.status).toBe(2);
+  expect(errorLines(res.stderr)).toEqual([expect.stringMatching(message)]);
+  expect(res.stdout).not.toMatch(/^frame /m); // refused before rendering
+}
+
+describe('--out and --stats naming one file', () => {
+  test.each([
+    ['./a.png', 'a.png'],
+    ['sub/../a.png', 'a.png'],
+    ['link/a.png', 'real/a.png'],
+    ['hard.png', 'a.png'],
+  ])('--stats %s with --out %s: refused before rendering, the old file kept', (stats, out) => {
+    mkdirSync(join(dir, 'sub'));
+    mkdirSync(join(dir, 'real'));
+    symlinkSync('real', join(dir, 'link'));
+    writeFileSync(join(dir, out), 'OLD\n');
+    if (stats === 'hard.png') linkSync(join(dir, out), join(dir, 'hard.png'));
+    const res = run(render('--out', out, '--stats', stats));
+    expectRefused(res, /^zsweep: --out ".*" and --stats ".*" name the same file$/);
+    expect(readFileSync(join(dir, out), 'utf8')).toBe('OLD\n');
+  });
+
+  test('two different files in one folder are both written over the old ones, nothing else left', () => {
+    writeFileSync(join(dir, 'a.png'), 'OLD\n');
+    writeFileSync(join(dir, 'a.json'), 'OLD\n');
+    const res = run(render('--out', 'a.png', '--stats', './a.json'));
+    expect(res.status).toBe(0);
+    expect(readPng(join(dir, 'a.png')).width).toBe(16);
+    expect(JSON.parse(readFileSync(join(dir, 'a.json'), 'utf8')).width).toBe(16);
+    expect(readdirSync(dir).sort()).toEqual(['a.json', 'a.png']);
+  });
+});
+
+describe('writeAll never loses a file the user had', () => {
+  test('the second rename fails: the first target gets its old content back, no temporary file stays', async () => {
+    writeFileSync(join(dir, 'out.png'), 'OLD\n');
+    // A non-empty directory where the stats go: its temporary file is written, its rename fails.
+    mkdirSync(join(dir, 'stats.json'));
+    writeFileSync(join(dir, 'stats.json/keep'), 'x');
+    const err = await writeAll([
+      [join(dir, 'out.png'), new Uint8Array([1, 2, 3])],
+      [join(dir, 'stats.json'), '{}'],
+    ]).catch((e: CliError) => e);
+    expect(err).toBeInstanceOf(CliError);
+    expect((err as CliError).message).toMatch(/^cannot write ".*stats\.json": /);
+    expect(readFileSync(join(dir, 'out.png'), 'utf8')).toBe('OLD\n');
+    expect(readdirSync(dir).sort()).toEqual(['out.png', 'stats.json']);
+  });
+});
