@@ -54,8 +54,9 @@ function check(m: RandomMesh, bytes: Uint8Array, what: string, pointsAsFloat32 =
   expectSameArray(d.scalars, m.scalars, `${what} scalars`);
   expectSameArray(d.cellTypes, m.types, `${what} cellTypes`);
   expectSameArray(d.connectivity, m.cells.flat(), `${what} connectivity`);
-  // === so that the sign of a zero bound does not matter
-  expect(d.scalarRange[0] === Math.min(...m.scalars) && d.scalarRange[1] === Math.max(...m.scalars), `${what} range`).toBe(true);
+  // Over the points the cells use (others are ignored); === so that the sign of a zero bound does not matter
+  const used = [...new Set(m.cells.flat())].map((i) => m.scalars[i]);
+  expect(d.scalarRange[0] === Math.min(...used) && d.scalarRange[1] === Math.max(...used), `${what} range`).toBe(true);
   expect(d.report.cells).toBe(m.cells.length);
 }
 

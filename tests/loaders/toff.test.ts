@@ -65,7 +65,8 @@ describe('TOFF: layout variants', () => {
       expect(Array.from(m.scalars)).toEqual([1, 2, 3, 4, 5, 6]);
       expect(Array.from(m.connectivity)).toEqual([0, 1, 2, 3]);
     }
-    expect(a.scalarRange).toEqual([1, 6]);
+    // Points 4 and 5 (values 5, 6) are in no cell: ignored by the range.
+    expect(a.scalarRange).toEqual([1, 4]);
     expect(a.bounds).toEqual([0, 1, 0, 1, 0, 1]);
   });
 
