@@ -2,7 +2,8 @@
 // relative to that file (not to the working directory), through the same size-limited
 // reader; a missing or endless piece is one line naming it. Files: vtk 9.7.2's writers
 // (public/data/gen/make_demo_data.py).
-import { cpSync, mkdirSync, mkdtempSync, readFileSync, rmSync, symlinkSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { cpSync, mkdirSync, mkdtempSync, readFileSync, rmSync, symlinkSync, truncateSync, writeFileSync } from 'node:fs';
 import { readFile } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
@@ -78,14 +79,38 @@ describe('a collection\'s bad files: one line naming the file, exit 2', () => {
     expect(res.stderr.trim()).toBe("zsweep: p/block.pvtu: 'block_1.vtu', named by 'block.pvtu', cannot be read: no such file");
   });
 
-  test('an endless piece (/dev/zero) stops at the limit, which counts the mesh and its files together', () => {
+  test('the limit counts the mesh and its files together (a sparse 2 MB piece, 1 MB limit)', () => {
     const file = partial();
-    symlinkSync('/dev/zero', join(dir, 'p/block_1.vtu'));
+    writeFileSync(join(dir, 'p/block_1.vtu'), ''), truncateSync(join(dir, 'p/block_1.vtu'), 2_000_000);
     const res = run(['render', file, '--out', 'o.png', '--max-input-bytes', '1000000']);
     expect(res.status).toBe(2);
     expect(res.stderr.trim()).toBe(
       "zsweep: p/block.pvtu: 'block_1.vtu': the mesh and the files it names have more than 1000000 bytes, the input limit (--max-input-bytes raises it)",
     );
+  });
+
+  // Opening a FIFO blocks until a writer comes; a device never ends. Only MESH may be a stream.
+  test.each([
+    ['a FIFO', () => execFileSync('mkfifo', [join(dir, 'p/block_1.vtu')]), 'is a pipe (FIFO), not a regular file'],
+    ['/dev/stdin', () => symlinkSync('/dev/stdin', join(dir, 'p/block_1.vtu')), /is a (pipe \(FIFO\)|device|socket), not a regular file/],
+    ['/dev/zero', () => symlinkSync('/dev/zero', join(dir, 'p/block_1.vtu')), 'is a device, not a regular file'],
+  ])('a piece that is %s: refused at once, naming it', (_name, make, reason) => {
+    const file = partial();
+    make();
+    const res = runIn(dir, ['info', file], { timeoutMs: 10_000 });
+    expect(res.status).toBe(2);
+    const prefix = "zsweep: p/block.pvtu: 'block_1.vtu', named by 'block.pvtu', cannot be read: ";
+    expect(res.stderr.trim().startsWith(prefix)).toBe(true);
+    expect(res.stderr.trim().slice(prefix.length)).toMatch(reason);
+  });
+
+  test('a .vtm naming a FIFO: refused, the FIFO never opened for reading', () => {
+    cpSync(PIECES, join(dir, 'sub'), { recursive: true });
+    rmSync(join(dir, 'sub/blocks/blocks_1.vtu'));
+    execFileSync('mkfifo', [join(dir, 'sub/blocks/blocks_1.vtu')]);
+    const res = runIn(dir, ['info', 'sub/blocks.vtm'], { timeoutMs: 10_000 });
+    expect(res.status).toBe(2);
+    expect(errorLines(res.stderr)).toEqual([expect.stringMatching(/^zsweep: sub\/blocks\.vtm: .*blocks_1\.vtu.*is a pipe \(FIFO\), not a regular file$/)]);
   });
 
   test('a time step the .pvd does not have', async () => {

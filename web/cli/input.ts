@@ -4,7 +4,8 @@
  * the limit, so memory stays bounded by the limit. Meshes and the files a collection names
  * go through openMesh (web/loaders) with the same reader.
  */
-import { open } from 'node:fs/promises';
+import { constants } from 'node:fs';
+import { open, stat } from 'node:fs/promises';
 import { dirname, isAbsolute, resolve } from 'node:path';
 import { ZSweepError } from '../core/errors';
 import type { MeshData } from '../core/types';
@@ -51,20 +52,35 @@ function limitText(limit: number): string {
   return `more than ${limit} bytes, the input limit (--max-input-bytes raises it)`;
 }
 
+/** What a file that is not a regular one is, as a phrase. */
+function kind(st: { isDirectory(): boolean; isFIFO(): boolean; isSocket(): boolean; isCharacterDevice(): boolean; isBlockDevice(): boolean }): string {
+  if (st.isDirectory()) return 'is a directory';
+  if (st.isFIFO()) return 'is a pipe (FIFO), not a regular file';
+  if (st.isSocket()) return 'is a socket, not a regular file';
+  return 'is a device, not a regular file';
+}
+
 /**
  * Reads a file whole, at most `limit` bytes; more is a ReadFailure (status 2) naming `label`. A
- * regular file is read into one buffer of its size; a stream in 1 MiB chunks.
+ * regular file is read into one buffer of its size; a stream in 1 MiB chunks. `regularOnly`
+ * (the files a collection names): anything else is refused before it is opened, and the open
+ * does not block, since opening a FIFO waits for a writer that may never come.
  */
-export async function readLimited(label: string, path: string, limit: number): Promise<Buffer> {
+export async function readLimited(label: string, path: string, limit: number, regularOnly = false): Promise<Buffer> {
   let fh;
   try {
-    fh = await open(path, 'r');
+    if (regularOnly) {
+      const st = await stat(path);
+      if (!st.isFile()) throw new ReadFailure(label, kind(st));
+    }
+    fh = await open(path, regularOnly ? constants.O_RDONLY | constants.O_NONBLOCK : 'r');
   } catch (e) {
+    if (e instanceof CliError) throw e;
     throw new ReadFailure(label, why(e));
   }
   try {
     const st = await fh.stat();
-    if (st.isDirectory()) throw new ReadFailure(label, 'is a directory');
+    if (st.isDirectory() || (regularOnly && !st.isFile())) throw new ReadFailure(label, kind(st));
     if (st.isFile() && st.size > limit) throw new ReadFailure(label, `${limitText(limit)}; the file has ${st.size}`, true);
     // One byte more than expected tells a file that grows from one read to its end.
     let buf = Buffer.allocUnsafe(st.isFile() ? st.size + 1 : Math.min(CHUNK, limit + 1));
@@ -145,7 +161,7 @@ export async function readMesh(args: MeshArgs, extra: { arrayRanges?: boolean } 
     const path = isAbsolute(ref) ? ref : resolve(folder, ref);
     let b: Buffer;
     try {
-      b = await readLimited(`'${ref}'`, path, limit - total);
+      b = await readLimited(`'${ref}'`, path, limit - total, true);
     } catch (e) {
       // The limit holds for the mesh and its files together; openMesh names a file it cannot read.
       if (e instanceof ReadFailure && e.tooLarge) {
