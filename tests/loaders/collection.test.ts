@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import type { MeshData } from '../../web/core/types';
-import { loadMesh, openMesh, referencedFiles } from '../../web/loaders/index';
+import { loadMesh, MESH_FILE_ACCEPT, openMesh, referencedFiles } from '../../web/loaders/index';
 import type { LoadMeshOptions } from '../../web/loaders/index';
 import { enc, expectZError, FIXTURES } from './helpers';
 
@@ -187,7 +187,7 @@ describe('a .vtm block zsweep does not read', () => {
     const m = loadMesh(vtm, { fileName: 'm.vtm', related: new Map([['s.vtp', vtp], ['v.vtu', tetVtu(0, { U: [1, 2, 3, 4] })]]) });
     expect(m.report.blocks).toEqual(['volume']);
     expect(m.report.cells).toBe(1);
-    expect(m.report.warnings).toEqual([`block 'surface' (s.vtp) left out: VTU: VTKFile type "PolyData" is not supported; expected UnstructuredGrid`]);
+    expect(m.report.warnings).toEqual([`block 'surface' (s.vtp) left out: PolyData (surfaces) files are not read: zsweep renders volumes (zsweep reads: ${MESH_FILE_ACCEPT.split(',').join(' ')})`]);
   });
 });
 
@@ -217,18 +217,152 @@ describe('merging more kinds of parts', () => {
   });
 });
 
+/** A related map counting how often each file is asked for (once per parse: openNamed caches). */
+class CountingMap extends Map<string, Uint8Array> {
+  readonly asked = new Map<string, number>();
+  override get(key: string): Uint8Array | undefined {
+    this.asked.set(key, (this.asked.get(key) ?? 0) + 1);
+    return super.get(key);
+  }
+}
+
+const vtmOf = (files: string[]) =>
+  enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${files.map((f, i) => `<DataSet index="${i}" name="b${i}" file="${f}"/>`).join('')}</vtkMultiBlockDataSet></VTKFile>`);
+
+/** root.vtm names the 8 files of level 1, each of which names all 8 of the next, down to 8 .vtu at `depth`. */
+function nestedVtm(depth: number): CountingMap {
+  const related = new CountingMap();
+  const level = (d: number) => [0, 1, 2, 3, 4, 5, 6, 7].map((k) => (d === depth ? `l${d}_${k}.vtu` : `l${d}_${k}.vtm`));
+  related.set('root.vtm', vtmOf(level(1)));
+  for (let d = 1; d <= depth; d++) {
+    level(d).forEach((f, k) => related.set(f, d === depth ? tetVtu(k, { U: [1, 2, 3, 4] }) : vtmOf(level(d + 1))));
+  }
+  return related;
+}
+
 describe('amplification', () => {
-  it('a .pvtu naming one file 20,000 times is refused, not parsed 20,000 times', () => {
+  it('a .pvtu naming one file 20,000 times is refused, the file parsed once', () => {
     const pvtu = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${'<Piece Source="a.vtu"/>'.repeat(20000)}</PUnstructuredGrid></VTKFile>`);
+    const related = new CountingMap([['a.vtu', bytesOf('wavelet_tets.vtu')]]);
     const t0 = performance.now();
-    expectZError(() => loadMesh(pvtu, { fileName: 'amp.pvtu', related: new Map([['a.vtu', bytesOf('wavelet_tets.vtu')]]) }), 'INVALID_MESH', 'amp.pvtu: the file names 20000 pieces, more than zsweep merges (10000)');
+    expectZError(() => loadMesh(pvtu, { fileName: 'amp.pvtu', related }), 'INVALID_MESH', 'amp.pvtu: the file names 20000 pieces, more than zsweep merges (10000)');
     console.log(`[bench] 20,000 references to one file refused in ${(performance.now() - t0).toFixed(0)} ms`);
+    expect(related.asked.get('a.vtu')).toBe(1);
   });
 
   it('a file named by several blocks is parsed once and merged as often', () => {
-    const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${[0, 1, 2].map((i) => `<DataSet index="${i}" name="b${i}" file="a.vtu"/>`).join('')}</vtkMultiBlockDataSet></VTKFile>`);
-    const m = loadMesh(vtm, { fileName: 'same.vtm', related: new Map([['a.vtu', tetVtu(0, { U: [1, 2, 3, 4] })]]) });
+    const related = new CountingMap([['a.vtu', tetVtu(0, { U: [1, 2, 3, 4] })]]);
+    const m = loadMesh(vtmOf(['a.vtu', 'a.vtu', 'a.vtu']), { fileName: 'same.vtm', related });
     expect(m.report.blocks).toEqual(['b0', 'b1', 'b2']);
     expect(Array.from(m.scalars)).toEqual([1, 2, 3, 4, 1, 2, 3, 4, 1, 2, 3, 4]);
+    expect(related.asked.get('a.vtu')).toBe(1);
+  });
+
+  it('nested collections naming the same files parse each file once in the whole load (was 8^(depth-1) times)', () => {
+    const related = nestedVtm(4); // 8^4 = 4096 tetras, 33 files
+    const m = loadMesh(related.get('root.vtm')!, { fileName: 'root.vtm', related });
+    expect(m.report.cells).toBe(4096);
+    expect(related.asked.size).toBe(33);
+    for (const [f, n] of related.asked) expect(n, f).toBe(1);
+  });
+
+  it('nested collections expanding past 10,000 parts are refused before merging (8^7: was 21 s, 870 MB)', () => {
+    const related = nestedVtm(7);
+    const t0 = performance.now();
+    expectZError(
+      () => loadMesh(related.get('root.vtm')!, { fileName: 'root.vtm', related }),
+      'INVALID_MESH',
+      /expands to 32768 parts \(its 8 blocks through the files they name, a file named several times counting each time\), more than zsweep merges \(10000\)$/,
+    );
+    console.log(`[bench] 8^7 nested blocks refused in ${(performance.now() - t0).toFixed(0)} ms`);
+    for (const [f, n] of related.asked) expect(n, f).toBe(1);
+  });
+
+  it('a file whose parts are collections counts their parts: 2 pieces of 6,000 each are refused', () => {
+    const inner = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${'<Piece Source="a.vtu"/>'.repeat(6000)}</PUnstructuredGrid></VTKFile>`);
+    const related = new Map([['in.pvtu', inner], ['a.vtu', tetVtu(0, {})]]);
+    expectZError(() => loadMesh(vtmOf(['in.pvtu', 'in.pvtu']), { fileName: 'two.vtm', related }), 'INVALID_MESH', 'two.vtm: the file expands to 12000 parts (its 2 blocks');
+  });
+});
+
+describe('deep and wide collections (fix round)', () => {
+  it('6,000 nested <Block>s are a PARSE_ERROR naming the depth limit, not a stack overflow', () => {
+    const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${'<Block>'.repeat(6000)}<DataSet index="0" file="a.vtu"/>${'</Block>'.repeat(6000)}</vtkMultiBlockDataSet></VTKFile>`);
+    expectZError(() => loadMesh(vtm, { fileName: 'deep.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) }), 'PARSE_ERROR', /^deep\.vtm: VTM line 1: elements nest more than 256 deep \(<Block>\)$/);
+  });
+
+  it('blocks nested 250 deep still load, with their path', () => {
+    const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${'<Block name="n">'.repeat(250)}<DataSet index="0" name="d" file="a.vtu"/>${'</Block>'.repeat(250)}</vtkMultiBlockDataSet></VTKFile>`);
+    const m = loadMesh(vtm, { fileName: 'deep.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) });
+    expect(m.report.blocks).toEqual([`${'n/'.repeat(250)}d`]);
+  });
+
+  it('8,000 pieces each with its own array: 12 warnings, linear (was 4.0 s, 371 MB, 8,001 warnings)', () => {
+    const n = 8000;
+    const related = new Map<string, Uint8Array>();
+    for (let i = 0; i < n; i++) related.set(`p${i}.vtu`, tetVtu(i, { [`A${i}`]: [1, 2, 3, 4] }));
+    const pvtu = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${[...related.keys()].map((f) => `<Piece Source="${f}"/>`).join('')}</PUnstructuredGrid></VTKFile>`);
+    const t0 = performance.now();
+    const m = loadMesh(pvtu, { fileName: 'wide.pvtu', related });
+    console.log(`[bench] 8,000 pieces with 8,000 array names merged in ${(performance.now() - t0).toFixed(0)} ms`);
+    expect(m.report.cells).toBe(n);
+    const w = m.report.warnings;
+    expect(w).toHaveLength(12);
+    expect(w[0]).toBe("the point array 'A0' is left out: it is missing from 7999 of 8000 parts ('p1.vtu', 'p2.vtu', 'p3.vtu', 'p4.vtu', 'p5.vtu', 'p6.vtu', 'p7.vtu', 'p8.vtu', 'p9.vtu', 'p10.vtu' and 7989 more)");
+    expect(w[9]).toMatch(/^the point array 'A9' is left out: it is missing from 7999 of 8000 parts \('p0\.vtu', 'p1\.vtu', .*'p8\.vtu', 'p10\.vtu' and 7989 more\)$/);
+    expect(w[10]).toBe('7990 more arrays are left out: each is missing from some of the 8000 parts or has different component counts');
+    expect(w[11]).toBe('no array is present in every piece (8000 pieces): the mesh renders with the constant scalar 0, so the transfer function shows its shape');
+  });
+
+  it('an array asked for is named in the error even past the first 10 left out', () => {
+    const related = new Map<string, Uint8Array>();
+    for (let i = 0; i < 20; i++) related.set(`p${i}.vtu`, tetVtu(i, { [`A${i}`]: [1, 2, 3, 4] }));
+    const pvtu = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${[...related.keys()].map((f) => `<Piece Source="${f}"/>`).join('')}</PUnstructuredGrid></VTKFile>`);
+    expectZError(() => loadMesh(pvtu, { fileName: 'w.pvtu', related, scalar: 'A15' }), 'INVALID_ARGUMENT', "scalar 'A15': the point array 'A15' is missing from 19 of 20 parts");
+  });
+
+  it('blocks with different arrays end with a warning that none is in every block, not "the file has no data array"', () => {
+    const related = new Map([['a.vtu', tetVtu(0, { A: [1, 2, 3, 4] })], ['b.vtu', tetVtu(2, { B: [1, 2, 3, 4] })]]);
+    const m = loadMesh(vtmOf(['a.vtu', 'b.vtu']), { fileName: 'ab.vtm', related });
+    expect(m.report.warnings).toEqual([
+      "the point array 'A' is left out: it is missing from 1 of 2 parts ('b1')",
+      "the point array 'B' is left out: it is missing from 1 of 2 parts ('b0')",
+      'no array is present in every block (2 blocks): the mesh renders with the constant scalar 0, so the transfer function shows its shape',
+    ]);
+    expect(Array.from(m.scalars)).toEqual(new Array(8).fill(0));
+  });
+
+  it('blocks without any array keep the generic warning', () => {
+    const m = loadMesh(vtmOf(['a.vtu', 'a.vtu']), { fileName: 'none.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) });
+    expect(m.report.warnings).toEqual(['the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape']);
+  });
+});
+
+describe('errors inside a named file name it and the file naming it (fix round)', () => {
+  const pieces = ['wavelet_0.vtu', 'wavelet_1.vtu', 'wavelet_2.vtu'];
+  const truncated = () => {
+    const related = new Map(pieces.map((f) => [f, bytesOf(f)]));
+    const b = related.get('wavelet_1.vtu')!;
+    related.set('wavelet_1.vtu', b.subarray(0, Math.floor(b.length / 2)));
+    return related;
+  };
+
+  it('a truncated piece', () => {
+    const e = expectZError(() => loadMesh(bytesOf('wavelet.pvtu'), { fileName: 'wavelet.pvtu', related: truncated() }), 'PARSE_ERROR', /^wavelet\.pvtu: 'wavelet_1\.vtu' \(named by 'wavelet\.pvtu'\): VTU line \d+: /);
+    expect(e.message.match(/named by/g)).toHaveLength(1);
+  });
+
+  it('once, through nested collections, by the innermost file', () => {
+    const related = truncated();
+    related.set('sub/w.pvtu', bytesOf('wavelet.pvtu'));
+    for (const f of pieces) related.set(`sub/${f}`, related.get(f)!);
+    const e = expectZError(() => loadMesh(vtmOf(['sub/w.pvtu']), { fileName: 'top.vtm', related }), 'PARSE_ERROR', /^top\.vtm: 'sub\/wavelet_1\.vtu' \(named by 'sub\/w\.pvtu'\): VTU line \d+: /);
+    expect(e.message.match(/named by/g)).toHaveLength(1);
+  });
+
+  it('keeps the code: a piece of a kind not read is UNSUPPORTED_FORMAT', () => {
+    const pvtu = enc('<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid><Piece Source="s.vtu"/></PUnstructuredGrid></VTKFile>');
+    const surface = enc('<VTKFile type="PolyData"><PolyData><Piece NumberOfPoints="0" NumberOfPolys="0"/></PolyData></VTKFile>');
+    expectZError(() => loadMesh(pvtu, { fileName: 'p.pvtu', related: new Map([['s.vtu', surface]]) }), 'UNSUPPORTED_FORMAT', /^p\.pvtu: 's\.vtu' \(named by 'p\.pvtu'\): VTU: VTKFile type "PolyData"/);
   });
 });

@@ -23,7 +23,11 @@ export interface CollectionOptions {
   timeStep?: number;
   /** The scalar asked for: an array missing from some parts is then an error naming them. */
   scalar?: string;
-  /** Parses a file the collection names, by its path relative to the main file's folder. */
+  /**
+   * Parses a file the collection names, by its path relative to the main file's folder.
+   * The caller caches it for the whole load (index.ts): nested collections naming the same
+   * files must not parse them once per naming.
+   */
   open: (path: string) => ParsedMesh;
 }
 
@@ -33,45 +37,73 @@ export interface Part {
   mesh: ParsedMesh;
 }
 
-/** Lists names for a message: at most 10, then how many more. */
-function listNames(names: string[]): string {
+/** Lists names for a message: at most 10, then how many more (of `total`). */
+function listNames(names: string[], total = names.length): string {
   const head = names.slice(0, 10).map((n) => `'${n}'`).join(', ');
-  return names.length > 10 ? `${head} and ${names.length - 10} more` : head;
+  return total > 10 ? `${head} and ${total - 10} more` : head;
 }
+
+/** The names of the first 11 parts not at the ascending indices `at` (for listNames). */
+function lackingNames(parts: { name: string }[], at: number[]): string[] {
+  const out: string[] = [];
+  for (let i = 0, k = 0; i < parts.length && out.length <= 10; i++) {
+    if (at[k] === i) k++;
+    else out.push(parts[i].name);
+  }
+  return out;
+}
+
+/** Arrays left out that get a warning each; the rest are counted in one more. */
+const MAX_LEFT_OUT_WARNINGS = 10;
+
+/** Starts the warning that no array is common to the parts (index.ts drops the generic "no data array" one after it). */
+export const NO_COMMON_ARRAY = 'no array is present in every ';
 
 /**
  * The arrays every part has (same name, association and component count), each as its
  * parts' infos in part order. Others are left out with a warning naming the parts that lack
- * them; if `wanted` names one, that is an INVALID_ARGUMENT error instead.
+ * them (the first 10 such arrays; then one warning counts the rest); if `wanted` names one,
+ * that is an INVALID_ARGUMENT error instead. Linear in the arrays listed.
  */
-export function commonArrays(parts: { name: string; arrays: ScalarArrayInfo[] }[], warnings: string[], wanted?: string): ScalarArrayInfo[][] {
-  const byKey = new Map<string, ScalarArrayInfo[]>();
-  const key = (a: ScalarArrayInfo) => `${a.association}\0${a.name}`;
+export function commonArrays(parts: { name: string; arrays: ScalarArrayInfo[] }[], warnings: string[], wanted?: string, kind = 'parts'): ScalarArrayInfo[][] {
+  // Per array: its infos and the (ascending) indices of the parts that have it.
+  const byKey = new Map<string, { infos: ScalarArrayInfo[]; at: number[] }>();
   parts.forEach((p, i) => {
     for (const a of p.arrays) {
-      let list = byKey.get(key(a));
-      if (!list) byKey.set(key(a), (list = new Array<ScalarArrayInfo>(parts.length)));
-      list[i] ??= a;
+      const k = `${a.association}\0${a.name}`;
+      let e = byKey.get(k);
+      if (!e) byKey.set(k, (e = { infos: [], at: [] }));
+      if (e.at[e.at.length - 1] !== i) {
+        e.infos.push(a);
+        e.at.push(i);
+      }
     }
   });
   const out: ScalarArrayInfo[][] = [];
-  for (const list of byKey.values()) {
-    const first = list.find((a) => a)!;
-    const label = `${first.association} array '${first.name}'`;
-    const lacking = parts.filter((_, i) => !list[i]).map((p) => p.name);
-    const ncomp = (a: ScalarArrayInfo) => a.components ?? 1;
-    const mixed = lacking.length === 0 && list.some((a) => ncomp(a) !== ncomp(first));
-    if (lacking.length === 0 && !mixed) {
-      out.push(list);
+  let leftOut = 0;
+  const ncomp = (a: ScalarArrayInfo) => a.components ?? 1;
+  for (const { infos, at } of byKey.values()) {
+    const first = infos[0];
+    const missing = parts.length - infos.length;
+    const mixed = missing === 0 && infos.some((a) => ncomp(a) !== ncomp(first));
+    if (missing === 0 && !mixed) {
+      out.push(infos);
       continue;
     }
+    const isWanted = wanted !== undefined && (wanted === first.name || wanted.startsWith(`${first.name} (`));
+    if (++leftOut > MAX_LEFT_OUT_WARNINGS && !isWanted) continue;
+    const label = `${first.association} array '${first.name}'`;
     const why = mixed
-      ? `has different component counts in different parts (${[...new Set(list.map(ncomp))].join(', ')})`
-      : `is missing from ${lacking.length} of ${parts.length} parts (${listNames(lacking)})`;
-    if (wanted !== undefined && (wanted === first.name || wanted.startsWith(`${first.name} (`))) {
-      throw new ZSweepError('INVALID_ARGUMENT', `scalar '${wanted}': the ${label} ${why}`);
-    }
+      ? `has different component counts in different parts (${[...new Set(infos.map(ncomp))].join(', ')})`
+      : `is missing from ${missing} of ${parts.length} parts (${listNames(lackingNames(parts, at), missing)})`;
+    if (isWanted) throw new ZSweepError('INVALID_ARGUMENT', `scalar '${wanted}': the ${label} ${why}`);
     warnings.push(`the ${label} is left out: it ${why}`);
+  }
+  if (leftOut > MAX_LEFT_OUT_WARNINGS) {
+    warnings.push(`${leftOut - MAX_LEFT_OUT_WARNINGS} more arrays are left out: each is missing from some of the ${parts.length} parts or has different component counts`);
+  }
+  if (out.length === 0 && byKey.size > 0) {
+    warnings.push(`${NO_COMMON_ARRAY}${kind.replace(/s$/, '')} (${parts.length} ${kind}): the mesh renders with the constant scalar 0, so the transfer function shows its shape`);
   }
   return out;
 }
@@ -103,10 +135,31 @@ function badPointId(m: ParsedMesh, name: string, c: number, i: number, pn: numbe
   throw new ZSweepError('INVALID_MESH', `${what} refers to point ${v} at vertex ${j}, but ${name} has ${pn} points (ids 0..${pn - 1})`);
 }
 
+/**
+ * How many files' meshes a merged mesh copies: a file named n times counts n times, through
+ * nested collections too (8 blocks each naming the same 8 files, 7 levels deep, is 8^7).
+ */
+const LEAVES = new WeakMap<ParsedMesh, number>();
+
+function leavesOf(m: ParsedMesh): number {
+  return LEAVES.get(m) ?? 1;
+}
+
+/** The parts' leaf count, refused past as many as openMesh reads files, before any copy. */
+function checkExpansion(meshes: ParsedMesh[], kind: string): number {
+  let n = 0;
+  for (const m of meshes) n += leavesOf(m);
+  // MAX_RELATED_FILES is read at call time: index.ts imports this module.
+  if (n > MAX_RELATED_FILES) {
+    const what = n === meshes.length ? `names ${n} ${kind}` : `expands to ${n} parts (its ${meshes.length} ${kind} through the files they name, a file named several times counting each time)`;
+    throw new ZSweepError('INVALID_MESH', `the file ${what}, more than zsweep merges (${MAX_RELATED_FILES})`);
+  }
+  return n;
+}
+
 /** Concatenates parts into one mesh: points and cells appended, point ids shifted by the points before. */
 export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'pieces' | 'blocks', wanted?: string): ParsedMesh {
-  // As many parts as openMesh reads files (read at call time: index.ts imports this module).
-  if (parts.length > MAX_RELATED_FILES) throw new ZSweepError('INVALID_MESH', `the file names ${parts.length} ${kind}, more than zsweep merges (${MAX_RELATED_FILES})`);
+  const leaves = checkExpansion(parts.map((p) => p.mesh), kind);
   let np = 0;
   let nc = 0;
   let nconn = 0;
@@ -166,9 +219,10 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     parts.map((p) => ({ name: p.name, arrays: p.mesh.arrays })),
     warnings,
     wanted,
+    kind,
   ).map((list) => ({ ...list[0], read: concatRead(list) }));
   conversions.push(`${parts.length} ${kind} merged into one mesh`);
-  return {
+  return withLeaves(leaves, {
     format,
     points,
     cellTypes,
@@ -180,7 +234,12 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     blocks: parts.map((p) => p.name),
     warnings,
     conversions,
-  };
+  });
+}
+
+function withLeaves(n: number, m: ParsedMesh): ParsedMesh {
+  LEAVES.set(m, n);
+  return m;
 }
 
 const PARALLEL: Record<'pvtu' | 'pvti' | 'pvts' | 'pvtr', { type: string; piece: 'vtu' | 'vti' | 'vts' | 'vtr' }> = {
@@ -295,15 +354,7 @@ export function parseCollection(bytes: Uint8Array, key: string, format: Collecti
   OPENING.add(key);
   try {
     const d = openDoc(bytes, format);
-    // A file named many times is parsed once (a small collection naming one file 10^5 times
-    // must not cost 10^5 parses); merging copies is bounded by mergeParts' size check.
-    const parsed = new Map<string, ParsedMesh>();
-    const open = (ref: string) => {
-      const path = resolveRelative(key, ref);
-      let m = parsed.get(path);
-      if (!m) parsed.set(path, (m = opts.open(path)));
-      return m;
-    };
+    const open = (ref: string) => opts.open(resolveRelative(key, ref));
     if (format === 'vtm') return parseVtm(d, open, opts.scalar);
     if (format === 'pvd') return parsePvd(d, open, opts);
     return parseParallel(d, format, open, opts.scalar);
@@ -319,8 +370,12 @@ function parseParallel(d: Doc, format: keyof typeof PARALLEL, open: (ref: string
   for (const m of meshes) {
     if (m.mesh.format !== want) throw new ZSweepError('PARSE_ERROR', `${d.label}: piece '${m.name}' is a .${m.mesh.format} file, but a .${format} names .${want} pieces`);
   }
-  if (want === 'vtu') return { ...mergeParts(meshes, format, 'pieces', wanted), format };
+  if (want === 'vtu') {
+    const merged = mergeParts(meshes, format, 'pieces', wanted);
+    return withLeaves(leavesOf(merged), { ...merged, format });
+  }
   // Structured pieces: one grid over the parallel file's WholeExtent.
+  const leaves = checkExpansion(meshes.map((m) => m.mesh), 'pieces');
   const pieces: GridPiece[] = [];
   for (const m of meshes) {
     const g = gridOf(m.mesh)!;
@@ -335,7 +390,7 @@ function parseParallel(d: Doc, format: keyof typeof PARALLEL, open: (ref: string
   };
   const mesh = assembleGrid(g, d.label, wanted);
   for (const m of meshes) for (const w of m.mesh.warnings) mesh.warnings.push(`${m.name}: ${w}`);
-  return { ...mesh, format, blocks: meshes.map((m) => m.name) };
+  return withLeaves(leaves, { ...mesh, format, blocks: meshes.map((m) => m.name) });
 }
 
 function parseVtm(d: Doc, open: (ref: string) => ParsedMesh, wanted?: string): ParsedMesh {
@@ -367,5 +422,5 @@ function parsePvd(d: Doc, open: (ref: string) => ParsedMesh, opts: CollectionOpt
   const parts = files.map((f) => ({ name: f.file, mesh: open(f.file) }));
   const mesh = parts.length === 1 ? parts[0].mesh : mergeParts(parts, 'pvd', 'blocks', opts.scalar);
   const timeSteps: TimeStepInfo[] = steps.map((s, k) => ({ index: k, time: s.time, file: s.files[0].file }));
-  return { ...mesh, format: 'pvd', timeSteps, timeStep: i };
+  return withLeaves(leavesOf(mesh), { ...mesh, format: 'pvd', timeSteps, timeStep: i });
 }

@@ -17,7 +17,7 @@
  */
 import { ZSweepError } from '../core/errors';
 import type { MeshData } from '../core/types';
-import { parseCollection, collectionReferences } from './collection';
+import { parseCollection, collectionReferences, NO_COMMON_ARRAY } from './collection';
 import type { CollectionFormat } from './collection';
 import { parseGmsh } from './gmsh';
 import { finalizeMesh } from './mesh';
@@ -86,7 +86,9 @@ function formatOfExtension(fileName: string): MeshFormat | undefined {
 /** The VTKFile type attribute's format, for an XML file without a known extension. */
 function sniffXmlType(bytes: Uint8Array): MeshFormat {
   const head = new TextDecoder('latin1').decode(bytes.subarray(0, Math.min(bytes.length, 4096)));
+  if (/<Xdmf[\s>/]/.test(head)) refuse('xdmf');
   const type = /<VTKFile[^>]*\btype\s*=\s*["']([A-Za-z]+)["']/.exec(head)?.[1];
+  if (type === 'PolyData' || type === 'PPolyData') refuse('polydata');
   const byType: Record<string, MeshFormat> = {
     UnstructuredGrid: 'vtu',
     ImageData: 'vti',
@@ -102,16 +104,62 @@ function sniffXmlType(bytes: Uint8Array): MeshFormat {
   return (type && byType[type]) || 'vtu';
 }
 
-/** Picks the format: from the file name's extension, else from the first bytes, else TOFF. */
+/**
+ * Formats users have (issue 13) that zsweep does not read, refused by name instead of failing
+ * as a TOFF or VTU parse: by extension, or by signature (netCDF "CDF\x01"/"CDF\x02", HDF5)
+ * or XML root (<Xdmf>, VTKFile PolyData) whatever the name.
+ */
+const NOT_READ = {
+  exodus: { exts: ['e', 'exo', 'ex2', 'g'], what: 'Exodus II files are not read yet' },
+  netcdf: { exts: ['nc', 'ncdf'], what: 'netCDF files are not read yet' },
+  hdf5: { exts: ['h5', 'hdf5', 'vtkhdf', 'hdf'], what: 'HDF5 files (including VTKHDF) are not read yet' },
+  xdmf: { exts: ['xdmf', 'xmf'], what: 'XDMF files are not read yet' },
+  polydata: { exts: ['vtp', 'pvtp'], what: 'PolyData (surfaces) files are not read: zsweep renders volumes' },
+} as const;
+
+function refuse(kind: keyof typeof NOT_READ): never {
+  const reads = Object.values(FORMATS)
+    .flat()
+    .map((e) => `.${e}`)
+    .join(' ');
+  throw new ZSweepError('UNSUPPORTED_FORMAT', `${NOT_READ[kind].what} (zsweep reads: ${reads})`);
+}
+
+/** A format zsweep does not read, from a signature no format it reads can start with. */
+function notReadBySignature(bytes: Uint8Array): keyof typeof NOT_READ | undefined {
+  if (startsWith(bytes, 0, 'CDF\x01') || startsWith(bytes, 0, 'CDF\x02') || startsWith(bytes, 0, 'CDF\x05')) {
+    // Exodus II is netCDF with its own dimensions (num_nodes, num_dim) in the header.
+    const head = new TextDecoder('latin1').decode(bytes.subarray(0, Math.min(bytes.length, 4096)));
+    return /num_nodes|num_dim|num_el_blk/.test(head) ? 'exodus' : 'netcdf';
+  }
+  if (startsWith(bytes, 0, '\x89HDF\r\n\x1a\n')) return 'hdf5';
+  return undefined;
+}
+
+function notReadByExtension(fileName: string): keyof typeof NOT_READ | undefined {
+  const ext = /\.([^./\\]+)$/.exec(fileName)?.[1]?.toLowerCase() ?? '';
+  for (const [k, v] of Object.entries(NOT_READ)) if ((v.exts as readonly string[]).includes(ext)) return k as keyof typeof NOT_READ;
+  return undefined;
+}
+
+/**
+ * Picks the format: from the file name's extension, else from the first bytes, else TOFF.
+ * A format zsweep does not read (NOT_READ) is an UNSUPPORTED_FORMAT error naming it.
+ */
 export function detectFormat(bytes: Uint8Array, fileName?: string): MeshFormat {
+  const bySignature = notReadBySignature(bytes);
+  // The name may say more (netCDF-4 Exodus is HDF5): a name zsweep does not read wins.
+  if (bySignature) refuse((fileName && notReadByExtension(fileName)) || bySignature);
   const byName = fileName ? formatOfExtension(fileName) : undefined;
   if (byName) return byName;
+  const notRead = fileName ? notReadByExtension(fileName) : undefined;
+  if (notRead) refuse(notRead);
   let p = 0;
   if (startsWith(bytes, 0, '\xef\xbb\xbf')) p = 3; // UTF-8 byte order mark
   if (startsWith(bytes, p, '# vtk DataFile')) return 'vtk';
   if (startsWith(bytes, p, '$MeshFormat')) return 'msh';
   while (p < bytes.length && (bytes[p] === 32 || bytes[p] === 9 || bytes[p] === 10 || bytes[p] === 13)) p++;
-  if (startsWith(bytes, p, '<?xml') || startsWith(bytes, p, '<VTKFile')) return sniffXmlType(bytes);
+  if (startsWith(bytes, p, '<?xml') || startsWith(bytes, p, '<VTKFile') || startsWith(bytes, p, '<Xdmf')) return sniffXmlType(bytes);
   return 'toff';
 }
 
@@ -148,8 +196,38 @@ export function baseName(path: string): string {
   return path.replace(/\\/g, '/').replace(/[?#].*$/, '').split('/').pop() ?? path;
 }
 
-/** Parses one file (a collection parses the files it names, from options.related). */
-export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat, options: LoadMeshOptions): ParsedMesh {
+/** Errors already naming the file they come from, so that outer collections do not name theirs too. */
+const NAMED_ERRORS = new WeakSet<ZSweepError>();
+
+/**
+ * A file a collection names, parsed once for the whole load (`parsed`, by path): nested
+ * collections naming the same files parse each once (they did once per naming: 8 files
+ * named by each of 8 at 7 levels were parsed 8^7 times). Its errors name it and its namer.
+ */
+function openNamed(path: string, key: string, options: LoadMeshOptions, parsed: Map<string, ParsedMesh>): ParsedMesh {
+  const done = parsed.get(path);
+  if (done) return done;
+  const b = options.related?.get(path);
+  if (!b) throw new ZSweepError('MISSING_FILE', `'${path}', named by '${key}', was not found`);
+  const format = detectFormat(b, path); // a format not read says so; the caller names the file
+  let m: ParsedMesh;
+  try {
+    m = parseMeshFile(b, path, format, options, parsed);
+  } catch (e) {
+    if (!(e instanceof ZSweepError) || NAMED_ERRORS.has(e) || e.code === 'MISSING_FILE') throw e;
+    const named = new ZSweepError(e.code, `'${path}' (named by '${key}'): ${e.message}`);
+    NAMED_ERRORS.add(named);
+    throw named;
+  }
+  parsed.set(path, m);
+  return m;
+}
+
+/**
+ * Parses one file (a collection parses the files it names, from options.related, through
+ * `parsed`: the files parsed so far in this load).
+ */
+export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat, options: LoadMeshOptions, parsed = new Map<string, ParsedMesh>()): ParsedMesh {
   switch (format) {
     case 'toff':
       return parseToff(bytes);
@@ -172,13 +250,7 @@ export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat
       return parseCollection(bytes, key, format, {
         timeStep: options.timeStep,
         scalar: options.scalar,
-        open: (path) => {
-          const b = options.related?.get(path);
-          if (!b) {
-            throw new ZSweepError('MISSING_FILE', `'${path}', named by '${key}', was not found`);
-          }
-          return parseMeshFile(b, path, detectFormat(b, path), options);
-        },
+        open: (path) => openNamed(path, key, options, parsed),
       });
     default:
       throw new ZSweepError(
@@ -207,6 +279,16 @@ function named(e: unknown, fileName: string | undefined): unknown {
   return new ZSweepError(e.code, `${fileName}: ${e.message}`);
 }
 
+/**
+ * Parts that have arrays but none in common end with collection.ts's warning saying so; the
+ * generic "the file has no data array" that scalars.ts adds after it would contradict it.
+ */
+function withoutContradiction(m: MeshData): MeshData {
+  const w = m.report.warnings;
+  if (w.some((x) => x.startsWith(NO_COMMON_ARRAY))) m.report.warnings = w.filter((x) => !x.startsWith('the file has no data array'));
+  return m;
+}
+
 /** Parses a mesh file's bytes into MeshData, validated (see the module comment). */
 export function loadMesh(data: ArrayBuffer | Uint8Array, opts?: LoadMeshOptions | null): MeshData {
   const options = checkOptions(opts);
@@ -214,7 +296,7 @@ export function loadMesh(data: ArrayBuffer | Uint8Array, opts?: LoadMeshOptions 
     const bytes = asBytes(data);
     const format = options.format ?? detectFormat(bytes, options.fileName);
     const key = baseName(options.fileName ?? `mesh.${FORMATS[format]?.[0] ?? format}`);
-    return finalizeMesh(parseMeshFile(bytes, key, format, options), options);
+    return withoutContradiction(finalizeMesh(parseMeshFile(bytes, key, format, options), options));
   } catch (e) {
     throw named(e, options.fileName);
   }
@@ -226,7 +308,13 @@ export function loadMesh(data: ArrayBuffer | Uint8Array, opts?: LoadMeshOptions 
  * relative to that folder (its base name for the main file).
  */
 export function referencedFiles(bytes: Uint8Array, key: string, options: LoadMeshOptions = {}): string[] {
-  const format = options.format && key === baseName(options.fileName ?? key) ? options.format : detectFormat(bytes, key);
+  let format: MeshFormat;
+  try {
+    format = options.format && key === baseName(options.fileName ?? key) ? options.format : detectFormat(bytes, key);
+  } catch (e) {
+    if (e instanceof ZSweepError && e.code === 'UNSUPPORTED_FORMAT') return []; // loadMesh refuses it (or leaves the block out)
+    throw e;
+  }
   if (!isCollection(format)) return [];
   return collectionReferences(bytes, key, format, { timeStep: options.timeStep }).map((r) => resolveRelative(key, r));
 }

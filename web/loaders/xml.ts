@@ -71,6 +71,12 @@ function isNameByte(c: number): boolean {
  */
 export const MAX_XML_NAME = 1024;
 export const MAX_XML_VALUE = 1 << 20;
+/**
+ * Deepest element nesting read: VTK files nest about 8 deep, .vtm blocks a few more. Deeper
+ * is refused, so that readers may recurse over the tree (6,000 nested <Block>s overflowed
+ * the stack of the .vtm walk).
+ */
+export const MAX_XML_DEPTH = 256;
 
 function isWs(c: number): boolean {
   return c === 32 || c === 10 || c === 13 || c === 9;
@@ -212,6 +218,7 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
     }
     p = q;
     if (selfClosing) continue;
+    if (stack.length >= MAX_XML_DEPTH) fail(`elements nest more than ${MAX_XML_DEPTH} deep (<${name}>)`, start);
     stack.push(el);
     if (name === 'AppendedData') {
       // Everything after the underscore is data, possibly raw binary: stop parsing here.
