@@ -60,11 +60,37 @@ export function imagePoints(
   return out;
 }
 
+/**
+ * Points a structured grid may have without the file holding data for them: an image's or a
+ * grid's points are implied by its header, so a tiny file could ask for billions. Past this, a
+ * grid may have one point per byte of its file (a grid with data arrays has at least that).
+ */
+export const MAX_EMPTY_GRID_POINTS = 2 ** 22;
+
 /** Largest point count a structured grid may have (the core's ids are 32-bit). */
 const MAX_GRID_POINTS = 2 ** 31;
 
+const parseError = (m: string): never => {
+  throw new ZSweepError('PARSE_ERROR', m);
+};
+
 /**
- * The cells of an nx x ny x nz point grid. `voxels`: axis-aligned (VTK 11, else 12). Grids
+ * The one size rule of structured grids (legacy and XML readers): at most
+ * max(MAX_EMPTY_GRID_POINTS, fileBytes) points, checked before anything of that size is
+ * allocated. `what` names the extent ("DIMENSIONS 2 x 3 x 4", "WholeExtent ..."). Returns the
+ * point count.
+ */
+export function checkGridSize(dims: [number, number, number], fileBytes: number, what: string, fail: (m: string) => never = parseError): number {
+  const n = dims[0] * dims[1] * dims[2];
+  if (n > Math.min(MAX_GRID_POINTS, Math.max(MAX_EMPTY_GRID_POINTS, fileBytes))) {
+    fail(`${what} make ${n} points, more than the file's ${fileBytes} bytes hold data for (a grid may have ${MAX_EMPTY_GRID_POINTS} points, or one per byte of its file)`);
+  }
+  return n;
+}
+
+/**
+ * The cells of an nx x ny x nz point grid (its size checked by checkGridSize). `voxels`:
+ * axis-aligned (VTK 11, else 12). Grids
  * with a single layer in an axis produce quads (9), and in two axes lines (3), so that the
  * loaders report them as lower-dimensional cells.
  */
@@ -72,9 +98,6 @@ export function gridCells(dims: [number, number, number], voxels: boolean, what:
   const [nx, ny, nz] = dims;
   for (const n of dims) {
     if (!Number.isInteger(n) || n < 1) throw new ZSweepError('PARSE_ERROR', `${what}: dimensions ${dims.join(' x ')} are not positive integers`);
-  }
-  if (nx * ny * nz > MAX_GRID_POINTS) {
-    throw new ZSweepError('INVALID_MESH', `${what}: a ${dims.join(' x ')} grid has more than ${MAX_GRID_POINTS} points`);
   }
   // Axes with more than one point layer; cells span those.
   const axes = [nx, ny, nz].map((n, a) => (n > 1 ? a : -1)).filter((a) => a >= 0);

@@ -21,7 +21,7 @@ import { ZSweepError } from '../core/errors';
 import { decodeArray, decodeFloat64, decodeIds, DTYPE_SIZE } from './binary';
 import type { BadId, DType } from './binary';
 import { checkCellTypeValue } from './celltypes';
-import { gridCells, hiddenGridCells, imagePoints, rectilinearPoints } from './grid';
+import { checkGridSize, gridCells, hiddenGridCells, imagePoints, rectilinearPoints } from './grid';
 import type { NumArray, ParsedMesh, ScalarArrayInfo } from './mesh';
 import { showToken, TextScanner } from './text';
 
@@ -290,12 +290,6 @@ type Dataset = (typeof DATASETS)[number];
 
 /** The name VTK gives the ghost (blanking) arrays; they hide cells and are not scalars. */
 const GHOST_ARRAY = 'vtkGhostType';
-
-/**
- * A structured grid without data arrays is not bounded by its file: up to this many points, or
- * one per byte of the file, are accepted (a grid with data has at least a byte per value).
- */
-const MAX_EMPTY_GRID_POINTS = 2 ** 22;
 
 /** What the dataset section (before POINT_DATA / CELL_DATA) declares. */
 interface Geometry {
@@ -633,9 +627,7 @@ function structuredMesh(dataset: Dataset, g: Geometry, fail: (m: string) => neve
       if (a.length !== dims[i]) fail(`${'XYZ'[i]}_COORDINATES has ${a.length} values, but DIMENSIONS has ${dims[i]} in ${'xyz'[i]}`);
     }
   }
-  if (npts > Math.max(MAX_EMPTY_GRID_POINTS, fileBytes)) {
-    fail(`DIMENSIONS ${dims.join(' x ')} make ${npts} points, more than the file's ${fileBytes} bytes hold data for`);
-  }
+  checkGridSize(dims, fileBytes, `DIMENSIONS ${dims.join(' x ')}`, fail);
   const voxels = dataset !== 'STRUCTURED_GRID';
   const cells = gridCells(dims, voxels, `DATASET ${dataset}`);
   const points =

@@ -14,7 +14,7 @@ import { decodeArray, decodeFloat64, decodeIds, DTYPE_SIZE } from './binary';
 import type { BadId, DType } from './binary';
 import { checkCellTypeValue } from './celltypes';
 import { commonArrays, mergeParts } from './collection';
-import { gridCells, hiddenGridCells, imagePoints, rectilinearPoints } from './grid';
+import { checkGridSize, gridCells, hiddenGridCells, imagePoints, rectilinearPoints } from './grid';
 import type { GridCells } from './grid';
 import type { NumArray, ParsedMesh, ScalarArrayInfo } from './mesh';
 import { showToken, TextScanner } from './text';
@@ -728,8 +728,7 @@ function cellDims(d: [number, number, number]): [number, number, number] {
 function readGridPiece(el: XmlElement, format: StructuredFormat, r: VtuReader, f: FileInfo, name: string): GridPiece {
   const extent = extentOf(el, 'Extent', f.label, f.b);
   const dims = extentDims(extent);
-  const np = dims[0] * dims[1] * dims[2];
-  if (np * 3 * 8 > MAX_ARRAY_BYTES) throw new ZSweepError('PARSE_ERROR', `${f.label} line ${lineOf(f.b, el.start)}: Extent "${el.attrs.Extent}" has ${np} points, more than zsweep reads`);
+  const np = checkGridSize(dims, f.b.length, `${f.label} line ${lineOf(f.b, el.start)}: Extent "${el.attrs.Extent}"`);
   const cd = cellDims(dims);
   const nc = dims.some((n) => n > 1) ? cd[0] * cd[1] * cd[2] : 0;
   const piece: GridPiece = { name, extent, data: pieceData(el, r, np, nc) };
@@ -778,7 +777,10 @@ export function assembleGrid(g: GridFile, label: string, wanted?: string): Parse
   const { whole, pieces: ps } = g;
   const wdims = extentDims(whole);
   const np = wdims[0] * wdims[1] * wdims[2];
-  if (np * 3 * 8 > MAX_ARRAY_BYTES) throw new ZSweepError('PARSE_ERROR', `${label}: WholeExtent ${whole.join(' ')} has ${np} points, more than zsweep reads`);
+  // Each piece passed checkGridSize against its file; pieces that cover the whole extent hold
+  // at least its points, so fewer is refused before the coverage mask is allocated.
+  const inPieces = ps.reduce((n, p) => n + extentDims(p.extent).reduce((a, b) => a * b, 1), 0);
+  if (np > inPieces) throw new ZSweepError('PARSE_ERROR', `${label}: the pieces do not cover the WholeExtent ${whole.join(' ')} (${inPieces} points in pieces for ${np})`);
   const covered = new Uint8Array(np);
   for (const p of ps) {
     for (let a = 0; a < 3; a++) {
