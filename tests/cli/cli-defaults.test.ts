@@ -124,6 +124,18 @@ describe('render with no --tf, --camera or --size', () => {
     const mesh = loadMesh(readFileSync(SPX), { fileName: SPX });
     expect(stats.camera).toEqual(frameBounds(mesh.bounds, { aspect: 1 }));
   });
+
+  test('a mesh with coordinates near the core\'s limit (5e99): the default camera is one the core takes', () => {
+    // Two tetrahedra sharing a face, spanning 0..5e99 (the core accepts up to +-1e100).
+    const s = 5e99;
+    writeFileSync(join(dir, 'huge.off'), `5\n2\n0 0 0 0\n${s} 0 0 0.5\n0 ${s} 0 1\n0 0 ${s} 0.5\n${s} ${s} ${s} 1\n0 1 2 3\n1 2 3 4\n`);
+    const res = run(['render', 'huge.off', '--out', 'huge.png', '--size', '48', '48']);
+    expect(errorLines(res.stderr).filter((l) => !l.startsWith('default --'))).toEqual([]);
+    expect(res.status).toBe(0);
+    const camera = printedDefault(res.stderr, 'camera') as { eye: number[]; projection: string };
+    for (const x of camera.eye) expect(Math.abs(x)).toBeLessThanOrEqual(1e100);
+    expect(litPixels(readPng(join(dir, 'huge.png')))).toBeGreaterThan(100);
+  });
 });
 
 /** What `info` must report for a file: loadMesh's report, or loadMesh's error with exit 2. */

@@ -1,5 +1,6 @@
 /** Camera moves shared by the command line, the viewer and the benchmarks, and the default
  *  camera framing a mesh's bounds (the viewer's resetCamera, the CLI without --camera). */
+import { LIMITS } from './abi';
 import { ZSweepError } from './errors';
 import type { CameraJSON } from './types';
 
@@ -57,8 +58,19 @@ export interface FrameOptions {
 
 const center0 = (b: Bounds, i: number) => (b[i] + b[i + 1]) / 2;
 
+/** The farthest an eye at center + t dir (t >= 0) may go and stay within the core's coordinate
+ *  limit, a little short of it so that rounding cannot cross it. */
+function reach(center: Vec3, dir: Vec3): number {
+  let t = Infinity;
+  for (let i = 0; i < 3; i++) if (dir[i] !== 0) t = Math.min(t, (Math.sign(dir[i]) * LIMITS.maxCoordinate - center[i]) / dir[i]);
+  return t * (1 - 1e-9);
+}
+
 /** A camera that looks at the centre of the bounds and fits the eight box corners into the
- *  image (tighter than the bounding sphere for long or flat meshes). */
+ *  image (tighter than the bounding sphere for long or flat meshes). Its eye stays within the
+ *  core's +-LIMITS.maxCoordinate: a mesh so large that the perspective eye would pass it is
+ *  framed orthographically, whose eye needs only be outside the bounding sphere (the core
+ *  moves a far orthographic eye to there itself). */
 export function frameBounds(bounds: Bounds, opts: FrameOptions = {}): CameraJSON {
   const center: Vec3 = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2];
   // A box of no size (all points in one place) is framed as if it were a unit cube.
@@ -83,13 +95,16 @@ export function frameBounds(bounds: Bounds, opts: FrameOptions = {}): CameraJSON
         const p = sub([x, y, z], center);
         corners.push([dot(p, right), dot(p, upOrtho), dot(p, dir)]);
       }
-  const projection = opts.projection ?? 'perspective';
-  if (projection === 'orthographic') {
+  const limit = reach(center, dir);
+  const orthographic = (): CameraJSON => {
     let half = 1e-12;
     for (const [x, y] of corners) half = Math.max(half, Math.abs(y), Math.abs(x) / aspect);
     const height = 2 * half * margin;
-    return { eye: add(center, mul(dir, 2 * radius)), target: center, up: [...up], projection, height };
-  }
+    // Nearer than 1.01 radius only when the limit leaves no room: then the eye cuts the mesh.
+    return { eye: add(center, mul(dir, Math.min(2 * radius, limit))), target: center, up: [...up], projection: 'orthographic', height };
+  };
+  if (opts.projection === 'orthographic') return orthographic();
+  const projection = 'perspective';
   const fovy = opts.fovy ?? 30;
   const tanY = Math.tan((fovy * Math.PI) / 360) / margin;
   const tanX = tanY * aspect;
@@ -98,5 +113,6 @@ export function frameBounds(bounds: Bounds, opts: FrameOptions = {}): CameraJSON
   for (const [x, y, z] of corners) distance = Math.max(distance, z + Math.abs(x) / tanX, z + Math.abs(y) / tanY);
   // Keep the eye outside the box so nothing of the mesh is behind it.
   distance = Math.max(distance, 1.01 * Math.max(...corners.map((c) => c[2])));
+  if (!(distance <= limit)) return orthographic();
   return { eye: add(center, mul(dir, distance)), target: center, up: [...up], projection, fovy };
 }
