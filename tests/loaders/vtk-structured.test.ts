@@ -165,7 +165,7 @@ describe('structured datasets: geometry and values against VTK', () => {
   });
 
   it('a grid one layer thick has quads only and is refused with one line', () => {
-    expectZError(() => loadMesh(fixture('flat_ascii.vtk'), { fileName: 'flat_ascii.vtk' }), 'UNSUPPORTED_FORMAT', /^flat_ascii\.vtk: the file has no 3D cells \(6 quad\)/);
+    expectZError(() => loadMesh(fixture('flat_ascii.vtk'), { fileName: 'flat_ascii.vtk' }), 'UNSUPPORTED_FORMAT', /^flat_ascii\.vtk: the file has no 3D cells \(6 quads\)/);
   });
 });
 

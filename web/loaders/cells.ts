@@ -11,7 +11,7 @@
  * the same new point from both sides (keyed by the file ids and weights it is made of).
  */
 import { ZSweepError } from '../core/errors';
-import { cellTypeName, HIGHER_ORDER, hexNodes, lagrangeNodeCount, LINEAR_POINT_COUNT, tetNodes, wedgeNodes } from './celltypes';
+import { cellTypeCount, cellTypeName, HIGHER_ORDER, hexNodes, lagrangeNodeCount, LINEAR_POINT_COUNT, tetNodes, wedgeNodes } from './celltypes';
 import type { HigherOrderType, LatticePoint } from './celltypes';
 import type { ParsedMesh } from './mesh';
 
@@ -551,7 +551,7 @@ export function toLinearCells(p: ParsedMesh, nFilePoints: number, mode: HigherOr
     ...cornered.lines(() => 'reduced to their corner nodes:'),
   ];
   if (skipped.size > 0) {
-    const list = [...skipped].map(([t, n]) => `${n} ${cellTypeName(t)}`).join(', ');
+    const list = [...skipped].map(([t, n]) => cellTypeCount(n, t)).join(', ');
     const total = [...skipped.values()].reduce((a, b) => a + b, 0);
     warnings.push(`${total} lower-dimensional cells left out (${list}): zsweep renders volumes`);
   }

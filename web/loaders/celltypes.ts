@@ -73,6 +73,18 @@ export function cellTypeName(t: number): string {
   return VTK_CELL_NAMES[t] ?? 'not a VTK cell type';
 }
 
+/** Plurals of the names' last words that do not take an s. */
+const IRREGULAR_PLURALS: Record<string, string> = { hexahedron: 'hexahedra', polyhedron: 'polyhedra', tetrahedron: 'tetrahedra', vertex: 'vertices' };
+
+/** "1 tetra", "127 lines", "2 hexahedra": a count of cells of one type, for messages. */
+export function cellTypeCount(n: number, t: number): string {
+  if (VTK_CELL_NAMES[t] === undefined) return `${n} of type ${t} (not a VTK cell type)`;
+  const name = VTK_CELL_NAMES[t];
+  if (n === 1) return `1 ${name}`;
+  const last = name.slice(name.lastIndexOf(' ') + 1);
+  return `${n} ${name.slice(0, name.length - last.length)}${IRREGULAR_PLURALS[last] ?? last + 's'}`;
+}
+
 /** Point count of each cell type zsweep renders. */
 export const LINEAR_POINT_COUNT: Readonly<Record<number, number>> = { 10: 4, 12: 8, 13: 6, 14: 5 };
 

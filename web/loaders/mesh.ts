@@ -5,8 +5,8 @@
  */
 import { ZSweepError } from '../core/errors';
 import type { MeshData, MeshLoadReport } from '../core/types';
-import { cellTypeName } from './celltypes';
-import { toLinearCells } from './cells';
+import { cellTypeCount, cellTypeName } from './celltypes';
+import { LOWER_DIMENSIONAL, toLinearCells } from './cells';
 import type { LinearCells } from './cells';
 import { computeScalars } from './scalars';
 
@@ -212,6 +212,7 @@ function compactPoints(
 
 export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
   const nFilePoints = p.points.length / 3;
+  checkTimeStep(p, opts.timeStep);
   checkStructure(p, nFilePoints);
   const mode = opts.higherOrder ?? (opts.linearizeQuadratic ? 'corners' : 'subdivide');
   const lin = toLinearCells(p, nFilePoints, mode);
@@ -219,6 +220,8 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
   const conversions = [...p.conversions, ...lin.conversions];
   const ncells = lin.cellTypes.length;
   if (ncells === 0) {
+    const hidden = hidden3DCells(p);
+    if (hidden > 0) invalid(`all ${hidden} 3D cells are hidden (blanked or ghost cells)`);
     throw new ZSweepError(
       'UNSUPPORTED_FORMAT',
       `the file has no 3D cells (${describeCellTypes(p.cellTypes)}); zsweep renders volume meshes (tetrahedra, hexahedra, wedges, pyramids and the cells that convert to them)`,
@@ -302,6 +305,20 @@ function countTypes(types: Uint8Array): [number, number][] {
 
 function describeCellTypes(types: Uint8Array): string {
   return countTypes(types)
-    .map(([t, k]) => `${k} ${cellTypeName(t)}`)
+    .map(([t, k]) => cellTypeCount(k, t))
     .join(', ');
+}
+
+/** Hidden cells that are not lower-dimensional: what a file whose every cell is hidden had. */
+function hidden3DCells(p: ParsedMesh): number {
+  let n = 0;
+  if (p.hiddenCells) for (let c = 0; c < p.cellTypes.length; c++) if (p.hiddenCells[c] && !LOWER_DIMENSIONAL.has(p.cellTypes[c])) n++;
+  return n;
+}
+
+/** A time step asked of a file with one (those set no timeSteps): refused as Gmsh's reader does. */
+function checkTimeStep(p: ParsedMesh, step: number | undefined): void {
+  if (step !== undefined && step > 0 && !p.timeSteps) {
+    throw new ZSweepError('INVALID_ARGUMENT', `time step ${step}: the file has one (0)`);
+  }
 }
