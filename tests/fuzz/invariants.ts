@@ -94,10 +94,15 @@ function checkMeshData(d: MeshData): void {
   expect(d.connectivity.length).toBe(need);
   for (const id of d.connectivity) if (!(id < np)) throw new Error(`point id ${id} >= ${np} points`);
   for (const v of d.points) if (!Number.isFinite(v)) throw new Error(`non-finite coordinate ${v}`);
+  // Range and bounds are over the points the cells use (points no cell uses are ignored).
+  const used = new Uint8Array(np);
+  for (const id of d.connectivity) used[id] = 1;
   let lo = Infinity;
   let hi = -Infinity;
-  for (const v of d.scalars) {
+  for (let i = 0; i < np; i++) {
+    const v = d.scalars[i];
     if (!Number.isFinite(v)) throw new Error(`non-finite scalar ${v}`);
+    if (!used[i]) continue;
     lo = Math.min(lo, v);
     hi = Math.max(hi, v);
   }
@@ -106,6 +111,7 @@ function checkMeshData(d: MeshData): void {
     let bl = Infinity;
     let bh = -Infinity;
     for (let i = 0; i < np; i++) {
+      if (!used[i]) continue;
       bl = Math.min(bl, d.points[3 * i + a]);
       bh = Math.max(bh, d.points[3 * i + a]);
     }
