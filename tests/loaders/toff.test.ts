@@ -94,13 +94,13 @@ describe('TOFF: bad files', () => {
   });
 
   it('rejects truncation at several points', () => {
-    expectZError(load(''), 'PARSE_ERROR', 'no header');
+    expectZError(load(''), 'PARSE_ERROR', 'the file is empty');
     expectZError(load('# only a comment\n'), 'PARSE_ERROR', 'no header');
     expectZError(load('4\n'), 'PARSE_ERROR', 'cell count');
     expectZError(load('4 1\n0 0 0 0\n1 0 0 1\n'), 'PARSE_ERROR', 'ends after 2 of 4 points');
     expectZError(load(good.slice(0, good.indexOf('0 1 2 3'))), 'PARSE_ERROR', 'ends after 0 of 1 cells');
     expectZError(load('1000 1\n0 0 0 0\n'), 'PARSE_ERROR', 'line 1', 'need at least 2001 bytes', 'only 8 bytes follow');
-    expectZError(load(good.slice(0, good.length - 3)), 'PARSE_ERROR', 'line 6', 'cell 0 has 3 point ids');
+    expectZError(load(good.slice(0, good.length - 3)), 'PARSE_ERROR', 'the file is truncated: 0 of 1 cells present');
     expectZError(load(good.replace('0 0 1 3\n', '0 0 1\n')), 'PARSE_ERROR', 'line 5', 'point 3 has 3 values');
   });
 

@@ -228,6 +228,7 @@ function openNamed(path: string, key: string, options: LoadMeshOptions, parsed: 
  * `parsed`: the files parsed so far in this load).
  */
 export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat, options: LoadMeshOptions, parsed = new Map<string, ParsedMesh>()): ParsedMesh {
+  if (bytes.length === 0) throw new ZSweepError('PARSE_ERROR', 'the file is empty');
   switch (format) {
     case 'toff':
       return parseToff(bytes);

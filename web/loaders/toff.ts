@@ -46,6 +46,18 @@ function lineNumbers(s: TextScanner, out: Float64Array, max: number, what: strin
   return k;
 }
 
+/**
+ * A short cell line that is the file's last, with cells still to come or no line end after it:
+ * the file was cut there (a copy interrupted), which says more than the id count.
+ */
+function checkCutShort(s: TextScanner, c: number, ncells: number): void {
+  const last = s.b[s.b.length - 1];
+  const endsLine = last === 10 || last === 13;
+  if (!nextContentLine(s) && (c < ncells - 1 || !endsLine)) {
+    throw new ZSweepError('PARSE_ERROR', `TOFF: the file is truncated: ${c} of ${ncells} cells present (cell ${c}'s line is cut short)`);
+  }
+}
+
 export function parseToff(bytes: Uint8Array): ParsedMesh {
   const s: TextScanner = new TextScanner(bytes, 'TOFF');
   s.detectLineEnds(); // old Mac files end lines with CR alone
@@ -126,6 +138,7 @@ export function parseToff(bytes: Uint8Array): ParsedMesh {
     const line = s.line;
     k = lineNumbers(s, vals, MAX_IDS, `cell ${c}: point ids`);
     const t = TYPE_OF_COUNT[k];
+    if (t === undefined && k < MAX_IDS) checkCutShort(s, c, ncells);
     if (t === undefined) {
       throw new ZSweepError(
         'PARSE_ERROR',
