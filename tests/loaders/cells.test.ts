@@ -400,3 +400,11 @@ describe('cells left out', () => {
     expectZError(() => loadMesh(legacy([0, 5], '0\n3 1 2 4'), { fileName: 'flat.vtk' }), 'UNSUPPORTED_FORMAT', /^flat\.vtk: the file has no 3D cells \(1 empty cell, 1 triangle\)/);
   });
 });
+
+describe('vertex counts stated once', () => {
+  it("the loaders' LINEAR_POINT_COUNT is the core's CELL_VERTEX_COUNT", async () => {
+    const { LINEAR_POINT_COUNT } = await import('../../web/loaders/celltypes');
+    const { CELL_VERTEX_COUNT } = await import('../../web/core/validate');
+    expect(LINEAR_POINT_COUNT).toBe(CELL_VERTEX_COUNT);
+  });
+});

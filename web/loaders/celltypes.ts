@@ -85,8 +85,8 @@ export function cellTypeCount(n: number, t: number): string {
   return `${n} ${name.slice(0, name.length - last.length)}${IRREGULAR_PLURALS[last] ?? last + 's'}`;
 }
 
-/** Point count of each cell type zsweep renders. */
-export const LINEAR_POINT_COUNT: Readonly<Record<number, number>> = { 10: 4, 12: 8, 13: 6, 14: 5 };
+/** Point count of each cell type zsweep renders: the core's table, under the loaders' name. */
+export { CELL_VERTEX_COUNT as LINEAR_POINT_COUNT } from '../core/validate';
 
 /** A point of a cell's node lattice: integer coordinates, 0..order on each axis. */
 export type LatticePoint = [number, number, number];

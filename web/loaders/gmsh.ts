@@ -21,6 +21,7 @@
 import { ZSweepError } from '../core/errors';
 import { decodeArray, DTYPE_SIZE } from './binary';
 import type { NumArray, ParsedMesh, ScalarArrayInfo } from './mesh';
+import { MAX_COMPONENTS } from './scalars';
 import { showToken, TextScanner } from './text';
 
 interface ElementKind {
@@ -708,7 +709,7 @@ function readView(r: Reader, kind: View['kind']): View {
   for (let i = 0; i < nint; i++) ints.push(r.int('an integer tag'));
   if (ints.length < 3) s.fail(`${kind} needs 3 integer tags (time step, components, count); it has ${ints.length}`);
   const [step, ncomp, n] = ints;
-  if (ncomp < 1 || ncomp > 1024) s.fail(`${kind} '${name}' has ${ncomp} components`);
+  if (ncomp < 1 || ncomp > MAX_COMPONENTS) s.fail(`${kind} '${name}' has ${ncomp} components`);
   const b = r.binary;
   const minEntry = b ? (kind === 'ElementNodeData' ? 8 : 4 + 8 * ncomp) : 2 * (1 + ncomp);
   if (n < 0 || n * minEntry > s.remaining)

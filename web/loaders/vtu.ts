@@ -15,6 +15,7 @@ import type { BadId, DType } from './binary';
 import { checkCellTypeValue } from './celltypes';
 import { commonArrays, mergeParts } from './collection';
 import { checkGridSize, gridCells, hiddenGridCells, imagePoints, rectilinearPoints } from './grid';
+import { MAX_COMPONENTS } from './scalars';
 import type { GridCells } from './grid';
 import type { NumArray, ParsedMesh, ScalarArrayInfo } from './mesh';
 import { showToken, TextScanner } from './text';
@@ -164,9 +165,6 @@ function header(bytes: Uint8Array, off: number, f: FileInfo, i: number, what: ()
   }
   return hi * 4294967296 + lo;
 }
-
-/** Most components a DataArray may have (VTK's vectors and tensors have 2 to 9). */
-const MAX_COMPONENTS = 1024;
 
 /** Bytes one decoded array may take: the WebAssembly memory limit (4 GiB). */
 export const MAX_ARRAY_BYTES = 2 ** 32;
