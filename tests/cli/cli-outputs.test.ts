@@ -6,6 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterEach, beforeEach, describe, expect, test } from 'vitest';
 import { CliError } from '../../web/cli/input';
+import { OPTION_DEFAULTS } from '../../web/core/abi';
 import { writeAll } from '../../web/cli/output';
 import { SPX, errorLines, readPng, run as runIn } from './cli-helpers';
 import type { Run } from './cli-helpers';
@@ -66,5 +67,40 @@ describe('writeAll never loses a file the user had', () => {
     expect((err as CliError).message).toMatch(/^cannot write ".*stats\.json": /);
     expect(readFileSync(join(dir, 'out.png'), 'utf8')).toBe('OLD\n');
     expect(readdirSync(dir).sort()).toEqual(['out.png', 'stats.json']);
+  });
+});
+
+describe('--out is a PNG', () => {
+  test.each(['x.jpg', 'x.png.tmp', 'x'])('--out %s: refused before rendering, nothing written', (out) => {
+    const res = run(render('--out', out));
+    expectRefused(res, /^zsweep: --out must name a \.png file \(the only format written\), got ".*"$/);
+    expect(readdirSync(dir)).toEqual([]);
+  });
+
+  test('--out X.PNG (any case) is written', () => {
+    expect(run(render('--out', 'X.PNG')).status).toBe(0);
+    expect(readPng(join(dir, 'X.PNG')).width).toBe(16);
+  });
+});
+
+describe('--threads more than the module runs', () => {
+  test('capped with one note line on stderr; the stats record the count used', () => {
+    const probe = run(render('--out', 'a.png', '--threads', '64', '--stats', 'a.json'));
+    expect(probe.status).toBe(0);
+    const notes = probe.stderr.split('\n').filter((l) => l.startsWith('note: '));
+    expect(notes).toEqual([expect.stringMatching(/^note: --threads 64 capped to \d+, the most this WebAssembly module runs$/)]);
+    const max = Number(/capped to (\d+)/.exec(notes[0])![1]);
+    expect(max).toBeGreaterThanOrEqual(1);
+    expect(JSON.parse(readFileSync(join(dir, 'a.json'), 'utf8')).threads).toBe(max);
+    // The count the note names is not capped again.
+    const exact = run(render('--out', 'b.png', '--threads', String(max)));
+    expect(exact.status).toBe(0);
+    expect(exact.stderr).not.toMatch(/^note: /m);
+  });
+
+  test('--help states the cap as the behaviour does', () => {
+    const help = run(['--help']).stdout;
+    expect(help).toMatch(/--threads N [^-]*is capped, with a note on stderr/);
+    expect(help).toContain(`image size in pixels (default ${OPTION_DEFAULTS.width} ${OPTION_DEFAULTS.height})`);
   });
 });

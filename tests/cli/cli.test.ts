@@ -133,7 +133,7 @@ describe('bad arguments and inputs: exit 2, one stderr line, no output file', ()
     ['--out ""', () => base().map((a) => (a === 'out.png' ? '' : a)), /--out needs a file name, got ""/],
     ['--tf ""', () => base().map((a) => (a === 'tf.json' ? '' : a)), /--tf needs a file name/],
     // The old order wrote stats.json before failing on the PNG.
-    ['--out a directory', () => (mkdirSync(join(dir, 'outdir')), [...base().map((a) => (a === 'out.png' ? 'outdir' : a)), '--stats', 'stats.json']), /--out "outdir" is a directory/],
+    ['--out a directory', () => (mkdirSync(join(dir, 'outdir.png')), [...base().map((a) => (a === 'out.png' ? 'outdir.png' : a)), '--stats', 'stats.json']), /--out "outdir.png" is a directory/],
     ['--stats a directory', () => (mkdirSync(join(dir, 'sdir')), [...base(), '--stats', 'sdir']), /--stats "sdir" is a directory/],
     ['--stats and --out the same', () => [...base(), '--stats', 'out.png'], /same file/],
     ['--rotate 1e308', () => [...base(), '--frames', '2', '--rotate', '1e308'], /^zsweep: --rotate must be between -360 and 360/],

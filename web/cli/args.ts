@@ -1,4 +1,5 @@
 /** Command-line parsing for `zsweep`. Every problem is a UsageError with one line of text. */
+import { LIMITS, OPTION_DEFAULTS } from '../core/abi';
 import type { IntegratorName } from '../core/types';
 
 /** A bad argument: the CLI prints its message on one line and exits with status 2. */
@@ -32,12 +33,13 @@ Options of render:
   --camera FILE          camera JSON: {"eye", "target", "up", "projection": "orthographic",
                          "height"} or {..., "projection": "perspective", "fovy"}
                          (default: the viewer's, framing the mesh bounds; printed on stderr)
-  --size W H             image size in pixels (default 512 512)
+  --size W H             image size in pixels (default ${OPTION_DEFAULTS.width} ${OPTION_DEFAULTS.height})
   --integrator NAME      exact (default), paper (the seed paper's approximation) or
                          table (pre-integrated weights, error <= 6e-4 of a piece's opacity)
   --background R,G,B     background colour, each in [0, 1] (default 0,0,0)
-  --threads N            image tiles rendered in parallel (default 1; under Node the
-                         pthread module allows up to 5)
+  --threads N            image tiles rendered in parallel (default 1); more than the
+                         WebAssembly module runs (5 with the pthread module under Node, else
+                         1) is capped, with a note on stderr; a small image may use fewer
   --frames N             render N frames (default 1); the PNG is the last frame
   --rotate DEG           turn the camera by DEG degrees (-360..360) about the target, around
                          its up vector, before each frame after the first (default 0)
@@ -178,7 +180,9 @@ export function parseArgs(argv: string[]): CliArgs {
 
   const out = path('--out');
   if (out === undefined) throw new UsageError('render needs --out');
-  const [w, h] = given.get('--size') ?? ['512', '512'];
+  // The only image format written: a .jpg holding PNG bytes would mislead every program.
+  if (!/\.png$/i.test(out)) throw new UsageError(`--out must name a .png file (the only format written), got ${JSON.stringify(out)}`);
+  const [w, h] = given.get('--size') ?? [String(OPTION_DEFAULTS.width), String(OPTION_DEFAULTS.height)];
   const integrator = value('--integrator') ?? 'exact';
   if (integrator !== 'exact' && integrator !== 'paper' && integrator !== 'table') {
     throw new UsageError(`--integrator must be exact, paper or table, got ${JSON.stringify(integrator)}`);
@@ -192,14 +196,14 @@ export function parseArgs(argv: string[]): CliArgs {
     ...mesh,
     tf: path('--tf'),
     camera: path('--camera'),
-    width: integer('--size W', w, 1, 16384),
-    height: integer('--size H', h, 1, 16384),
+    width: integer('--size W', w, 1, LIMITS.maxImageSize),
+    height: integer('--size H', h, 1, LIMITS.maxImageSize),
     out,
     integrator,
     background: given.has('--background') ? background(value('--background')!) : [0, 0, 0],
     frames: given.has('--frames') ? integer('--frames', value('--frames'), 1, 100000) : 1,
     rotate,
-    threads: given.has('--threads') ? integer('--threads', value('--threads'), 1, 64) : 1,
+    threads: given.has('--threads') ? integer('--threads', value('--threads'), 1, LIMITS.maxThreads) : OPTION_DEFAULTS.threads,
     stats,
   };
 }

@@ -101,6 +101,8 @@ async function render(args: RenderArgs, io: Io): Promise<void> {
     throw inputError('cannot start the WebAssembly renderer', e);
   });
   try {
+    const threads = Math.min(args.threads, renderer.maxThreads);
+    if (threads < args.threads) io.err(`note: --threads ${args.threads} capped to ${threads}, the most this WebAssembly module runs`);
     const coreReport = about(`MESH ${JSON.stringify(args.mesh)}`, () => renderer.setMesh(mesh));
     warn(io, coreWarnings(coreReport));
     about(tfLabel, () => renderer.setTransferFunction(tf));
@@ -111,7 +113,7 @@ async function render(args: RenderArgs, io: Io): Promise<void> {
         height: args.height,
         integrator: args.integrator,
         background: args.background,
-        threads: args.threads,
+        threads,
       }),
     );
 
@@ -139,7 +141,7 @@ async function render(args: RenderArgs, io: Io): Promise<void> {
         integrator: args.integrator,
         background: args.background,
         rotateDeg: args.rotate,
-        threads: args.threads,
+        threads,
         transferFunction: tf,
         camera,
         loadReport: mesh.report,
