@@ -8,6 +8,7 @@ import { constants } from 'node:fs';
 import { open, stat } from 'node:fs/promises';
 import { dirname, isAbsolute, resolve } from 'node:path';
 import { ZSweepError } from '../core/errors';
+import type { ZSweepErrorCode } from '../core/errors';
 import type { MeshData } from '../core/types';
 import { openMesh } from '../loaders';
 import { DEFAULT_MAX_JSON_BYTES, DEFAULT_MAX_MESH_BYTES } from './args';
@@ -122,7 +123,7 @@ export async function readJson(label: string, path: string, maxBytes = DEFAULT_M
 }
 
 /** ZSweepError codes that mean "the user's input is wrong" (or too large): exit status 2. */
-const INPUT_CODES = new Set([
+const INPUT_CODES = new Set<ZSweepErrorCode>([
   'INVALID_ARGUMENT',
   'INVALID_MESH',
   'INVALID_TRANSFER_FUNCTION',
