@@ -18,7 +18,7 @@ describe('frameBounds keeps the eye within the core\'s limits', () => {
       const cam = frameBounds(b, { aspect });
       expect(() => parseCamera(cam)).not.toThrow();
       for (const x of cam.eye) expect(Math.abs(x)).toBeLessThanOrEqual(M);
-      expect(cam.projection).toBe('orthographic');
+      if (cam.projection !== 'orthographic') throw new Error(`expected orthographic, got ${cam.projection}`);
       const radius = 0.5 * Math.hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]);
       const d = Math.hypot(cam.eye[0] - cam.target[0], cam.eye[1] - cam.target[1], cam.eye[2] - cam.target[2]);
       expect(d).toBeGreaterThan(1.01 * radius);
@@ -39,7 +39,7 @@ describe('frameBounds keeps the eye within the core\'s limits', () => {
 
   test('an ordinary mesh keeps its perspective camera, with the eye where the frustum fit puts it', () => {
     const cam = frameBounds([0, 1, 0, 2, 0, 3]);
-    expect(cam.projection).toBe('perspective');
+    if (cam.projection !== 'perspective') throw new Error(`expected perspective, got ${cam.projection}`);
     expect(cam.fovy).toBe(30);
     const d = Math.hypot(cam.eye[0] - 0.5, cam.eye[1] - 1, cam.eye[2] - 1.5);
     expect(d).toBeGreaterThan(0.5 * Math.hypot(1, 2, 3) / Math.tan((15 * Math.PI) / 180) * 0.9);
