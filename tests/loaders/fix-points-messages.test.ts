@@ -3,22 +3,8 @@ import { describe, expect, it } from 'vitest';
 import { cellTypeCount } from '../../web/loaders/celltypes';
 import { loadMesh } from '../../web/loaders/index';
 import { finalizeMesh } from '../../web/loaders/mesh';
-import type { ParsedMesh } from '../../web/loaders/mesh';
+import { tetMesh as tet } from './fix-points-mesh';
 import { enc, expectZError } from './helpers';
-
-function tet(extra: Partial<ParsedMesh> = {}): ParsedMesh {
-  return {
-    format: 'vtu',
-    points: Float64Array.from([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1]),
-    cellTypes: Uint8Array.from([10]),
-    offsets: Uint32Array.from([0, 4]),
-    connectivity: Uint32Array.from([0, 1, 2, 3]),
-    arrays: [],
-    warnings: [],
-    conversions: [],
-    ...extra,
-  };
-}
 
 describe('messages', () => {
   it('one tetra with vtkGhostType 32: "all 1 3D cells are hidden", not "no 3D cells"', () => {

@@ -2,22 +2,10 @@
 import { describe, expect, it } from 'vitest';
 import { finalizeMesh } from '../../web/loaders/mesh';
 import type { ParsedMesh, ScalarArrayInfo } from '../../web/loaders/mesh';
+import { TET_POINTS as TET, tetMesh } from './fix-points-mesh';
 
-const TET = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1];
-
-function mesh(extra: Partial<ParsedMesh>): ParsedMesh {
-  return {
-    format: 'vtu',
-    points: Float64Array.from([...TET, 1000, 1000, 1000]),
-    cellTypes: Uint8Array.from([10]),
-    offsets: Uint32Array.from([0, 4]),
-    connectivity: Uint32Array.from([0, 1, 2, 3]),
-    arrays: [],
-    warnings: [],
-    conversions: [],
-    ...extra,
-  };
-}
+/** The tetra and a stray point at (1000, 1000, 1000). */
+const mesh = (extra: Partial<ParsedMesh>): ParsedMesh => tetMesh({ points: Float64Array.from([...TET, 1000, 1000, 1000]), ...extra });
 
 const pointValues = (v: number[]): ScalarArrayInfo => ({ name: 'p', association: 'point', read: () => Float64Array.from(v) });
 

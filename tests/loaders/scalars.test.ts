@@ -3,20 +3,10 @@ import { describe, expect, it } from 'vitest';
 import { finalizeMesh } from '../../web/loaders/mesh';
 import type { ParsedMesh, ScalarArrayInfo } from '../../web/loaders/mesh';
 import { loadMesh } from '../../web/loaders/index';
+import { tetMesh } from './fix-points-mesh';
 import { expectZError } from './helpers';
 
-function tet(arrays: ScalarArrayInfo[]): ParsedMesh {
-  return {
-    format: 'vtu',
-    points: Float64Array.from([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1]),
-    cellTypes: Uint8Array.from([10]),
-    offsets: Uint32Array.from([0, 4]),
-    connectivity: Uint32Array.from([0, 1, 2, 3]),
-    arrays,
-    warnings: [],
-    conversions: [],
-  };
-}
+const tet = (arrays: ScalarArrayInfo[]): ParsedMesh => tetMesh({ arrays });
 
 describe('scalar labels and choice', () => {
   const U: ScalarArrayInfo = { name: 'U', association: 'point', components: 3, read: () => Float64Array.from([3, 4, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2]) };
