@@ -6,7 +6,8 @@
  * one grid by extent (vtu.ts assembleGrid), as ParaView shows them.
  * An array is offered only if every part has it (issue 17: a scalar missing from some
  * pieces became 0 there); otherwise a warning names the parts that lack it, or, if it was
- * asked for, an error does.
+ * asked for, an error does. A merge copies at most MAX_RELATED_FILES files' meshes, counting
+ * a file once per naming through nested collections (LEAVES), checked before copying.
  */
 import { ZSweepError } from '../core/errors';
 import { cellTypeName } from './celltypes';

@@ -9,8 +9,12 @@
  * their path relative to the main file's folder (resolveRelative). openMesh() does both with
  * a reader the caller supplies (fs under Node, fetch or a dropped folder in the browser).
  *
+ * A file a collection names is parsed once per load, however often it is named; its errors
+ * read "'piece' (named by 'parent'): ...". Exodus II, netCDF, HDF5, XDMF and PolyData are
+ * recognised (extension, signature) and refused by name (NOT_READ).
+ *
  * Scalars: see scalars.ts. Cells: see cells.ts. Errors are ZSweepError: PARSE_ERROR
- * (malformed), UNSUPPORTED_FORMAT (e.g. no 3D cell), INVALID_MESH (ids out of range,
+ * (malformed), UNSUPPORTED_FORMAT (e.g. no 3D cell, a format not read), INVALID_MESH (ids out of range,
  * non-finite values, empty mesh), INVALID_ARGUMENT (a scalar or time step the file does not
  * have), MISSING_FILE (a piece, block or step a collection names is not given). Messages
  * name the file when `fileName` is given.
