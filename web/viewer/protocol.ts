@@ -65,6 +65,8 @@ export type ToWorker =
         format?: MeshFormat;
       };
     } & WorkerLoadOptions
+  /** Back to the mesh shown before the last load (read again), when its camera or TF was refused. */
+  | { type: 'revert'; id: number }
   | { type: 'tf'; id: number; tf: TransferFunctionJSON }
   | { type: 'camera'; id: number; camera: CameraJSON }
   | { type: 'options'; id: number; options: Partial<CoreOptions> }

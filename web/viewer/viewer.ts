@@ -292,14 +292,25 @@ export class Viewer extends EventTarget {
   /** Loads in the worker, then gives the new mesh its camera and transfer function. */
   private async accept(msg: ToWorker & { type: 'load' }, transfer: Transferable[], opts: LoadOptions): Promise<LoadReport> {
     const report = (await this.call(msg, transfer, (phase, fraction) => this.emit('progress', { phase, fraction }))) as LoadReport;
+    const before = { report: this.state.report, readOpts: this.readOpts, camera: this.state.camera };
     this.state.report = report;
     this.readOpts = { scalar: msg.scalar, higherOrder: msg.higherOrder, timeStep: report.mesh.timeStep ?? msg.timeStep };
-    // The new mesh needs a camera and a transfer function before it can be drawn.
-    if (opts.camera) await this.setCameraState(opts.camera);
-    else if (!opts.keepCamera || !this.state.camera) await this.setCameraState(this.framedCamera());
-    if (opts.transferFunction) await this.setTransferState(opts.transferFunction);
-    else if (opts.resetTransferFunction || !this.state.tf) {
-      await this.setTransferState(defaultTransferFunction(report.scalarRange, report.bounds));
+    try {
+      // The new mesh needs a camera and a transfer function before it can be drawn.
+      if (opts.camera) await this.setCameraState(opts.camera);
+      else if (!opts.keepCamera || !this.state.camera) await this.setCameraState(this.framedCamera());
+      if (opts.transferFunction) await this.setTransferState(opts.transferFunction);
+      else if (opts.resetTransferFunction || !this.state.tf) {
+        await this.setTransferState(defaultTransferFunction(report.scalarRange, report.bounds));
+      }
+    } catch (err) {
+      // The worker holds the new mesh already: back to the one before, so that the viewer is
+      // never half-loaded (a new mesh with the old camera, or one with no camera at all).
+      await this.call({ type: 'revert', id: 0 });
+      this.state.report = before.report;
+      this.readOpts = before.readOpts;
+      if (before.camera && before.camera !== this.state.camera) await this.setCameraState(before.camera);
+      throw err;
     }
     this.emit('load', report);
     this.autoFrame();

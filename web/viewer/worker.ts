@@ -5,7 +5,7 @@ import { ZSweepRenderer } from '../core/renderer';
 import { openMesh, type MeshFormat, type ReadRelated } from '../loaders';
 import { displayRange } from '../core/defaults';
 import { ZSweepError, type ZSweepErrorCode } from '../core/errors';
-import type { CoreOptions, FromWorker, LoadReport, RenderReply, SerializedError, ToWorker } from './protocol';
+import type { CoreOptions, FromWorker, LoadReport, RenderReply, SerializedError, ToWorker, WorkerLoadOptions } from './protocol';
 import { histogram } from './histogram';
 import { responseProblem } from './files';
 
@@ -29,6 +29,15 @@ interface OpenedFile {
 }
 /** The file last loaded, kept to read another time step or scalar of it. */
 let opened: OpenedFile | null = null;
+/** The mesh shown before the last load (its file and read options): 'revert' reads it again
+ *  when the viewer refuses the new mesh's camera or transfer function. Only the file is kept,
+ *  not the parsed mesh, so memory holds one mesh. */
+interface Shown {
+  source: OpenedFile;
+  opts: WorkerLoadOptions;
+}
+let shown: Shown | null = null;
+let previous: Shown | null = null;
 
 function openedFile(src: NonNullable<Extract<ToWorker, { type: 'load' }>['source']>): OpenedFile {
   const { files, url } = src;
@@ -115,6 +124,60 @@ function coreOptions(r: ZSweepRenderer, o: Partial<CoreOptions>): Partial<CoreOp
   return { ...o, threads: o.threads >= 1 ? Math.min(o.threads, limit) : limit };
 }
 
+/** Reads `source` with `opts` and gives the mesh to the renderer; on success it is the file shown. */
+async function show(
+  r: ZSweepRenderer,
+  source: OpenedFile,
+  opts: WorkerLoadOptions,
+  progress: (phase: 'parse' | 'preprocess', fraction: number) => void,
+): Promise<LoadReport> {
+  progress('parse', 0);
+  const t0 = performance.now();
+  // The report counts the bytes of every file this mesh was read from.
+  let bytes = source.main.byteLength;
+  const used = new Set<string>();
+  const read: ReadRelated = (path) => {
+    used.add(path);
+    return source.read(path).then((b) => ((bytes += b.byteLength), b));
+  };
+  let mesh;
+  try {
+    mesh = await openMesh(source.main, read, { fileName: source.fileName, format: source.format, ...opts });
+  } catch (err) {
+    // Name the file; anything a loader throws that is not a ZSweepError is still a file it could not read.
+    const e = serialize(err, 'PARSE_ERROR');
+    throw new ZSweepError(e.code, e.message.includes(source.fileName) ? e.message : `${source.fileName}: ${e.message}`);
+  }
+  const parseMs = performance.now() - t0;
+  progress('parse', 1);
+  progress('preprocess', 0);
+  const t1 = performance.now();
+  let core;
+  try {
+    core = r.setMesh(mesh);
+  } catch (err) {
+    const e = serialize(err, 'INTERNAL');
+    throw new ZSweepError(e.code, `${source.fileName}: ${e.message}`);
+  }
+  const preprocessMs = performance.now() - t1;
+  progress('preprocess', 1);
+  // The file shown is the one read again for another step or scalar.
+  opened = source;
+  source.keepOnly(used);
+  lastFull = null;
+  return {
+    fileName: source.fileName,
+    bytes,
+    mesh: mesh.report,
+    core,
+    bounds: mesh.bounds,
+    scalarRange: mesh.scalarRange,
+    histogram: histogram(mesh.scalars, displayRange(mesh.scalarRange)),
+    parseMs,
+    preprocessMs,
+  };
+}
+
 async function handle(msg: ToWorker): Promise<void> {
   const reply = (value?: unknown, transfer: Transferable[] = []) =>
     post({ type: 'reply', id: msg.id, ok: true, value }, transfer);
@@ -130,63 +193,25 @@ async function handle(msg: ToWorker): Promise<void> {
       return;
     }
     case 'load': {
-      const r = need();
-      const progress = (phase: 'parse' | 'preprocess', fraction: number) =>
-        post({ type: 'progress', id: msg.id, phase, fraction });
       const source = msg.source ? openedFile(msg.source) : opened;
       if (!source) throw new ZSweepError('NO_MESH', 'no mesh loaded: nothing to read again');
-      progress('parse', 0);
-      const t0 = performance.now();
-      // The report counts the bytes of every file this mesh was read from.
-      let bytes = source.main.byteLength;
-      const used = new Set<string>();
-      const read: ReadRelated = (path) => {
-        used.add(path);
-        return source.read(path).then((b) => ((bytes += b.byteLength), b));
-      };
-      let mesh;
-      try {
-        mesh = await openMesh(source.main, read, {
-          fileName: source.fileName,
-          format: source.format,
-          scalar: msg.scalar,
-          higherOrder: msg.higherOrder,
-          timeStep: msg.timeStep,
-        });
-      } catch (err) {
-        // Name the file; anything a loader throws that is not a ZSweepError is still a file it could not read.
-        const e = serialize(err, 'PARSE_ERROR');
-        throw new ZSweepError(e.code, e.message.includes(source.fileName) ? e.message : `${source.fileName}: ${e.message}`);
-      }
-      const parseMs = performance.now() - t0;
-      progress('parse', 1);
-      progress('preprocess', 0);
-      const t1 = performance.now();
-      let core;
-      try {
-        core = r.setMesh(mesh);
-      } catch (err) {
-        const e = serialize(err, 'INTERNAL');
-        throw new ZSweepError(e.code, `${source.fileName}: ${e.message}`);
-      }
-      const preprocessMs = performance.now() - t1;
-      progress('preprocess', 1);
-      // The file shown is the one read again for another step or scalar.
-      opened = source;
-      source.keepOnly(used);
-      const report: LoadReport = {
-        fileName: source.fileName,
-        bytes,
-        mesh: mesh.report,
-        core,
-        bounds: mesh.bounds,
-        scalarRange: mesh.scalarRange,
-        histogram: histogram(mesh.scalars, displayRange(mesh.scalarRange)),
-        parseMs,
-        preprocessMs,
-      };
-      lastFull = null;
+      const progress = (phase: 'parse' | 'preprocess', fraction: number) =>
+        post({ type: 'progress', id: msg.id, phase, fraction });
+      const opts = { scalar: msg.scalar, higherOrder: msg.higherOrder, timeStep: msg.timeStep };
+      const report = await show(need(), source, opts, progress);
+      previous = shown;
+      shown = { source, opts: { ...opts, timeStep: report.mesh.timeStep ?? msg.timeStep } };
       reply(report);
+      return;
+    }
+    case 'revert': {
+      // Back to the mesh shown before the last load; with none before, to no mesh known.
+      const back = previous;
+      previous = null;
+      shown = back;
+      opened = back?.source ?? null;
+      if (back) await show(need(), back.source, back.opts, () => {});
+      reply();
       return;
     }
     case 'tf':
@@ -231,6 +256,7 @@ async function handle(msg: ToWorker): Promise<void> {
       renderer?.dispose();
       renderer = null;
       opened = null;
+      shown = previous = null;
       reply();
       self.close();
       return;
