@@ -37,3 +37,17 @@ describe('structured grid size', () => {
     expect(checkGridSize([1024, 1024, 5], 5242880, 'g')).toBe(5242880);
   });
 });
+
+describe('compressed structured grids', () => {
+  it('compressed data counts as what it may inflate to (a VTK-written zlib 256^3 uint8 mask is 108,214 bytes)', () => {
+    expect(checkGridSize([256, 256, 256], 108214, 'g', undefined, 1032)).toBe(256 ** 3);
+    expectZError(() => checkGridSize([256, 256, 256], 108214, 'g'), 'PARSE_ERROR', "g make 16777216 points, more than the file's 108214 bytes hold data for");
+    // The ceiling: coordinates of 24 bytes a point in one 4 GiB array.
+    expectZError(() => checkGridSize([1000, 1000, 1000], 1e9, 'g', undefined, 1032), 'PARSE_ERROR', 'g make 1000000000 points');
+  });
+
+  it('a compressed .vti without arrays gets no inflation: its points are implied by the header alone', () => {
+    const bytes = enc(new TextDecoder().decode(vti('0 250 0 250 0 250')).replace('byte_order=', 'compressor="vtkZLibDataCompressor" byte_order='));
+    expectZError(() => loadMesh(bytes, { fileName: 'z.vti' }), 'PARSE_ERROR', `make 15813251 points, more than the file's ${bytes.length} bytes hold data for`);
+  });
+});

@@ -63,12 +63,13 @@ export function imagePoints(
 /**
  * Points a structured grid may have without the file holding data for them: an image's or a
  * grid's points are implied by its header, so a tiny file could ask for billions. Past this, a
- * grid may have one point per byte of its file (a grid with data arrays has at least that).
+ * grid may have one point per byte of its file's data (a grid with data arrays has at least
+ * that; compressed data counts as what it may inflate to).
  */
 export const MAX_EMPTY_GRID_POINTS = 2 ** 22;
 
-/** Largest point count a structured grid may have (the core's ids are 32-bit). */
-const MAX_GRID_POINTS = 2 ** 31;
+/** Largest point count a structured grid may have: its coordinates (24 bytes a point) in one 4 GiB array. */
+const MAX_GRID_POINTS = Math.floor(2 ** 32 / 24);
 
 const parseError = (m: string): never => {
   throw new ZSweepError('PARSE_ERROR', m);
@@ -76,14 +77,22 @@ const parseError = (m: string): never => {
 
 /**
  * The one size rule of structured grids (legacy and XML readers): at most
- * max(MAX_EMPTY_GRID_POINTS, fileBytes) points, checked before anything of that size is
- * allocated. `what` names the extent ("DIMENSIONS 2 x 3 x 4", "WholeExtent ..."). Returns the
- * point count.
+ * max(MAX_EMPTY_GRID_POINTS, fileBytes * inflation) points, checked before anything of that
+ * size is allocated. `inflation`: how many bytes one file byte of data may decode to (the zlib
+ * ratio for a compressed file with arrays, else 1). `what` names the extent ("DIMENSIONS 2 x 3
+ * x 4", "Extent ..."). Returns the point count.
  */
-export function checkGridSize(dims: [number, number, number], fileBytes: number, what: string, fail: (m: string) => never = parseError): number {
+export function checkGridSize(
+  dims: [number, number, number],
+  fileBytes: number,
+  what: string,
+  fail: (m: string) => never = parseError,
+  inflation = 1,
+): number {
   const n = dims[0] * dims[1] * dims[2];
-  if (n > Math.min(MAX_GRID_POINTS, Math.max(MAX_EMPTY_GRID_POINTS, fileBytes))) {
-    fail(`${what} make ${n} points, more than the file's ${fileBytes} bytes hold data for (a grid may have ${MAX_EMPTY_GRID_POINTS} points, or one per byte of its file)`);
+  if (n > Math.min(MAX_GRID_POINTS, Math.max(MAX_EMPTY_GRID_POINTS, fileBytes * inflation))) {
+    const data = inflation > 1 ? `, compressed at most ${inflation}:1,` : '';
+    fail(`${what} make ${n} points, more than the file's ${fileBytes} bytes${data} hold data for (a grid may have ${MAX_EMPTY_GRID_POINTS} points, or one per byte of its data)`);
   }
   return n;
 }

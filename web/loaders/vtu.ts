@@ -723,10 +723,16 @@ function cellDims(d: [number, number, number]): [number, number, number] {
   return [Math.max(d[0] - 1, 1), Math.max(d[1] - 1, 1), Math.max(d[2] - 1, 1)];
 }
 
+function hasDataArray(el: XmlElement): boolean {
+  return el.children.some((c) => c.name === 'DataArray' || hasDataArray(c));
+}
+
 function readGridPiece(el: XmlElement, format: StructuredFormat, r: VtuReader, f: FileInfo, name: string): GridPiece {
   const extent = extentOf(el, 'Extent', f.label, f.b);
   const dims = extentDims(extent);
-  const np = checkGridSize(dims, f.b.length, `${f.label} line ${lineOf(f.b, el.start)}: Extent "${el.attrs.Extent}"`);
+  // Compressed arrays hold up to MAX_ZLIB_RATIO bytes a file byte; a piece without arrays holds none.
+  const inflation = f.compressed && hasDataArray(el) ? MAX_ZLIB_RATIO : 1;
+  const np = checkGridSize(dims, f.b.length, `${f.label} line ${lineOf(f.b, el.start)}: Extent "${el.attrs.Extent}"`, undefined, inflation);
   const cd = cellDims(dims);
   const nc = dims.some((n) => n > 1) ? cd[0] * cd[1] * cd[2] : 0;
   const piece: GridPiece = { name, extent, data: pieceData(el, r, np, nc) };
