@@ -11,10 +11,24 @@ const cellValues = (v: number[]): ParsedMesh['arrays'] => [{ name: 'c', associat
 /** Unit cube [0,1]^3 as a polyhedron (cell 0) beside the hexahedron [1,2]x[0,1]^2 (cell 1). */
 function polyhedronAndHex(): ParsedMesh {
   const pts: number[] = [];
-  for (const x of [0, 1, 2]) for (const [y, z] of [[0, 0], [1, 0], [1, 1], [0, 1]]) pts.push(x, y, z);
+  for (const x of [0, 1, 2])
+    for (const [y, z] of [
+      [0, 0],
+      [1, 0],
+      [1, 1],
+      [0, 1],
+    ])
+      pts.push(x, y, z);
   // x = 0: ids 0-3, x = 1: 4-7, x = 2: 8-11.
   const cube = [0, 1, 2, 3, 4, 5, 6, 7];
-  const faces = [[0, 1, 2, 3], [4, 7, 6, 5], [0, 4, 5, 1], [1, 5, 6, 2], [2, 6, 7, 3], [3, 7, 4, 0]];
+  const faces = [
+    [0, 1, 2, 3],
+    [4, 7, 6, 5],
+    [0, 4, 5, 1],
+    [1, 5, 6, 2],
+    [2, 6, 7, 3],
+    [3, 7, 4, 0],
+  ];
   const hex = [4, 8, 9, 5, 7, 11, 10, 6];
   return {
     format: 'vtu',
@@ -42,7 +56,13 @@ describe('cell data to point data', () => {
 
   it('two quadratic tetras (1 and 0) sharing a face: the shared corner and mid-edge nodes get 0.5', () => {
     // Corners 0-3 and 4 (the apex across face 1-2-3); mid-edge nodes of each tetra.
-    const P = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]];
+    const P = [
+      [0, 0, 0],
+      [1, 0, 0],
+      [0, 1, 0],
+      [0, 0, 1],
+      [1, 1, 1],
+    ];
     const pts: number[] = P.flat();
     const mids = new Map<string, number>();
     const mid = (a: number, b: number): number => {
@@ -56,7 +76,15 @@ describe('cell data to point data', () => {
       return id;
     };
     // VTK's quadratic tetra: corners, then edges 01 12 20 03 13 23.
-    const qt = (c: number[]) => [...c, mid(c[0], c[1]), mid(c[1], c[2]), mid(c[2], c[0]), mid(c[0], c[3]), mid(c[1], c[3]), mid(c[2], c[3])];
+    const qt = (c: number[]) => [
+      ...c,
+      mid(c[0], c[1]),
+      mid(c[1], c[2]),
+      mid(c[2], c[0]),
+      mid(c[0], c[3]),
+      mid(c[1], c[3]),
+      mid(c[2], c[3]),
+    ];
     const a = qt([0, 1, 2, 3]);
     // This node order (positive volume) splits the octahedra so that the shared mid-edge
     // nodes touch 3 and 2 pieces: a per-piece mean gave 0.6 and 0.4.

@@ -17,7 +17,12 @@ describe('structured grid size', () => {
   it('a .vti of a few hundred bytes claiming 251^3 points and no arrays is refused at once', () => {
     const bytes = vti('0 250 0 250 0 250');
     const t = performance.now();
-    expectZError(() => loadMesh(bytes, { fileName: 'big.vti' }), 'PARSE_ERROR', 'big.vti', `make 15813251 points, more than the file's ${bytes.length} bytes hold data for`);
+    expectZError(
+      () => loadMesh(bytes, { fileName: 'big.vti' }),
+      'PARSE_ERROR',
+      'big.vti',
+      `make 15813251 points, more than the file's ${bytes.length} bytes hold data for`,
+    );
     expect(performance.now() - t).toBeLessThan(500);
   });
 
@@ -28,7 +33,11 @@ describe('structured grid size', () => {
 
   it('the legacy reader applies the same rule', () => {
     const head = '# vtk DataFile Version 4.2\nx\nASCII\nDATASET STRUCTURED_POINTS\n';
-    expectZError(() => loadMesh(enc(`${head}DIMENSIONS 251 251 251\n`), { fileName: 'big.vtk' }), 'PARSE_ERROR', 'DIMENSIONS 251 x 251 x 251 make 15813251 points');
+    expectZError(
+      () => loadMesh(enc(`${head}DIMENSIONS 251 251 251\n`), { fileName: 'big.vtk' }),
+      'PARSE_ERROR',
+      'DIMENSIONS 251 x 251 x 251 make 15813251 points',
+    );
   });
 
   it('the rule: max(2^22 points, one per byte of the file)', () => {
@@ -41,13 +50,23 @@ describe('structured grid size', () => {
 describe('compressed structured grids', () => {
   it('compressed data counts as what it may inflate to (a VTK-written zlib 256^3 uint8 mask is 108,214 bytes)', () => {
     expect(checkGridSize([256, 256, 256], 108214, 'g', undefined, 1032)).toBe(256 ** 3);
-    expectZError(() => checkGridSize([256, 256, 256], 108214, 'g'), 'PARSE_ERROR', "g make 16777216 points, more than the file's 108214 bytes hold data for");
+    expectZError(
+      () => checkGridSize([256, 256, 256], 108214, 'g'),
+      'PARSE_ERROR',
+      "g make 16777216 points, more than the file's 108214 bytes hold data for",
+    );
     // The ceiling: coordinates of 24 bytes a point in one 4 GiB array.
     expectZError(() => checkGridSize([1000, 1000, 1000], 1e9, 'g', undefined, 1032), 'PARSE_ERROR', 'g make 1000000000 points');
   });
 
   it('a compressed .vti without arrays gets no inflation: its points are implied by the header alone', () => {
-    const bytes = enc(new TextDecoder().decode(vti('0 250 0 250 0 250')).replace('byte_order=', 'compressor="vtkZLibDataCompressor" byte_order='));
-    expectZError(() => loadMesh(bytes, { fileName: 'z.vti' }), 'PARSE_ERROR', `make 15813251 points, more than the file's ${bytes.length} bytes hold data for`);
+    const bytes = enc(
+      new TextDecoder().decode(vti('0 250 0 250 0 250')).replace('byte_order=', 'compressor="vtkZLibDataCompressor" byte_order='),
+    );
+    expectZError(
+      () => loadMesh(bytes, { fileName: 'z.vti' }),
+      'PARSE_ERROR',
+      `make 15813251 points, more than the file's ${bytes.length} bytes hold data for`,
+    );
   });
 });

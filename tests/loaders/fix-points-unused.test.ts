@@ -5,7 +5,8 @@ import type { ParsedMesh, ScalarArrayInfo } from '../../web/loaders/mesh';
 import { TET_POINTS as TET, tetMesh } from './fix-points-mesh';
 
 /** The tetra and a stray point at (1000, 1000, 1000). */
-const mesh = (extra: Partial<ParsedMesh>): ParsedMesh => tetMesh({ points: Float64Array.from([...TET, 1000, 1000, 1000]), ...extra });
+const mesh = (extra: Partial<ParsedMesh>): ParsedMesh =>
+  tetMesh({ points: Float64Array.from([...TET, 1000, 1000, 1000]), ...extra });
 
 const pointValues = (v: number[]): ScalarArrayInfo => ({ name: 'p', association: 'point', read: () => Float64Array.from(v) });
 
