@@ -14,15 +14,25 @@ test('a load whose camera the worker refuses goes back to the mesh before', asyn
     const post = worker.postMessage.bind(worker);
     let inject = false;
     worker.postMessage = ((msg: { type: string; camera?: { eye: number[]; target: number[] } }, transfer?: Transferable[]) =>
-      post(inject && msg.type === 'camera' ? { ...msg, camera: { ...msg.camera!, eye: msg.camera!.target } } : msg, transfer ?? [])) as Worker['postMessage'];
+      post(
+        inject && msg.type === 'camera' ? { ...msg, camera: { ...msg.camera!, eye: msg.camera!.target } } : msg,
+        transfer ?? [],
+      )) as Worker['postMessage'];
     const pixels = async () => Array.from((await v.readPixels()).data);
-    const state = async () => ({ file: v.loadReport!.fileName, cells: v.loadReport!.core.cells, camera: v.camera, image: await pixels() });
+    const state = async () => ({
+      file: v.loadReport!.fileName,
+      cells: v.loadReport!.core.cells,
+      camera: v.camera,
+      image: await pixels(),
+    });
     await v.render();
     const before = await state();
     const off = '5\n2\n0 0 0 0\n1 0 0 0.5\n0 1 0 1\n0 0 1 0.5\n1 1 1 1\n0 1 2 3\n1 2 3 4\n';
     let error = '';
     inject = true;
-    await v.load(new TextEncoder().encode(off), { fileName: 'two.off' }).catch((e: Error & { code?: string }) => (error = `${e.code}: ${e.message}`));
+    await v
+      .load(new TextEncoder().encode(off), { fileName: 'two.off' })
+      .catch((e: Error & { code?: string }) => (error = `${e.code}: ${e.message}`));
     inject = false;
     await v.render();
     const after = await state();

@@ -81,7 +81,8 @@ describe('a collection\'s bad files: one line naming the file, exit 2', () => {
 
   test('the limit counts the mesh and its files together (a sparse 2 MB piece, 1 MB limit)', () => {
     const file = partial();
-    writeFileSync(join(dir, 'p/block_1.vtu'), ''), truncateSync(join(dir, 'p/block_1.vtu'), 2_000_000);
+    writeFileSync(join(dir, 'p/block_1.vtu'), '');
+    truncateSync(join(dir, 'p/block_1.vtu'), 2_000_000);
     const res = run(['render', file, '--out', 'o.png', '--max-input-bytes', '1000000']);
     expect(res.status).toBe(2);
     expect(res.stderr.trim()).toBe(

@@ -2,7 +2,7 @@
 // limit within bounded time and memory, nothing is written unless everything succeeded,
 // and errors the JavaScript engine raises reach the user as one line naming the file.
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterEach, beforeEach, describe, expect, test } from 'vitest';
@@ -97,7 +97,11 @@ describe('nothing is written unless everything succeeded', () => {
     expect(readdirSync(dir)).toEqual([]);
   });
 
-  test('writeAll: when the second rename fails, the first file is removed, and no temporary file stays', async () => {
+  test.each([
+    ['is removed', undefined],
+    ['gets its old content back', 'OLD\n'],
+  ])('writeAll: when the second rename fails, the first file %s, and no temporary file stays', async (_what, old) => {
+    if (old !== undefined) writeFileSync(join(dir, 'out.png'), old);
     // A non-empty directory where the stats go: its temporary file is written, its rename fails.
     mkdirSync(join(dir, 'stats.json'));
     writeFileSync(join(dir, 'stats.json/keep'), 'x');
@@ -108,7 +112,8 @@ describe('nothing is written unless everything succeeded', () => {
     expect(err).toBeInstanceOf(CliError);
     expect((err as CliError).status).toBe(2);
     expect((err as CliError).message).toMatch(/^cannot write ".*stats\.json": /);
-    expect(readdirSync(dir)).toEqual(['stats.json']);
+    expect(readdirSync(dir).sort()).toEqual(old === undefined ? ['stats.json'] : ['out.png', 'stats.json']);
+    if (old !== undefined) expect(readFileSync(join(dir, 'out.png'), 'utf8')).toBe(old);
     expect(readdirSync(join(dir, 'stats.json'))).toEqual(['keep']);
   });
 

@@ -1,13 +1,11 @@
 // The command line's outputs: two flags naming one file however spelt are refused before any
-// work, a user's previous file survives a failed write, --out must be a .png, and --threads
-// says when it is capped.
+// work (a previous file surviving a failed write: cli-input.test.ts), --out must be a .png,
+// and --threads says when it is capped.
 import { linkSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterEach, beforeEach, describe, expect, test } from 'vitest';
-import { CliError } from '../../web/cli/input';
 import { OPTION_DEFAULTS } from '../../web/core/abi';
-import { writeAll } from '../../web/cli/output';
 import { SPX, errorLines, readPng, run as runIn } from './cli-helpers';
 import type { Run } from './cli-helpers';
 
@@ -50,23 +48,6 @@ describe('--out and --stats naming one file', () => {
     expect(readPng(join(dir, 'a.png')).width).toBe(16);
     expect(JSON.parse(readFileSync(join(dir, 'a.json'), 'utf8')).width).toBe(16);
     expect(readdirSync(dir).sort()).toEqual(['a.json', 'a.png']);
-  });
-});
-
-describe('writeAll never loses a file the user had', () => {
-  test('the second rename fails: the first target gets its old content back, no temporary file stays', async () => {
-    writeFileSync(join(dir, 'out.png'), 'OLD\n');
-    // A non-empty directory where the stats go: its temporary file is written, its rename fails.
-    mkdirSync(join(dir, 'stats.json'));
-    writeFileSync(join(dir, 'stats.json/keep'), 'x');
-    const err = await writeAll([
-      [join(dir, 'out.png'), new Uint8Array([1, 2, 3])],
-      [join(dir, 'stats.json'), '{}'],
-    ]).catch((e: CliError) => e);
-    expect(err).toBeInstanceOf(CliError);
-    expect((err as CliError).message).toMatch(/^cannot write ".*stats\.json": /);
-    expect(readFileSync(join(dir, 'out.png'), 'utf8')).toBe('OLD\n');
-    expect(readdirSync(dir).sort()).toEqual(['out.png', 'stats.json']);
   });
 });
 

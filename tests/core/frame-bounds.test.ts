@@ -8,7 +8,7 @@ import { parseCamera } from '../../web/core/validate';
 
 const M = LIMITS.maxCoordinate;
 
-describe('frameBounds keeps the eye within the core\'s limits', () => {
+describe("frameBounds keeps the eye within the core's limits", () => {
   test.each<[string, Bounds]>([
     ['coordinates 0..5e99', [0, 5e99, 0, 5e99, 0, 5e99]],
     ['-5e99..5e99', [-5e99, 5e99, -5e99, 5e99, -5e99, 5e99]],
@@ -42,6 +42,6 @@ describe('frameBounds keeps the eye within the core\'s limits', () => {
     if (cam.projection !== 'perspective') throw new Error(`expected perspective, got ${cam.projection}`);
     expect(cam.fovy).toBe(30);
     const d = Math.hypot(cam.eye[0] - 0.5, cam.eye[1] - 1, cam.eye[2] - 1.5);
-    expect(d).toBeGreaterThan(0.5 * Math.hypot(1, 2, 3) / Math.tan((15 * Math.PI) / 180) * 0.9);
+    expect(d).toBeGreaterThan(((0.5 * Math.hypot(1, 2, 3)) / Math.tan((15 * Math.PI) / 180)) * 0.9);
   });
 });

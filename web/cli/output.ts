@@ -67,5 +67,5 @@ export async function writeAll(files: [path: string, data: Uint8Array | string][
     const status = (e as NodeJS.ErrnoException).code ? 2 : 1;
     throw new CliError(`cannot write ${JSON.stringify(current)}: ${(e as Error).message}`, status);
   }
-  await Promise.all(backup.map((p, i) => (kept[i] ? unlink(p).catch(() => {}) : undefined)));
+  await Promise.all(backup.filter((_, i) => kept[i]).map((p) => unlink(p).catch(() => {})));
 }
