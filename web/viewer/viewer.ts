@@ -306,10 +306,11 @@ export class Viewer extends EventTarget {
     } catch (err) {
       // The worker holds the new mesh already: back to the one before, so that the viewer is
       // never half-loaded (a new mesh with the old camera, or one with no camera at all).
-      await this.call({ type: 'revert', id: 0 });
-      this.state.report = before.report;
-      this.readOpts = before.readOpts;
-      if (before.camera && before.camera !== this.state.camera) await this.setCameraState(before.camera);
+      // If even that fails (the file before cannot be read again), the viewer shows no mesh.
+      const back = await this.call({ type: 'revert', id: 0 }).then(() => before, () => ({ report: null, readOpts: {}, camera: null }));
+      this.state.report = back.report;
+      this.readOpts = back.readOpts;
+      if (back.camera && back.camera !== this.state.camera) await this.setCameraState(back.camera);
       throw err;
     }
     this.emit('load', report);
