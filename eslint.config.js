@@ -56,7 +56,13 @@ export default tseslint.config(
   // Browser code: the viewer, widgets, demo and the workers; and the Node scripts whose
   // functions run in a page through Playwright's page.evaluate.
   {
-    files: ['web/**/*.ts', 'bench/**/browser/**', 'tests/browser/fixtures/**/*.js', 'bench/lib/runners.mjs', 'bench/speed/lib/browser.mjs'],
+    files: [
+      'web/**/*.ts',
+      'bench/**/browser/**',
+      'tests/browser/fixtures/**/*.js',
+      'bench/lib/runners.mjs',
+      'bench/speed/lib/browser.mjs',
+    ],
     languageOptions: { globals: { ...globals.browser, ...globals.worker } },
   },
   // Node: the CLI, loaders (also Node), tests, benchmarks, scripts, configs.

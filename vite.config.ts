@@ -54,16 +54,21 @@ function cspMeta(dev: boolean): Plugin {
  * worker names) instead of copying the script alone. Same URL at run time.
  */
 function plainAssetUrls(): Plugin {
-  const nested = /new URL\(\s*(?:\/\* @vite-ignore \*\/\s*)?new URL\(`([^`$]+)`,\s*import\.meta\.url\)\.href,\s*``\s*\+\s*import\.meta\.url\)/g;
+  const nested =
+    /new URL\(\s*(?:\/\* @vite-ignore \*\/\s*)?new URL\(`([^`$]+)`,\s*import\.meta\.url\)\.href,\s*``\s*\+\s*import\.meta\.url\)/g;
   const plain = (code: string) =>
-    code.replace(nested, (_, file: string) => `new URL(${JSON.stringify(file.startsWith('.') ? file : `./${file}`)}, import.meta.url)`);
+    code.replace(
+      nested,
+      (_, file: string) => `new URL(${JSON.stringify(file.startsWith('.') ? file : `./${file}`)}, import.meta.url)`,
+    );
   return {
     name: 'zsweep-plain-asset-urls',
     apply: 'build',
     generateBundle(_, bundle) {
       for (const out of Object.values(bundle)) {
         if (out.type === 'chunk') out.code = plain(out.code);
-        else if (out.fileName.endsWith('.js')) out.source = plain(typeof out.source === 'string' ? out.source : new TextDecoder().decode(out.source));
+        else if (out.fileName.endsWith('.js'))
+          out.source = plain(typeof out.source === 'string' ? out.source : new TextDecoder().decode(out.source));
       }
     },
   };

@@ -20,14 +20,32 @@ for (const s of SCENES) {
     const camera = `public/scenes/${s.dataset}.camera.json`;
     execFileSync(
       'node',
-      ['bin/zsweep.js', 'render', s.mesh, '--tf', tf, '--camera', camera, '--size', String(s.size[0]), String(s.size[1]), '--out', out],
+      [
+        'bin/zsweep.js',
+        'render',
+        s.mesh,
+        '--tf',
+        tf,
+        '--camera',
+        camera,
+        '--size',
+        String(s.size[0]),
+        String(s.size[1]),
+        '--out',
+        out,
+      ],
       { cwd: REPO, stdio: 'pipe' },
     );
     const cli = decodePNG(fs.readFileSync(out));
     expect([cli.width, cli.height]).toEqual(s.size);
 
     // The same scene files the CLI read, through the page's URL parameters.
-    const q = new URLSearchParams({ size: `${s.size[0]}x${s.size[1]}`, data: s.mesh.replace('public/', ''), tf: tf.replace('public/', ''), camera: camera.replace('public/', '') });
+    const q = new URLSearchParams({
+      size: `${s.size[0]}x${s.size[1]}`,
+      data: s.mesh.replace('public/', ''),
+      tf: tf.replace('public/', ''),
+      camera: camera.replace('public/', ''),
+    });
     await openDemo(page, q.toString());
     const shown = await canvasImage(page);
     expect(coverage(shown)).toBeGreaterThan(0.05);

@@ -15,7 +15,7 @@ const MORELAND: [number, number, number, number][] = [
   [1, 180, 4, 38],
 ];
 
-test('Cool to Warm follows Moreland\'s published diverging table', () => {
+test("Cool to Warm follows Moreland's published diverging table", () => {
   const cool: [number, number, number] = [59 / 255, 76 / 255, 192 / 255];
   const warm: [number, number, number] = [180 / 255, 4 / 255, 38 / 255];
   for (const [x, r, g, b] of MORELAND) {
@@ -35,5 +35,6 @@ test('every preset is sorted over [0, 1] with colours in [0, 1]', () => {
     for (let i = 1; i < p.points.length; i++) expect(p.points[i].x, p.name).toBeGreaterThanOrEqual(p.points[i - 1].x);
     for (const q of p.points) for (const v of [q.r, q.g, q.b]) expect(v >= 0 && v <= 1, p.name).toBe(true);
   }
-  for (const name of ['Cool to Warm', 'Viridis', 'Inferno', 'Grayscale', 'Rainbow (Jet)']) expect(findPreset(name), name).toBeTruthy();
+  for (const name of ['Cool to Warm', 'Viridis', 'Inferno', 'Grayscale', 'Rainbow (Jet)'])
+    expect(findPreset(name), name).toBeTruthy();
 });

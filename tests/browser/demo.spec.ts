@@ -11,7 +11,8 @@ test('every control has an accessible name, and the canvas and editor are focusa
   const unnamed = await page.evaluate(() =>
     [...document.querySelectorAll<HTMLElement>('input, select, button, canvas, [role=button]')]
       .filter((el) => {
-        const labelled = (el as HTMLInputElement).labels?.length || el.getAttribute('aria-label') || el.getAttribute('aria-labelledby');
+        const labelled =
+          (el as HTMLInputElement).labels?.length || el.getAttribute('aria-label') || el.getAttribute('aria-labelledby');
         const text = el.tagName === 'BUTTON' || el.getAttribute('role') === 'button' ? el.textContent?.trim() : '';
         return !labelled && !text;
       })

@@ -11,10 +11,18 @@ test.beforeEach(async ({ page }) => {
 });
 
 const BAD_FILES = [
-  { name: 'garbage.vtk', text: '# vtk DataFile Version 4.2\nnot a mesh\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 10 float\n\x00\x01', code: /PARSE_ERROR|INVALID_MESH/ },
+  {
+    name: 'garbage.vtk',
+    text: '# vtk DataFile Version 4.2\nnot a mesh\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 10 float\n\x00\x01',
+    code: /PARSE_ERROR|INVALID_MESH/,
+  },
   // A TOFF whose tetrahedron names point 7 of 4.
   { name: 'bad-id.off', text: '4 1\n0 0 0 0\n1 0 0 1\n0 1 0 0\n0 0 1 1\n0 1 2 7\n', code: /INVALID_MESH/ },
-  { name: 'poly.vtk', text: '# vtk DataFile Version 3.0\npoly\nASCII\nDATASET POLYDATA\nPOINTS 1 float\n0 0 0\n', code: /UNSUPPORTED_FORMAT|PARSE_ERROR/ },
+  {
+    name: 'poly.vtk',
+    text: '# vtk DataFile Version 3.0\npoly\nASCII\nDATASET POLYDATA\nPOINTS 1 float\n0 0 0\n',
+    code: /UNSUPPORTED_FORMAT|PARSE_ERROR/,
+  },
 ];
 
 for (const bad of BAD_FILES) {
@@ -22,7 +30,9 @@ for (const bad of BAD_FILES) {
     const before = await state(page);
     const image = await canvasImage(page);
     const errors = await page.evaluate(() => window.__zsweep.errors.length);
-    await page.locator('#file').setInputFiles({ name: bad.name, mimeType: 'application/octet-stream', buffer: Buffer.from(bad.text, 'binary') });
+    await page
+      .locator('#file')
+      .setInputFiles({ name: bad.name, mimeType: 'application/octet-stream', buffer: Buffer.from(bad.text, 'binary') });
     await page.waitForFunction((n) => window.__zsweep.errors.length > n, errors);
     const alert = page.getByRole('alert');
     await expect(alert).toBeVisible();
@@ -40,15 +50,19 @@ test('a bad transfer function or camera is refused with its code; state and imag
   const before = await state(page);
   const image = await canvasImage(page);
   const tfError = await page.evaluate(() =>
-    window.__zsweep.viewer
-      .setTransferFunction({ points: [[0, 0, 0, 0, -1]] } as never)
-      .then(() => 'accepted', (e: { code: string; message: string }) => `${e.code}: ${e.message}`),
+    window.__zsweep.viewer.setTransferFunction({ points: [[0, 0, 0, 0, -1]] } as never).then(
+      () => 'accepted',
+      (e: { code: string; message: string }) => `${e.code}: ${e.message}`,
+    ),
   );
   expect(tfError).toMatch(/^INVALID_TRANSFER_FUNCTION: .*tau/);
   const camError = await page.evaluate(() =>
     window.__zsweep.viewer
       .setCamera({ eye: [1, 2, 3], target: [1, 2, 3], up: [0, 0, 1], projection: 'perspective', fovy: 30 })
-      .then(() => 'accepted', (e: { code: string }) => e.code),
+      .then(
+        () => 'accepted',
+        (e: { code: string }) => e.code,
+      ),
   );
   expect(camError).toBe('INVALID_CAMERA');
   expect(await state(page)).toEqual(before);
@@ -98,7 +112,11 @@ test('after dispose every call rejects with ABORTED', async ({ page }) => {
   const codes = await page.evaluate(async () => {
     const v = window.__zsweep.viewer;
     v.dispose();
-    const code = (p: Promise<unknown>) => p.then(() => 'ok', (e: { code: string }) => e.code);
+    const code = (p: Promise<unknown>) =>
+      p.then(
+        () => 'ok',
+        (e: { code: string }) => e.code,
+      );
     return [await code(v.render()), await code(v.load(new ArrayBuffer(4))), await code(v.readPixels())];
   });
   expect(codes).toEqual(['ABORTED', 'ABORTED', 'ABORTED']);

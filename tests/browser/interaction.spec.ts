@@ -122,7 +122,18 @@ test('two touch pointers pinch to zoom; one orbits', async ({ page }) => {
     const cx = r.left + r.width / 2;
     const cy = r.top + r.height / 2;
     const ev = (type: string, id: number, x: number, y: number) =>
-      el.dispatchEvent(new PointerEvent(type, { pointerId: id, pointerType: 'touch', clientX: x, clientY: y, isPrimary: id === 1, bubbles: true, button: 0, buttons: 1 }));
+      el.dispatchEvent(
+        new PointerEvent(type, {
+          pointerId: id,
+          pointerType: 'touch',
+          clientX: x,
+          clientY: y,
+          isPrimary: id === 1,
+          bubbles: true,
+          button: 0,
+          buttons: 1,
+        }),
+      );
     ev('pointerdown', 1, cx - 20, cy);
     ev('pointerdown', 2, cx + 20, cy);
     for (let k = 1; k <= 5; k++) {
@@ -145,7 +156,18 @@ test('two touch pointers pinch to zoom; one orbits', async ({ page }) => {
     const el = document.getElementById('view')!;
     const r = el.getBoundingClientRect();
     const ev = (type: string, x: number) =>
-      el.dispatchEvent(new PointerEvent(type, { pointerId: 3, pointerType: 'touch', clientX: x, clientY: r.top + 50, isPrimary: true, bubbles: true, button: 0, buttons: 1 }));
+      el.dispatchEvent(
+        new PointerEvent(type, {
+          pointerId: 3,
+          pointerType: 'touch',
+          clientX: x,
+          clientY: r.top + 50,
+          isPrimary: true,
+          bubbles: true,
+          button: 0,
+          buttons: 1,
+        }),
+      );
     ev('pointerdown', r.left + 50);
     for (let k = 1; k <= 4; k++) ev('pointermove', r.left + 50 + 15 * k);
     ev('pointerup', r.left + 110);
@@ -170,7 +192,11 @@ test('latest request wins: a burst of camera changes renders far fewer frames, e
       const e = [start.eye[0] - start.target[0], start.eye[1] - start.target[1]];
       const cam = {
         ...start,
-        eye: [start.target[0] + e[0] * Math.cos(a) - e[1] * Math.sin(a), start.target[1] + e[0] * Math.sin(a) + e[1] * Math.cos(a), start.eye[2]],
+        eye: [
+          start.target[0] + e[0] * Math.cos(a) - e[1] * Math.sin(a),
+          start.target[1] + e[0] * Math.sin(a) + e[1] * Math.cos(a),
+          start.eye[2],
+        ],
       };
       cams.push(cam);
       // Not awaited: each call supersedes the previous one.

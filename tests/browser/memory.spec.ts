@@ -32,7 +32,13 @@ const renderAt = (page: Page, w: number, h: number) =>
       v.setSize(w, h);
       return v.render().then(
         (r) => ({ ok: true as const, width: r.width, height: r.height, cells: r.stats.cellsTotal, reduced: r.reduced }),
-        (e: Error & { code?: string }) => ({ ok: false as const, name: e.name, code: e.code, message: e.message, isError: e instanceof Error }),
+        (e: Error & { code?: string }) => ({
+          ok: false as const,
+          name: e.name,
+          code: e.code,
+          message: e.message,
+          isError: e instanceof Error,
+        }),
       );
     },
     [w, h],
@@ -54,7 +60,9 @@ async function dropIsolation(page: Page): Promise<void> {
 for (const isolated of [true, false]) {
   for (const offscreen of [true, false]) {
     const setup = `${isolated ? 'isolated: pthread module' : 'not isolated: single-thread module'}, ${offscreen ? 'worker draws (OffscreenCanvas)' : 'main thread draws'}`;
-    test(`a render that cannot fit in WebAssembly memory fails with OUT_OF_MEMORY and loses nothing (${setup})`, async ({ page }, testInfo) => {
+    test(`a render that cannot fit in WebAssembly memory fails with OUT_OF_MEMORY and loses nothing (${setup})`, async ({
+      page,
+    }, testInfo) => {
       test.setTimeout(120_000);
       const problems = watchPage(page);
       if (!isolated) await dropIsolation(page);
@@ -78,7 +86,11 @@ for (const isolated of [true, false]) {
       const meshInfo = await page.locator('#mesh-info').textContent();
       expect(meshInfo).toContain(before.cells!.toLocaleString('en'));
       const statsText = await page.locator('#stats').textContent();
-      const counters = await page.evaluate(() => ({ frames: window.__zsweep.frames, full: window.__zsweep.fullFrames, errors: window.__zsweep.errors.length }));
+      const counters = await page.evaluate(() => ({
+        frames: window.__zsweep.frames,
+        full: window.__zsweep.fullFrames,
+        errors: window.__zsweep.errors.length,
+      }));
       await expect(page.getByRole('alert')).toBeHidden();
 
       // Three times: a failure that leaked its framebuffers would make a later one abort the
@@ -123,7 +135,9 @@ for (const isolated of [true, false]) {
       expect(compare(after, frame, 0).maxChannelDiff).toBe(0);
       expect(compare(await canvasImage(page), shown, 0).maxChannelDiff).toBe(0);
       await expect(page.locator('#mesh-info')).toHaveText(meshInfo!);
-      await expect(page.locator('#stats')).toContainText(`Cells kept${first.stats.cellsKept.toLocaleString('en')} of ${before.cells!.toLocaleString('en')}`);
+      await expect(page.locator('#stats')).toContainText(
+        `Cells kept${first.stats.cellsKept.toLocaleString('en')} of ${before.cells!.toLocaleString('en')}`,
+      );
       await expect(page.locator('#stats')).toContainText(`Image${SIZE} x ${SIZE}`);
       expect(await page.evaluate(() => window.__zsweep.fullFrames)).toBe(counters.full + 1);
 

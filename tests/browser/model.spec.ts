@@ -32,22 +32,30 @@ test('toJSON is exactly the colour map and the opacity curve, for any curve and 
     fc.property(
       fc.constantFrom(...PRESETS.map((p) => p.name)),
       // Positions on a grid: points closer than the scalar's float resolution would merge in s.
-      fc.array(fc.record({ x: fc.integer({ min: 0, max: 1000 }).map((k) => k / 1000), y: fc.double({ min: 0, max: 1, noNaN: true }) }), { minLength: 1, maxLength: 8 }),
+      fc.array(
+        fc.record({ x: fc.integer({ min: 0, max: 1000 }).map((k) => k / 1000), y: fc.double({ min: 0, max: 1, noNaN: true }) }),
+        { minLength: 1, maxLength: 8 },
+      ),
       fc.double({ min: -1e3, max: 1e3, noNaN: true }),
       fc.double({ min: 1e-2, max: 1e4, noNaN: true }),
       fc.double({ min: 0, max: 100, noNaN: true }),
-      fc.array(fc.integer({ min: -20000, max: 120000 }).map((k) => k / 100000), { minLength: 5, maxLength: 20 }),
+      fc.array(
+        fc.integer({ min: -20000, max: 120000 }).map((k) => k / 100000),
+        { minLength: 5, maxLength: 20 },
+      ),
       (preset, opacity, lo, width, scale, probes) => {
         const m = new TransferFunctionModel({ preset, opacity, range: [lo, lo + width], scale });
         const tf = m.toJSON();
         // Plain checks inside the property (an expect per probe would make a report step each).
-        for (let i = 1; i < tf.points.length; i++) if (tf.points[i][0] < tf.points[i - 1][0]) throw new Error(`points not sorted at ${i}`);
+        for (let i = 1; i < tf.points.length; i++)
+          if (tf.points[i][0] < tf.points[i - 1][0]) throw new Error(`points not sorted at ${i}`);
         for (const x of probes) {
           const got = contractTF(tf, m.scalarAt(x));
           // At a step both take the later point (colorAt / opacityAt default to that side).
           const c = colorAt(m.colors, x);
           const o = opacityAt(m.opacity, x) * scale;
-          for (let ch = 0; ch < 3; ch++) if (!(Math.abs(got[ch] - c[ch]) < 1e-6)) throw new Error(`colour ${ch} at x ${x}: ${got[ch]} vs ${c[ch]}`);
+          for (let ch = 0; ch < 3; ch++)
+            if (!(Math.abs(got[ch] - c[ch]) < 1e-6)) throw new Error(`colour ${ch} at x ${x}: ${got[ch]} vs ${c[ch]}`);
           if (!(Math.abs(got[3] - o) <= 1e-6 * Math.max(1, o))) throw new Error(`tau at x ${x}: ${got[3]} vs ${o}`);
         }
       },
@@ -57,7 +65,17 @@ test('toJSON is exactly the colour map and the opacity curve, for any curve and 
 });
 
 test('an opacity step (two points at one x) becomes a step in the JSON, the later point holding', () => {
-  const m = new TransferFunctionModel({ preset: 'Grayscale', opacity: [{ x: 0, y: 0 }, { x: 0.5, y: 0.2 }, { x: 0.5, y: 0.9 }, { x: 1, y: 1 }], range: [0, 10], scale: 2 });
+  const m = new TransferFunctionModel({
+    preset: 'Grayscale',
+    opacity: [
+      { x: 0, y: 0 },
+      { x: 0.5, y: 0.2 },
+      { x: 0.5, y: 0.9 },
+      { x: 1, y: 1 },
+    ],
+    range: [0, 10],
+    scale: 2,
+  });
   const tf = m.toJSON();
   const at5 = tf.points.filter((p) => p[0] === 5);
   expect(at5.map((p) => p[4])).toEqual([0.2, 0.9]);
@@ -66,7 +84,16 @@ test('an opacity step (two points at one x) becomes a step in the JSON, the late
 });
 
 test('setFromJSON round-trips: the same effective TF, and the editor state when saved with it', () => {
-  const m = new TransferFunctionModel({ preset: 'Viridis', opacity: [{ x: 0, y: 0.1 }, { x: 0.3, y: 0.7 }, { x: 1, y: 0.4 }], range: [-3, 7], scale: 0.25 });
+  const m = new TransferFunctionModel({
+    preset: 'Viridis',
+    opacity: [
+      { x: 0, y: 0.1 },
+      { x: 0.3, y: 0.7 },
+      { x: 1, y: 0.4 },
+    ],
+    range: [-3, 7],
+    scale: 0.25,
+  });
   const saved = JSON.parse(JSON.stringify(m.toJSON()));
   const back = new TransferFunctionModel();
   back.setFromJSON(saved);
@@ -101,7 +128,9 @@ test('the model refuses bad input with ZSweepError and keeps its state', () => {
   expect(() => m.setRange(1, 1)).toThrow(expect.objectContaining({ code: 'INVALID_ARGUMENT' }));
   expect(() => m.setScale(-1)).toThrow(expect.objectContaining({ code: 'INVALID_ARGUMENT' }));
   expect(() => m.setPreset('No such map')).toThrow(expect.objectContaining({ code: 'INVALID_ARGUMENT' }));
-  expect(() => m.setFromJSON({ points: [[0, 2, 0, 0, 1]] })).toThrow(expect.objectContaining({ code: 'INVALID_TRANSFER_FUNCTION' }));
+  expect(() => m.setFromJSON({ points: [[0, 2, 0, 0, 1]] })).toThrow(
+    expect.objectContaining({ code: 'INVALID_TRANSFER_FUNCTION' }),
+  );
   expect(JSON.stringify(m.toJSON())).toBe(before);
   expect(m.removeOpacityPoint(0)).toBe(true);
   expect(m.removeOpacityPoint(0)).toBe(false); // the last point stays
@@ -123,9 +152,23 @@ function project(c: CameraJSON, aspect: number, p: number[]): [number, number, n
 test('frameBounds puts every corner of the box in front of the eye and inside the image', () => {
   fc.assert(
     fc.property(
-      fc.tuple(fc.double({ min: -100, max: 100, noNaN: true }), fc.double({ min: -100, max: 100, noNaN: true }), fc.double({ min: -100, max: 100, noNaN: true })),
-      fc.tuple(fc.double({ min: 1e-3, max: 50, noNaN: true }), fc.double({ min: 1e-3, max: 50, noNaN: true }), fc.double({ min: 1e-3, max: 50, noNaN: true })),
-      fc.tuple(fc.double({ min: -1, max: 1, noNaN: true }), fc.double({ min: -1, max: 1, noNaN: true }), fc.double({ min: -1, max: 1, noNaN: true })).filter((d) => Math.hypot(...d) > 0.1),
+      fc.tuple(
+        fc.double({ min: -100, max: 100, noNaN: true }),
+        fc.double({ min: -100, max: 100, noNaN: true }),
+        fc.double({ min: -100, max: 100, noNaN: true }),
+      ),
+      fc.tuple(
+        fc.double({ min: 1e-3, max: 50, noNaN: true }),
+        fc.double({ min: 1e-3, max: 50, noNaN: true }),
+        fc.double({ min: 1e-3, max: 50, noNaN: true }),
+      ),
+      fc
+        .tuple(
+          fc.double({ min: -1, max: 1, noNaN: true }),
+          fc.double({ min: -1, max: 1, noNaN: true }),
+          fc.double({ min: -1, max: 1, noNaN: true }),
+        )
+        .filter((d) => Math.hypot(...d) > 0.1),
       fc.constantFrom('perspective' as const, 'orthographic' as const),
       fc.double({ min: 0.3, max: 3, noNaN: true }),
       (lo, size, direction, projection, aspect) => {
@@ -139,7 +182,8 @@ test('frameBounds puts every corner of the box in front of the eye and inside th
             for (const z of [b[4], b[5]]) {
               const [u, v, depth] = project(c, aspect, [x, y, z]);
               if (!(depth > 0)) throw new Error(`corner ${[x, y, z]} behind the eye`);
-              if (!(Math.abs(u) <= 1 + 1e-9 && Math.abs(v) <= 1 + 1e-9)) throw new Error(`corner ${[x, y, z]} outside: u ${u} v ${v}`);
+              if (!(Math.abs(u) <= 1 + 1e-9 && Math.abs(v) <= 1 + 1e-9))
+                throw new Error(`corner ${[x, y, z]} outside: u ${u} v ${v}`);
               widest = Math.max(widest, Math.abs(u), Math.abs(v));
               nearest = Math.min(nearest, depth);
               farthest = Math.max(farthest, depth);

@@ -68,7 +68,9 @@ async function dropFiles(page: Page, names: string[]): Promise<void> {
   await page.evaluate((list) => {
     const dt = new DataTransfer();
     for (const f of list) dt.items.add(new File([Uint8Array.from(atob(f.b64), (c) => c.charCodeAt(0))], f.name));
-    document.getElementById('drop-zone')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    document
+      .getElementById('drop-zone')!
+      .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
   }, files);
 }
 
@@ -120,7 +122,8 @@ test('a collection loaded by URL fetches its files relative to that URL; a missi
   expect(report.mesh.timeStep).toBe(2);
   expect(report.mesh.timeSteps?.map((t) => t.time)).toEqual([0, 0.25, 0.5, 0.75, 1]);
   // A .pvd naming a step that is not on the server.
-  const pvd = '<?xml version="1.0"?><VTKFile type="Collection" version="0.1"><Collection><DataSet timestep="0" file="nowhere_0.vtu"/></Collection></VTKFile>';
+  const pvd =
+    '<?xml version="1.0"?><VTKFile type="Collection" version="0.1"><Collection><DataSet timestep="0" file="nowhere_0.vtu"/></Collection></VTKFile>';
   const err = await page.evaluate(async (text) => {
     const url = URL.createObjectURL(new Blob([text]));
     try {
@@ -134,9 +137,13 @@ test('a collection loaded by URL fetches its files relative to that URL; a missi
   }, pvd);
   expect(err).toMatch(/^MISSING_FILE: .*nowhere_0\.vtu/);
   const err404 = await page.evaluate(() =>
-    window.__zsweep.viewer.load('data/series/pulse_0.vtu').then(
-      () => window.__zsweep.viewer.load(`data/series/${'pulse.pvd'.replace('pulse', 'nothing')}`),
-    ).then(() => 'loaded', (e: { code: string; message: string }) => `${e.code}: ${e.message}`),
+    window.__zsweep.viewer
+      .load('data/series/pulse_0.vtu')
+      .then(() => window.__zsweep.viewer.load(`data/series/${'pulse.pvd'.replace('pulse', 'nothing')}`))
+      .then(
+        () => 'loaded',
+        (e: { code: string; message: string }) => `${e.code}: ${e.message}`,
+      ),
   );
   // The preview server answers a missing file with its HTML page and status 200.
   expect(err404).toMatch(/^INVALID_ARGUMENT: cannot fetch .*nothing\.pvd: .*HTML/);
@@ -148,7 +155,13 @@ test('time steps are listed with their times; choosing one reads it, keeping cam
   await loaded(page, n);
   const steps = page.locator('#time-step');
   await expect(page.locator('#time-field')).toBeVisible();
-  expect(await steps.locator('option').allTextContents()).toEqual(['1 of 5: t = 0', '2 of 5: t = 0.25', '3 of 5: t = 0.5', '4 of 5: t = 0.75', '5 of 5: t = 1']);
+  expect(await steps.locator('option').allTextContents()).toEqual([
+    '1 of 5: t = 0',
+    '2 of 5: t = 0.25',
+    '3 of 5: t = 0.5',
+    '4 of 5: t = 0.75',
+    '5 of 5: t = 1',
+  ]);
   const before = await state(page);
   const step0 = await page.evaluate(() => window.__zsweep.lastLoad!.mesh.timeStep!);
   await expect(steps).toHaveValue(String(step0));
@@ -170,7 +183,9 @@ test('time steps are listed with their times; choosing one reads it, keeping cam
   expect(compare(await viewerImage(page), image, 0).maxChannelDiff).toBeGreaterThan(20);
   await expect(steps).toHaveValue(String(other));
   // The same step read again (another cell conversion) fetches nothing.
-  await page.evaluate(() => window.__zsweep.viewer.reload({ higherOrder: 'corners' }).then(() => window.__zsweep.viewer.render()));
+  await page.evaluate(() =>
+    window.__zsweep.viewer.reload({ higherOrder: 'corners' }).then(() => window.__zsweep.viewer.render()),
+  );
   expect(await page.evaluate(() => window.__zsweep.viewer.loadReport!.mesh.timeStep)).toBe(other);
   expect(fetched).toHaveLength(1);
 });
@@ -182,7 +197,10 @@ test('a mesh accepted whose frame then fails is replaced by what was shown, with
     window.__zsweep.viewer
       .setOptions({ memoryBudgetBytes: 1 } as never)
       .then(() => window.__zsweep.viewer.render())
-      .then(() => 'rendered', (e: Error) => e.message),
+      .then(
+        () => 'rendered',
+        (e: Error) => e.message,
+      ),
   );
   const need = Number(/needs about (\d+) MiB/.exec(refusal)?.[1]);
   expect(need).toBeGreaterThan(0);
@@ -262,7 +280,14 @@ test('a dropped folder is walked (webkitGetAsEntry, readEntries in batches) and 
     }
     const entry = (node: Node, parent: string): unknown => {
       const fullPath = `${parent}/${node.name}`;
-      if (node.file) return { isFile: true, isDirectory: false, name: node.name, fullPath, file: (ok: (f: File) => void) => setTimeout(() => ok(node.file!)) };
+      if (node.file)
+        return {
+          isFile: true,
+          isDirectory: false,
+          name: node.name,
+          fullPath,
+          file: (ok: (f: File) => void) => setTimeout(() => ok(node.file!)),
+        };
       const kids = [...node.children!.values()].map((c) => entry(c, fullPath));
       return {
         isFile: false,
@@ -279,7 +304,9 @@ test('a dropped folder is walked (webkitGetAsEntry, readEntries in batches) and 
     const dt = new DataTransfer();
     const fakeItems = [{ kind: 'file', webkitGetAsEntry: () => entry(root, '') }];
     Object.defineProperty(dt, 'items', { value: fakeItems });
-    document.getElementById('drop-zone')!.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    document
+      .getElementById('drop-zone')!
+      .dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
   }, files);
   await loaded(page, n);
   const report = await page.evaluate(() => window.__zsweep.lastLoad!);
@@ -291,7 +318,16 @@ test('the scalar menu offers a vector as its magnitude and components; picking o
   await page.getByLabel('Dataset').selectOption('multicomb');
   await loaded(page, n);
   const labels = await page.locator('#scalar option').allTextContents();
-  expect(labels).toEqual(expect.arrayContaining(['Density', 'Momentum (Magnitude)', 'Momentum (X)', 'Momentum (Y)', 'Momentum (Z)', 'StagnationEnergy']));
+  expect(labels).toEqual(
+    expect.arrayContaining([
+      'Density',
+      'Momentum (Magnitude)',
+      'Momentum (X)',
+      'Momentum (Y)',
+      'Momentum (Z)',
+      'StagnationEnergy',
+    ]),
+  );
   const n2 = await mark(page);
   await page.locator('#scalar').selectOption('Momentum (Magnitude)');
   await loaded(page, n2);

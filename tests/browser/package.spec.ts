@@ -57,7 +57,8 @@ test.beforeAll(() => {
   fs.writeFileSync(path.join(vite, 'index.html'), readmeExample('vite index.html'));
   fs.writeFileSync(path.join(vite, 'main.js'), readmeExample('vite main.js'));
   fs.copyFileSync(path.join(REPO, 'public/data/spx.off'), path.join(vite, 'public/spx.off'));
-  for (const f of ['spx.tf.json', 'spx.camera.json']) fs.copyFileSync(path.join(REPO, 'public/scenes', f), path.join(vite, 'public', f));
+  for (const f of ['spx.tf.json', 'spx.camera.json'])
+    fs.copyFileSync(path.join(REPO, 'public/scenes', f), path.join(vite, 'public', f));
 });
 
 test.afterAll(async () => {
@@ -80,17 +81,27 @@ function cliImage(scene: Scene, tag: string, mesh = path.join(app, 'spx.off')): 
   fs.writeFileSync(tf, JSON.stringify(scene.tf));
   fs.writeFileSync(camera, JSON.stringify(scene.camera));
   const bin = path.join(installed.pkg, 'bin/zsweep.js');
-  const res = spawnSync(process.execPath, [bin, 'render', mesh, '--tf', tf, '--camera', camera, '--size', String(scene.width), String(scene.height), '--out', out], {
-    cwd: app,
-    encoding: 'utf8',
-    timeout: 60_000,
-  });
+  const res = spawnSync(
+    process.execPath,
+    [bin, 'render', mesh, '--tf', tf, '--camera', camera, '--size', String(scene.width), String(scene.height), '--out', out],
+    {
+      cwd: app,
+      encoding: 'utf8',
+      timeout: 60_000,
+    },
+  );
   expect(res.stderr).toBe('');
   expect(res.status).toBe(0);
   return decodePNG(fs.readFileSync(out));
 }
 
-type PageViewer = { render(): Promise<{ reduced: boolean }>; transferFunction: unknown; camera: unknown; width: number; height: number };
+type PageViewer = {
+  render(): Promise<{ reduced: boolean }>;
+  transferFunction: unknown;
+  camera: unknown;
+  width: number;
+  height: number;
+};
 declare global {
   interface Window {
     viewer?: PageViewer;
@@ -117,7 +128,9 @@ function expectSameAsCli(shown: Image, cli: Image): void {
 }
 
 for (const isolated of [false, true]) {
-  test(`README's plain page renders from the installed package (${isolated ? 'cross-origin isolated: pthread module' : 'plain server: single-thread module'})`, async ({ page }) => {
+  test(`README's plain page renders from the installed package (${isolated ? 'cross-origin isolated: pthread module' : 'plain server: single-thread module'})`, async ({
+    page,
+  }) => {
     const server = await serve(app, isolated ? ISOLATION : {});
     closers.push(server.close);
     const problems = watchPage(page);
@@ -126,7 +139,10 @@ for (const isolated of [false, true]) {
     expect(await page.evaluate(() => crossOriginIsolated)).toBe(isolated);
     // The viewer's worker, plus the pthread module's pool of Workers when isolated.
     const scripts = page.workers().map((w) => new URL(w.url()).pathname);
-    expect(scripts.every((s) => s.startsWith('/node_modules/zsweep/dist/browser/')), scripts.join(' ')).toBe(true);
+    expect(
+      scripts.every((s) => s.startsWith('/node_modules/zsweep/dist/browser/')),
+      scripts.join(' '),
+    ).toBe(true);
     expect(scripts.filter((s) => s.includes('zsweep_core.worker')).length).toBe(isolated ? 4 : 0);
     await expect(page.locator('#status')).toHaveText(/^12936 cells, \d+ ms$/);
     expectSameAsCli(await canvasShot(page), cliImage(scene, `plain-${isolated}`));
@@ -140,7 +156,11 @@ test("README's plain page: a bad file through its picker shows the error and kee
   await page.goto(`${server.url}/index.html`);
   await sceneOf(page);
   const before = await canvasShot(page);
-  await page.locator('#file').setInputFiles({ name: 'broken.vtk', mimeType: 'application/octet-stream', buffer: Buffer.from('# vtk DataFile Version 3.0\nbroken\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0\n') });
+  await page.locator('#file').setInputFiles({
+    name: 'broken.vtk',
+    mimeType: 'application/octet-stream',
+    buffer: Buffer.from('# vtk DataFile Version 3.0\nbroken\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 float\n0 0 0\n'),
+  });
   await expect(page.locator('#status')).toHaveText(/^PARSE_ERROR: .*broken\.vtk/);
   await page.evaluate(() => window.viewer!.render());
   const d = compare(await canvasShot(page), before, 0);
@@ -149,7 +169,11 @@ test("README's plain page: a bad file through its picker shows the error and kee
 
 test("README's Vite example: vite build output renders the scene files like the CLI and ships no widgets", async ({ page }) => {
   const vite = path.join(app, 'vite-app');
-  const build = spawnSync(process.execPath, [path.join(app, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'warn'], { cwd: vite, encoding: 'utf8', timeout: 120_000 });
+  const build = spawnSync(process.execPath, [path.join(app, 'node_modules/vite/bin/vite.js'), 'build', '--logLevel', 'warn'], {
+    cwd: vite,
+    encoding: 'utf8',
+    timeout: 120_000,
+  });
   expect(build.status, build.stdout + build.stderr).toBe(0);
   const assets = fs.readdirSync(path.join(vite, 'dist/assets'));
   expect(assets.filter((f) => f.endsWith('.wasm'))).toHaveLength(2);
@@ -173,10 +197,14 @@ test("README's Vite example: vite build output renders the scene files like the 
 
 test("README's Vite example under the Vite dev server (dependency pre-bundling)", async ({ page }) => {
   const vite = path.join(app, 'vite-app');
-  const dev: ChildProcess = spawn(process.execPath, [path.join(app, 'node_modules/vite/bin/vite.js'), '--host', '127.0.0.1', '--port', '0', '--strictPort', 'false'], {
-    cwd: vite,
-    stdio: ['ignore', 'pipe', 'pipe'],
-  });
+  const dev: ChildProcess = spawn(
+    process.execPath,
+    [path.join(app, 'node_modules/vite/bin/vite.js'), '--host', '127.0.0.1', '--port', '0', '--strictPort', 'false'],
+    {
+      cwd: vite,
+      stdio: ['ignore', 'pipe', 'pipe'],
+    },
+  );
   closers.push(async () => {
     dev.kill();
   });

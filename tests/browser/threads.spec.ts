@@ -21,7 +21,9 @@ const PAGE_ROOT = path.join(REPO, 'bench/speed/browser');
 async function selfTest(page: Page, url: string) {
   await page.goto(url);
   await page.waitForFunction(() => (window as unknown as { zsBench?: unknown }).zsBench !== undefined, null, { timeout: 30_000 });
-  return page.evaluate(() => (window as unknown as { zsBench: { selfTest(): Promise<Record<string, unknown>> } }).zsBench.selfTest());
+  return page.evaluate(() =>
+    (window as unknown as { zsBench: { selfTest(): Promise<Record<string, unknown>> } }).zsBench.selfTest(),
+  );
 }
 
 test('the demo page is cross-origin isolated (COOP/COEP from its server)', async ({ page }) => {
@@ -31,7 +33,9 @@ test('the demo page is cross-origin isolated (COOP/COEP from its server)', async
 });
 
 for (const isolated of [true, false]) {
-  test(`dev server, ${isolated ? 'isolated: pthread module, tiles on Workers' : 'not isolated: single-thread module'}`, async ({ page }) => {
+  test(`dev server, ${isolated ? 'isolated: pthread module, tiles on Workers' : 'not isolated: single-thread module'}`, async ({
+    page,
+  }) => {
     const server = await createServer({
       configFile: false,
       root: PAGE_ROOT,
@@ -58,8 +62,21 @@ test('production bundle behind COOP/COEP: the bundled pthread module runs its Wo
   test.setTimeout(120_000);
   const outDir = mkdtempSync(path.join(tmpdir(), 'zsweep-threads-'));
   try {
-    await build({ configFile: false, root: PAGE_ROOT, logLevel: 'error', base: './', build: { outDir, emptyOutDir: true, assetsInlineLimit: 0, target: 'es2022' }, worker: { format: 'es' } });
-    const server = await preview({ configFile: false, root: PAGE_ROOT, logLevel: 'error', build: { outDir }, preview: { host: '127.0.0.1', port: 0, headers: ISOLATION } });
+    await build({
+      configFile: false,
+      root: PAGE_ROOT,
+      logLevel: 'error',
+      base: './',
+      build: { outDir, emptyOutDir: true, assetsInlineLimit: 0, target: 'es2022' },
+      worker: { format: 'es' },
+    });
+    const server = await preview({
+      configFile: false,
+      root: PAGE_ROOT,
+      logLevel: 'error',
+      build: { outDir },
+      preview: { host: '127.0.0.1', port: 0, headers: ISOLATION },
+    });
     try {
       const { port } = server.httpServer.address() as { port: number };
       const r = await selfTest(page, `http://127.0.0.1:${port}/index.html`);

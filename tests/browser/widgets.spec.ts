@@ -55,7 +55,8 @@ test('dragging an opacity point down darkens the image, up brightens it; drags p
 test('a colour preset changes the image: Grayscale gives grey pixels only', async ({ page }) => {
   const colourful = await canvasImage(page);
   let chroma = 0;
-  for (let i = 0; i < colourful.data.length; i += 4) chroma = Math.max(chroma, Math.abs(colourful.data[i] - colourful.data[i + 2]));
+  for (let i = 0; i < colourful.data.length; i += 4)
+    chroma = Math.max(chroma, Math.abs(colourful.data[i] - colourful.data[i + 2]));
   expect(chroma, 'Cool to Warm has blue and red pixels').toBeGreaterThan(40);
 
   const n = await fullFrames(page);
@@ -154,9 +155,17 @@ test('save and load the TF JSON; a bad TF file is reported and changes nothing',
   expect(saved.points.length).toBeGreaterThan(2);
 
   // Load a grey ramp made by hand (no editor metadata): custom colours.
-  const grey = { points: [[0.2, 0, 0, 0, 0], [1, 1, 1, 1, 1]], scale: saved.scale };
+  const grey = {
+    points: [
+      [0.2, 0, 0, 0, 0],
+      [1, 1, 1, 1, 1],
+    ],
+    scale: saved.scale,
+  };
   const n = await fullFrames(page);
-  await page.locator('.zs-tf-file input[type=file]').setInputFiles({ name: 'grey.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(grey)) });
+  await page
+    .locator('.zs-tf-file input[type=file]')
+    .setInputFiles({ name: 'grey.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(grey)) });
   await fullFrameAfter(page, n);
   expect(await page.evaluate(() => window.__zsweep.viewer.transferFunction!.points.map((p) => p[0]))).toEqual([0.2, 1]);
   await expect(page.getByLabel('Colour map')).toHaveValue('');
@@ -169,13 +178,19 @@ test('save and load the TF JSON; a bad TF file is reported and changes nothing',
   await page.locator('.zs-tf-file input[type=file]').setInputFiles(savedPath);
   await fullFrameAfter(page, n2);
   await expect(page.getByLabel('Colour map')).toHaveValue('Cool to Warm');
-  expect(await page.evaluate(() => window.__zsweep.model.opacity)).toEqual(saved.editor.opacity.map(([x, y]: number[]) => ({ x, y })));
+  expect(await page.evaluate(() => window.__zsweep.model.opacity)).toEqual(
+    saved.editor.opacity.map(([x, y]: number[]) => ({ x, y })),
+  );
   const savedImage = await canvasImage(page);
   expect(compare(savedImage, greyImage, 0).maxChannelDiff).toBeGreaterThan(20);
 
   // A TF with unsorted points is refused with its reason; nothing changes.
   const before = await page.evaluate(() => window.__zsweep.viewer.transferFunction);
-  await page.locator('.zs-tf-file input[type=file]').setInputFiles({ name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"points": [[1, 0, 0, 0, 1], [0, 1, 1, 1, 1]]}') });
+  await page.locator('.zs-tf-file input[type=file]').setInputFiles({
+    name: 'bad.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from('{"points": [[1, 0, 0, 0, 1], [0, 1, 1, 1, 1]]}'),
+  });
   await expect(page.getByRole('alert')).toContainText('INVALID_TRANSFER_FUNCTION');
   await expect(page.getByRole('alert')).toContainText('sorted');
   expect(await page.evaluate(() => window.__zsweep.viewer.transferFunction)).toEqual(before);

@@ -65,7 +65,7 @@ describe('collections read from disk relative to the main file', () => {
   });
 });
 
-describe('a collection\'s bad files: one line naming the file, exit 2', () => {
+describe("a collection's bad files: one line naming the file, exit 2", () => {
   const partial = (): string => {
     mkdirSync(join(dir, 'p'));
     cpSync(join(PIECES, 'block.pvtu'), join(dir, 'p/block.pvtu'));
@@ -93,7 +93,11 @@ describe('a collection\'s bad files: one line naming the file, exit 2', () => {
   // Opening a FIFO blocks until a writer comes; a device never ends. Only MESH may be a stream.
   test.each([
     ['a FIFO', () => execFileSync('mkfifo', [join(dir, 'p/block_1.vtu')]), 'is a pipe (FIFO), not a regular file'],
-    ['/dev/stdin', () => symlinkSync('/dev/stdin', join(dir, 'p/block_1.vtu')), /is a (pipe \(FIFO\)|device|socket), not a regular file/],
+    [
+      '/dev/stdin',
+      () => symlinkSync('/dev/stdin', join(dir, 'p/block_1.vtu')),
+      /is a (pipe \(FIFO\)|device|socket), not a regular file/,
+    ],
     ['/dev/zero', () => symlinkSync('/dev/zero', join(dir, 'p/block_1.vtu')), 'is a device, not a regular file'],
   ])('a piece that is %s: refused at once, naming it', (_name, make, reason) => {
     const file = partial();
@@ -111,7 +115,9 @@ describe('a collection\'s bad files: one line naming the file, exit 2', () => {
     execFileSync('mkfifo', [join(dir, 'sub/blocks/blocks_1.vtu')]);
     const res = runIn(dir, ['info', 'sub/blocks.vtm'], { timeoutMs: 10_000 });
     expect(res.status).toBe(2);
-    expect(errorLines(res.stderr)).toEqual([expect.stringMatching(/^zsweep: sub\/blocks\.vtm: .*blocks_1\.vtu.*is a pipe \(FIFO\), not a regular file$/)]);
+    expect(errorLines(res.stderr)).toEqual([
+      expect.stringMatching(/^zsweep: sub\/blocks\.vtm: .*blocks_1\.vtu.*is a pipe \(FIFO\), not a regular file$/),
+    ]);
   });
 
   test('a time step the .pvd does not have', async () => {

@@ -100,7 +100,19 @@ describe('render with no --tf, --camera or --size', () => {
 
     writeFileSync(join(dir, 'tf.json'), JSON.stringify(tf));
     writeFileSync(join(dir, 'cam.json'), JSON.stringify(camera));
-    const explicit = run(['render', SPX, '--out', 'explicit.png', '--size', '64', '48', '--tf', 'tf.json', '--camera', 'cam.json']);
+    const explicit = run([
+      'render',
+      SPX,
+      '--out',
+      'explicit.png',
+      '--size',
+      '64',
+      '48',
+      '--tf',
+      'tf.json',
+      '--camera',
+      'cam.json',
+    ]);
     expect(explicit.status).toBe(0);
     expect(explicit.stderr).not.toMatch(/^default --/m);
     expect(readPng(join(dir, 'explicit.png')).data).toEqual(auto.data);
@@ -125,10 +137,13 @@ describe('render with no --tf, --camera or --size', () => {
     expect(stats.camera).toEqual(frameBounds(mesh.bounds, { aspect: 1 }));
   });
 
-  test('a mesh with coordinates near the core\'s limit (5e99): the default camera is one the core takes', () => {
+  test("a mesh with coordinates near the core's limit (5e99): the default camera is one the core takes", () => {
     // Two tetrahedra sharing a face, spanning 0..5e99 (the core accepts up to +-1e100).
     const s = 5e99;
-    writeFileSync(join(dir, 'huge.off'), `5\n2\n0 0 0 0\n${s} 0 0 0.5\n0 ${s} 0 1\n0 0 ${s} 0.5\n${s} ${s} ${s} 1\n0 1 2 3\n1 2 3 4\n`);
+    writeFileSync(
+      join(dir, 'huge.off'),
+      `5\n2\n0 0 0 0\n${s} 0 0 0.5\n0 ${s} 0 1\n0 0 ${s} 0.5\n${s} ${s} ${s} 1\n0 1 2 3\n1 2 3 4\n`,
+    );
     const res = run(['render', 'huge.off', '--out', 'huge.png', '--size', '48', '48']);
     expect(errorLines(res.stderr).filter((l) => !l.startsWith('default --'))).toEqual([]);
     expect(res.status).toBe(0);
@@ -157,9 +172,13 @@ function expectInfoMatchesLoadMesh(file: string, extra: string[] = [], opts: Loa
   expect(res.status).toBe(0);
   const json = JSON.parse(res.stdout);
   // JSON's view of the report (a range of an empty array is ±Infinity, null in JSON).
-  expect(json).toEqual(JSON.parse(JSON.stringify({ file, report: mesh!.report, bounds: mesh!.bounds, scalarRange: mesh!.scalarRange })));
+  expect(json).toEqual(
+    JSON.parse(JSON.stringify({ file, report: mesh!.report, bounds: mesh!.bounds, scalarRange: mesh!.scalarRange })),
+  );
   expect(errorLines(res.stderr)).toEqual([]);
-  expect(res.stderr.split('\n').filter((l) => l.startsWith('warning: '))).toEqual(mesh!.report.warnings.map((w) => `warning: ${w}`));
+  expect(res.stderr.split('\n').filter((l) => l.startsWith('warning: '))).toEqual(
+    mesh!.report.warnings.map((w) => `warning: ${w}`),
+  );
   return mesh;
 }
 
@@ -173,7 +192,7 @@ describe('info', () => {
     ['VTU pentagonal prism', sharedData('formats/Cells__PentagonalPrism.vtu')],
     ['lines only (refused)', sharedData('formats/Cells__Line.vtk')],
   ];
-  test.each(real)('%s: --json is loadMesh\'s report', (_name, file) => {
+  test.each(real)("%s: --json is loadMesh's report", (_name, file) => {
     expectInfoMatchesLoadMesh(file);
   });
 
@@ -199,7 +218,10 @@ describe('info', () => {
   test('--corners-only and --scalar reach the loader; the default subdivides', () => {
     writeFileSync(join(dir, 'quad.vtk'), QUADRATIC_VTK);
     const file = join(dir, 'quad.vtk');
-    const corners = expectInfoMatchesLoadMesh(file, ['--corners-only', '--scalar', 'U (X)'], { higherOrder: 'corners', scalar: 'U (X)' });
+    const corners = expectInfoMatchesLoadMesh(file, ['--corners-only', '--scalar', 'U (X)'], {
+      higherOrder: 'corners',
+      scalar: 'U (X)',
+    });
     expect(corners!.report.cells).toBe(1);
     expect(corners!.report.cellCounts.tetra).toBe(1);
     expect(corners!.report.scalarName).toBe('U (X)');
@@ -208,7 +230,7 @@ describe('info', () => {
     if (sub) expect(sub.report.cells).toBe(8); // the quadratic tetra's 8 tetrahedra
   });
 
-  test('--time-step on a file without time steps is the loader\'s answer', () => {
+  test("--time-step on a file without time steps is the loader's answer", () => {
     expectInfoMatchesLoadMesh(SPX, ['--time-step', '3'], { timeStep: 3 });
   });
 });

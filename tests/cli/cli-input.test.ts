@@ -34,10 +34,22 @@ function expectOneError(res: Run, message: RegExp): void {
 
 describe('endless inputs: refused at the limit, in bounded time and memory', () => {
   const devZero: [string, (limit: string[]) => string[], RegExp][] = [
-    ['the mesh', (l) => ['render', '/dev/zero', '--out', 'out.png', ...l], /^zsweep: MESH "\/dev\/zero": more than 1000000 bytes, the input limit \(--max-input-bytes raises it\)$/],
-    ['--tf', (l) => ['render', SPX, '--tf', '/dev/zero', '--out', 'out.png', ...l], /^zsweep: --tf "\/dev\/zero": more than 1000000 bytes/],
-    ['--camera', (l) => ['render', SPX, '--camera', '/dev/zero', '--out', 'out.png', ...l], /^zsweep: --camera "\/dev\/zero": more than 1000000 bytes/],
-    ['info\'s mesh', (l) => ['info', '/dev/zero', ...l], /^zsweep: MESH "\/dev\/zero": more than 1000000 bytes/],
+    [
+      'the mesh',
+      (l) => ['render', '/dev/zero', '--out', 'out.png', ...l],
+      /^zsweep: MESH "\/dev\/zero": more than 1000000 bytes, the input limit \(--max-input-bytes raises it\)$/,
+    ],
+    [
+      '--tf',
+      (l) => ['render', SPX, '--tf', '/dev/zero', '--out', 'out.png', ...l],
+      /^zsweep: --tf "\/dev\/zero": more than 1000000 bytes/,
+    ],
+    [
+      '--camera',
+      (l) => ['render', SPX, '--camera', '/dev/zero', '--out', 'out.png', ...l],
+      /^zsweep: --camera "\/dev\/zero": more than 1000000 bytes/,
+    ],
+    ["info's mesh", (l) => ['info', '/dev/zero', ...l], /^zsweep: MESH "\/dev\/zero": more than 1000000 bytes/],
   ];
   test.each(devZero)('/dev/zero as %s', (_name, args, message) => {
     const res = run(args(['--max-input-bytes', String(LIMIT)]), { timeoutMs: 20_000, rss: true });
@@ -54,19 +66,28 @@ describe('endless inputs: refused at the limit, in bounded time and memory', () 
   });
 
   test('a pipe that never ends (yes | zsweep render /dev/stdin)', () => {
-    const p = spawnSync('bash', ['-c', `yes | "${process.execPath}" "${BIN}" render /dev/stdin --out out.png --max-input-bytes 3000000`], {
-      cwd: dir,
-      encoding: 'utf8',
-      timeout: 20_000,
-    });
+    const p = spawnSync(
+      'bash',
+      ['-c', `yes | "${process.execPath}" "${BIN}" render /dev/stdin --out out.png --max-input-bytes 3000000`],
+      {
+        cwd: dir,
+        encoding: 'utf8',
+        timeout: 20_000,
+      },
+    );
     expect(p.status).toBe(2);
-    expect(p.stderr.trim()).toBe('zsweep: MESH "/dev/stdin": more than 3000000 bytes, the input limit (--max-input-bytes raises it)');
+    expect(p.stderr.trim()).toBe(
+      'zsweep: MESH "/dev/stdin": more than 3000000 bytes, the input limit (--max-input-bytes raises it)',
+    );
   });
 
   test('a regular file over the limit is refused from its size, before reading', () => {
     writeFileSync(join(dir, 'big.off'), Buffer.alloc(2 * LIMIT, 0x20));
     const res = run(['info', 'big.off', '--max-input-bytes', String(LIMIT)]);
-    expectOneError(res, /^zsweep: MESH "big.off": more than 1000000 bytes, the input limit \(--max-input-bytes raises it\); the file has 2000000$/);
+    expectOneError(
+      res,
+      /^zsweep: MESH "big.off": more than 1000000 bytes, the input limit \(--max-input-bytes raises it\); the file has 2000000$/,
+    );
   });
 
   test('readLimited returns a file of exactly the limit, and a stream at the limit', async () => {
@@ -120,7 +141,9 @@ describe('nothing is written unless everything succeeded', () => {
   test('an --out the system refuses to create: exit 2, nothing left', () => {
     const res = run(['render', SPX, '--out', '/proc/zsweep-test.png', '--stats', 'stats.json', '--size', '16', '16']);
     expect(res.status).toBe(2);
-    expect(res.stderr.split('\n').filter((l) => l.startsWith('zsweep: '))).toEqual([expect.stringMatching(/^zsweep: cannot write "\/proc\/zsweep-test.png": /)]);
+    expect(res.stderr.split('\n').filter((l) => l.startsWith('zsweep: '))).toEqual([
+      expect.stringMatching(/^zsweep: cannot write "\/proc\/zsweep-test.png": /),
+    ]);
     expect(readdirSync(dir)).toEqual([]);
   });
 

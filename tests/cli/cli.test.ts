@@ -11,7 +11,13 @@ import { sharedData } from '../wasm/scenes';
 import { SPX, errorLines, litPixels, readPng, run as runIn } from './cli-helpers';
 import type { Run } from './cli-helpers';
 
-const TF = { points: [[0.2, 0.2, 0.3, 0.8, 0.1], [0.6, 0.9, 0.9, 0.9, 0.6], [1, 0.8, 0.1, 0.1, 1.5]] };
+const TF = {
+  points: [
+    [0.2, 0.2, 0.3, 0.8, 0.1],
+    [0.6, 0.9, 0.9, 0.9, 0.6],
+    [1, 0.8, 0.1, 0.1, 1.5],
+  ],
+};
 const CAM: CameraJSON = { eye: [20, 10, 14], target: [7.03, 3.47, -3.97], up: [0, 1, 0], projection: 'perspective', fovy: 40 };
 
 let dir: string;
@@ -27,7 +33,7 @@ const run = (args: string[]): Run => runIn(dir, args);
 const base = (): string[] => ['render', SPX, '--tf', 'tf.json', '--camera', 'cam.json', '--size', '64', '48', '--out', 'out.png'];
 
 describe('success', () => {
-  test('--integrator table renders within its stated bound of exact (6e-4 of a piece\'s opacity: at most 1 level here)', () => {
+  test("--integrator table renders within its stated bound of exact (6e-4 of a piece's opacity: at most 1 level here)", () => {
     expect(run([...base(), '--integrator', 'table', '--stats', 'stats.json']).status).toBe(0);
     expect(JSON.parse(readFileSync(join(dir, 'stats.json'), 'utf8')).integrator).toBe('table');
     const table = readPng(join(dir, 'out.png'));
@@ -52,7 +58,19 @@ describe('success', () => {
   });
 
   test('--frames N --rotate DEG: N stats entries, the PNG is the last frame', () => {
-    const res = run([...base(), '--frames', '3', '--rotate', '15', '--stats', 'stats.json', '--integrator', 'paper', '--background', '0,0,0.2']);
+    const res = run([
+      ...base(),
+      '--frames',
+      '3',
+      '--rotate',
+      '15',
+      '--stats',
+      'stats.json',
+      '--integrator',
+      'paper',
+      '--background',
+      '0,0,0.2',
+    ]);
     expect(errorLines(res.stderr)).toEqual([]);
     expect(res.status).toBe(0);
     expect(res.stdout.split('\n').filter((l) => /^frame \d\/3: /.test(l)).length).toBe(3);
@@ -68,27 +86,94 @@ describe('success', () => {
 
     // The same camera turned by 2 x 15 degrees, rendered once, gives the same picture.
     writeFileSync(join(dir, 'cam30.json'), JSON.stringify(rotateCamera(CAM, 30)));
-    const once = run(['render', SPX, '--tf', 'tf.json', '--camera', 'cam30.json', '--size', '64', '48', '--out', 'once.png', '--integrator', 'paper', '--background', '0,0,0.2']);
+    const once = run([
+      'render',
+      SPX,
+      '--tf',
+      'tf.json',
+      '--camera',
+      'cam30.json',
+      '--size',
+      '64',
+      '48',
+      '--out',
+      'once.png',
+      '--integrator',
+      'paper',
+      '--background',
+      '0,0,0.2',
+    ]);
     expect(once.status).toBe(0);
     expect(readPng(join(dir, 'once.png')).data).toEqual(readPng(join(dir, 'out.png')).data);
     // ... and differs from the unrotated frame.
-    const first = run(['render', SPX, '--tf', 'tf.json', '--camera', 'cam.json', '--size', '64', '48', '--out', 'first.png', '--integrator', 'paper', '--background', '0,0,0.2']);
+    const first = run([
+      'render',
+      SPX,
+      '--tf',
+      'tf.json',
+      '--camera',
+      'cam.json',
+      '--size',
+      '64',
+      '48',
+      '--out',
+      'first.png',
+      '--integrator',
+      'paper',
+      '--background',
+      '0,0,0.2',
+    ]);
     expect(first.status).toBe(0);
     expect(readPng(join(dir, 'first.png')).data).not.toEqual(readPng(join(dir, 'out.png')).data);
   });
 
   test('--scalar picks the array rendered from a VTK file with several', () => {
     const notch = sharedData('notch_stress/notch_stress.vtk');
-    writeFileSync(join(dir, 'plate.json'), JSON.stringify({ eye: [0.2, -0.1, 0.6], target: [0.2, 0.05, 0.005], up: [0, 1, 0], projection: 'perspective', fovy: 40 }));
+    writeFileSync(
+      join(dir, 'plate.json'),
+      JSON.stringify({ eye: [0.2, -0.1, 0.6], target: [0.2, 0.05, 0.005], up: [0, 1, 0], projection: 'perspective', fovy: 40 }),
+    );
     const render = (scalar: string, out: string, tf: string): string => {
-      const res = run(['render', notch, '--tf', tf, '--camera', 'plate.json', '--size', '48', '32', '--out', out, '--scalar', scalar, '--stats', `${out}.json`]);
+      const res = run([
+        'render',
+        notch,
+        '--tf',
+        tf,
+        '--camera',
+        'plate.json',
+        '--size',
+        '48',
+        '32',
+        '--out',
+        out,
+        '--scalar',
+        scalar,
+        '--stats',
+        `${out}.json`,
+      ]);
       expect(errorLines(res.stderr)).toEqual([]);
       expect(res.status).toBe(0);
       return JSON.parse(readFileSync(join(dir, `${out}.json`), 'utf8')).loadReport.scalarName;
     };
     // tau rises over each array's own range so both images show the plate.
-    writeFileSync(join(dir, 'norm.json'), JSON.stringify({ points: [[3206, 0.2, 0.4, 1, 50], [8.1e6, 1, 0.2, 0.1, 300]] }));
-    writeFileSync(join(dir, 'xx.json'), JSON.stringify({ points: [[-145362, 0.2, 0.4, 1, 50], [8.1e6, 1, 0.2, 0.1, 300]] }));
+    writeFileSync(
+      join(dir, 'norm.json'),
+      JSON.stringify({
+        points: [
+          [3206, 0.2, 0.4, 1, 50],
+          [8.1e6, 1, 0.2, 0.1, 300],
+        ],
+      }),
+    );
+    writeFileSync(
+      join(dir, 'xx.json'),
+      JSON.stringify({
+        points: [
+          [-145362, 0.2, 0.4, 1, 50],
+          [8.1e6, 1, 0.2, 0.1, 300],
+        ],
+      }),
+    );
     expect(render('StressNorm', 'norm.png', 'norm.json')).toBe('StressNorm');
     expect(render('StressXX', 'xx.png', 'xx.json')).toBe('StressXX');
     expect(readPng(join(dir, 'norm.png')).data).not.toEqual(readPng(join(dir, 'xx.png')).data);
@@ -133,8 +218,19 @@ describe('bad arguments and inputs: exit 2, one stderr line, no output file', ()
     ['--out ""', () => base().map((a) => (a === 'out.png' ? '' : a)), /--out needs a file name, got ""/],
     ['--tf ""', () => base().map((a) => (a === 'tf.json' ? '' : a)), /--tf needs a file name/],
     // The old order wrote stats.json before failing on the PNG.
-    ['--out a directory', () => (mkdirSync(join(dir, 'outdir.png')), [...base().map((a) => (a === 'out.png' ? 'outdir.png' : a)), '--stats', 'stats.json']), /--out "outdir.png" is a directory/],
-    ['--stats a directory', () => (mkdirSync(join(dir, 'sdir')), [...base(), '--stats', 'sdir']), /--stats "sdir" is a directory/],
+    [
+      '--out a directory',
+      () => (
+        mkdirSync(join(dir, 'outdir.png')),
+        [...base().map((a) => (a === 'out.png' ? 'outdir.png' : a)), '--stats', 'stats.json']
+      ),
+      /--out "outdir.png" is a directory/,
+    ],
+    [
+      '--stats a directory',
+      () => (mkdirSync(join(dir, 'sdir')), [...base(), '--stats', 'sdir']),
+      /--stats "sdir" is a directory/,
+    ],
     ['--stats and --out the same', () => [...base(), '--stats', 'out.png'], /same file/],
     ['--rotate 1e308', () => [...base(), '--frames', '2', '--rotate', '1e308'], /^zsweep: --rotate must be between -360 and 360/],
     ['--rotate Infinity', () => [...base(), '--frames', '2', '--rotate', 'Infinity'], /^zsweep: --rotate needs a finite number/],
@@ -146,8 +242,12 @@ describe('bad arguments and inputs: exit 2, one stderr line, no output file', ()
     ['--threads Infinity', () => [...base(), '--threads', 'Infinity'], /^zsweep: --threads needs a positive integer/],
     ['--time-step -1', () => [...base(), '--time-step', '-1'], /^zsweep: --time-step needs a non-negative integer/],
     ['--max-input-bytes 0', () => [...base(), '--max-input-bytes', '0'], /^zsweep: --max-input-bytes must be between 1 and/],
-    ['--max-input-bytes NaN', () => [...base(), '--max-input-bytes', 'NaN'], /^zsweep: --max-input-bytes needs a positive integer/],
-    ['--json is info\'s', () => [...base(), '--json'], /unknown option --json for render/],
+    [
+      '--max-input-bytes NaN',
+      () => [...base(), '--max-input-bytes', 'NaN'],
+      /^zsweep: --max-input-bytes needs a positive integer/,
+    ],
+    ["--json is info's", () => [...base(), '--json'], /unknown option --json for render/],
     ['missing mesh', () => ['render', '--tf', 'tf.json', '--camera', 'cam.json', '--size', '8', '8', '--out', 'out.png'], /MESH/],
     ['mesh file not found', () => ['render', 'nope.off', ...base().slice(2)], /nope\.off.*no such file/],
     ['size zero', () => base().map((a) => (a === '64' ? '0' : a)), /--size W/],
@@ -159,12 +259,31 @@ describe('bad arguments and inputs: exit 2, one stderr line, no output file', ()
     ['rotate not a number', () => [...base(), '--frames', '2', '--rotate', 'x'], /--rotate/],
     ['option given twice', () => [...base(), '--tf', 'tf.json'], /--tf given twice/],
     ['tf not JSON', () => (write('tf.json', '{ points: '), base()), /--tf.*not valid JSON/],
-    ['tf unsorted', () => (write('tf.json', JSON.stringify({ points: [[1, 0, 0, 0, 1], [0, 0, 0, 0, 1]] })), base()), /sorted/],
+    [
+      'tf unsorted',
+      () => (
+        write(
+          'tf.json',
+          JSON.stringify({
+            points: [
+              [1, 0, 0, 0, 1],
+              [0, 0, 0, 0, 1],
+            ],
+          }),
+        ),
+        base()
+      ),
+      /sorted/,
+    ],
     ['tf NaN-like', () => (write('tf.json', '{"points": [[0, 1, 1, 1, null]]}'), base()), /points\[0\]\[4\]/],
     ['camera eye == target', () => (write('cam.json', JSON.stringify({ ...CAM, eye: CAM.target })), base()), /--camera.*differ/],
     ['camera missing fovy', () => (write('cam.json', JSON.stringify({ ...CAM, fovy: undefined })), base()), /fovy/],
     ['mesh garbage', () => (write('bad.off', 'hello world\n1 2 3\n'), ['render', 'bad.off', ...base().slice(2)]), /bad\.off/],
-    ['mesh ids out of range', () => (write('bad.off', '4 1\n0 0 0 1\n1 0 0 1\n0 1 0 1\n0 0 1 1\n0 1 2 9\n'), ['render', 'bad.off', ...base().slice(2)]), /bad\.off/],
+    [
+      'mesh ids out of range',
+      () => (write('bad.off', '4 1\n0 0 0 1\n1 0 0 1\n0 1 0 1\n0 0 1 1\n0 1 2 9\n'), ['render', 'bad.off', ...base().slice(2)]),
+      /bad\.off/,
+    ],
     ['scalar not in file', () => [...base(), '--scalar', 'Pressure'], /Pressure/],
     ['output directory missing', () => base().map((a) => (a === 'out.png' ? 'no/such/dir/out.png' : a)), /does not exist/],
     ['stats directory missing', () => [...base(), '--stats', 'no/dir/s.json'], /--stats.*does not exist/],

@@ -19,7 +19,12 @@ export interface InstalledPackage {
 }
 
 /** Every file the package's exports, main, types and bin point at, relative to its root. */
-export function exportTargets(pkgJson: { main?: string; types?: string; bin?: Record<string, string>; exports: Record<string, unknown> }): string[] {
+export function exportTargets(pkgJson: {
+  main?: string;
+  types?: string;
+  bin?: Record<string, string>;
+  exports: Record<string, unknown>;
+}): string[] {
   const out = new Set<string>();
   const walk = (v: unknown) => {
     if (typeof v === 'string') out.add(v.replace(/^\.\//, ''));

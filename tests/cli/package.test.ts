@@ -59,7 +59,26 @@ test('a TypeScript consumer type-checks against the installed declarations', () 
     `,
   );
   const tsc = join(REPO, 'node_modules/typescript/bin/tsc');
-  const res = spawnSync(process.execPath, [tsc, '--noEmit', '--strict', '--module', 'esnext', '--moduleResolution', 'bundler', '--target', 'es2022', '--skipLibCheck', 'false', '--types', '', 'consumer.ts'], { cwd: app, encoding: 'utf8', timeout: 60_000 });
+  const res = spawnSync(
+    process.execPath,
+    [
+      tsc,
+      '--noEmit',
+      '--strict',
+      '--module',
+      'esnext',
+      '--moduleResolution',
+      'bundler',
+      '--target',
+      'es2022',
+      '--skipLibCheck',
+      'false',
+      '--types',
+      '',
+      'consumer.ts',
+    ],
+    { cwd: app, encoding: 'utf8', timeout: 60_000 },
+  );
   expect(res.stdout + res.stderr).toBe('');
   expect(res.status).toBe(0);
 });
@@ -68,11 +87,28 @@ test('the installed zsweep bin renders a PNG', () => {
   writeFileSync(join(app, 'tf.json'), readFileSync(join(REPO, 'scripts/default-scene/spx.tf.json')));
   writeFileSync(join(app, 'cam.json'), readFileSync(join(REPO, 'scripts/default-scene/spx.camera.json')));
   const bin = join(app, 'node_modules/zsweep/bin/zsweep.js');
-  const res = spawnSync(process.execPath, [bin, 'render', join(REPO, 'public/data/spx.off'), '--tf', 'tf.json', '--camera', 'cam.json', '--size', '40', '30', '--out', 'o.png'], {
-    cwd: app,
-    encoding: 'utf8',
-    timeout: 60_000,
-  });
+  const res = spawnSync(
+    process.execPath,
+    [
+      bin,
+      'render',
+      join(REPO, 'public/data/spx.off'),
+      '--tf',
+      'tf.json',
+      '--camera',
+      'cam.json',
+      '--size',
+      '40',
+      '30',
+      '--out',
+      'o.png',
+    ],
+    {
+      cwd: app,
+      encoding: 'utf8',
+      timeout: 60_000,
+    },
+  );
   expect(res.stderr).toBe('');
   expect(res.status).toBe(0);
   const png = PNG.sync.read(readFileSync(join(app, 'o.png')));
@@ -83,7 +119,14 @@ test('every exports, main, types and bin target is in the installed package', ()
   const pkgJson = JSON.parse(readFileSync(join(pkg, 'package.json'), 'utf8'));
   expect(Object.keys(pkgJson.exports)).toEqual(expect.arrayContaining(['.', './viewer', './widgets', './widgets.css']));
   const targets = exportTargets(pkgJson);
-  expect(targets).toEqual(expect.arrayContaining(['dist/browser/viewer.js', 'dist/browser/widgets.js', 'dist/types/viewer/index.d.ts', 'dist/types/widgets/index.d.ts']));
+  expect(targets).toEqual(
+    expect.arrayContaining([
+      'dist/browser/viewer.js',
+      'dist/browser/widgets.js',
+      'dist/types/viewer/index.d.ts',
+      'dist/types/widgets/index.d.ts',
+    ]),
+  );
   expect(targets.filter((f) => !existsSync(join(pkg, f)))).toEqual([]);
   // Side-effect free apart from the stylesheet, so bundlers drop what a page does not use.
   expect(pkgJson.sideEffects).toEqual(['*.css']);
@@ -92,7 +135,12 @@ test('every exports, main, types and bin target is in the installed package', ()
 /** Relative files a browser module loads: static and dynamic imports, new URL(..., import.meta.url). */
 function relativeRefs(code: string): string[] {
   const refs: string[] = [];
-  for (const re of [/\bfrom\s*["'`](\.{1,2}\/[^"'`]+)["'`]/g, /\bimport\s*\(\s*["'`](\.{1,2}\/[^"'`]+)["'`]\s*\)/g, /\bimport\s*["'`](\.{1,2}\/[^"'`]+)["'`]/g, /new URL\(\s*["'`]([^"'`]+)["'`]\s*,\s*import\.meta\.url\s*\)/g]) {
+  for (const re of [
+    /\bfrom\s*["'`](\.{1,2}\/[^"'`]+)["'`]/g,
+    /\bimport\s*\(\s*["'`](\.{1,2}\/[^"'`]+)["'`]\s*\)/g,
+    /\bimport\s*["'`](\.{1,2}\/[^"'`]+)["'`]/g,
+    /new URL\(\s*["'`]([^"'`]+)["'`]\s*,\s*import\.meta\.url\s*\)/g,
+  ]) {
     for (const m of code.matchAll(re)) refs.push(m[1]);
   }
   return refs;
@@ -121,8 +169,13 @@ test('the browser modules find their worker, chunks and .wasm files inside the p
   expect(fromViewer.some((f) => /^assets\/zsweep_core\.worker-.*\.js$/.test(f))).toBe(true);
   // ... but never the widgets, and every file in dist/browser is reached from an entry.
   expect(fromViewer).not.toContain('widgets.js');
-  const all = (dir: string): string[] => readdirSync(dir, { withFileTypes: true }).flatMap((e) => (e.isDirectory() ? all(join(dir, e.name)) : [join(dir, e.name)]));
-  expect(all(root).filter((f) => !seen.has(f)).map((f) => relative(root, f))).toEqual([]);
+  const all = (dir: string): string[] =>
+    readdirSync(dir, { withFileTypes: true }).flatMap((e) => (e.isDirectory() ? all(join(dir, e.name)) : [join(dir, e.name)]));
+  expect(
+    all(root)
+      .filter((f) => !seen.has(f))
+      .map((f) => relative(root, f)),
+  ).toEqual([]);
 });
 
 test('a TypeScript page type-checks against the installed viewer and widgets declarations', () => {
@@ -149,7 +202,28 @@ test('a TypeScript page type-checks against the installed viewer and widgets dec
     `,
   );
   const tsc = join(REPO, 'node_modules/typescript/bin/tsc');
-  const res = spawnSync(process.execPath, [tsc, '--noEmit', '--strict', '--module', 'esnext', '--moduleResolution', 'bundler', '--target', 'es2022', '--lib', 'es2022,dom', '--skipLibCheck', 'false', '--types', '', 'page.ts'], { cwd: app, encoding: 'utf8', timeout: 60_000 });
+  const res = spawnSync(
+    process.execPath,
+    [
+      tsc,
+      '--noEmit',
+      '--strict',
+      '--module',
+      'esnext',
+      '--moduleResolution',
+      'bundler',
+      '--target',
+      'es2022',
+      '--lib',
+      'es2022,dom',
+      '--skipLibCheck',
+      'false',
+      '--types',
+      '',
+      'page.ts',
+    ],
+    { cwd: app, encoding: 'utf8', timeout: 60_000 },
+  );
   expect(res.stdout + res.stderr).toBe('');
   expect(res.status).toBe(0);
 });

@@ -18,7 +18,15 @@ function messageOf(f: () => unknown, code: string): string {
 
 describe('parseTransferFunction', () => {
   test('returns a copy with scale, ignoring unknown keys', () => {
-    const json = { points: [[0, 0, 0, 0, 0], [0, 1, 1, 1, 2], [1, 0.5, 0.5, 0.5, 1]], scale: 3, name: 'step' };
+    const json = {
+      points: [
+        [0, 0, 0, 0, 0],
+        [0, 1, 1, 1, 2],
+        [1, 0.5, 0.5, 0.5, 1],
+      ],
+      scale: 3,
+      name: 'step',
+    };
     const tf = parseTransferFunction(json);
     expect(tf).toEqual({ points: json.points, scale: 3 });
     expect(tf.points[0]).not.toBe(json.points[0]);
@@ -36,9 +44,18 @@ describe('parseTransferFunction', () => {
   });
 
   test('names the point and the component', () => {
-    expect(messageOf(() => parseTransferFunction({ points: [[0, 0, 0, 0, 1], [1, 0, -0.1, 0, 1]] }), 'INVALID_TRANSFER_FUNCTION')).toMatch(
-      /points\[1\]\[2\] \(g\)/,
-    );
+    expect(
+      messageOf(
+        () =>
+          parseTransferFunction({
+            points: [
+              [0, 0, 0, 0, 1],
+              [1, 0, -0.1, 0, 1],
+            ],
+          }),
+        'INVALID_TRANSFER_FUNCTION',
+      ),
+    ).toMatch(/points\[1\]\[2\] \(g\)/);
     expect(messageOf(() => parseTransferFunction({ points: [[0, 0, 0, 0, Infinity]] }), 'INVALID_TRANSFER_FUNCTION')).toMatch(
       /points\[0\]\[4\] \(tau\)/,
     );
@@ -49,15 +66,28 @@ describe('parseTransferFunction', () => {
 
 describe('parseCamera', () => {
   test('keeps only the fields of its projection', () => {
-    const cam = parseCamera({ eye: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0], projection: 'perspective', fovy: 30, height: 9, extra: 1 });
+    const cam = parseCamera({
+      eye: [0, 0, 5],
+      target: [0, 0, 0],
+      up: [0, 1, 0],
+      projection: 'perspective',
+      fovy: 30,
+      height: 9,
+      extra: 1,
+    });
     expect(cam).toEqual({ eye: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 0], projection: 'perspective', fovy: 30 });
   });
 
   test('up need not be orthogonal to the view direction, only not parallel', () => {
-    expect(() => parseCamera({ eye: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 1], projection: 'orthographic', height: 1 })).not.toThrow();
-    expect(messageOf(() => parseCamera({ eye: [0, 0, 5], target: [0, 0, 0], up: [0, 0, -3], projection: 'orthographic', height: 1 }), 'INVALID_CAMERA')).toMatch(
-      /parallel/,
-    );
+    expect(() =>
+      parseCamera({ eye: [0, 0, 5], target: [0, 0, 0], up: [0, 1, 1], projection: 'orthographic', height: 1 }),
+    ).not.toThrow();
+    expect(
+      messageOf(
+        () => parseCamera({ eye: [0, 0, 5], target: [0, 0, 0], up: [0, 0, -3], projection: 'orthographic', height: 1 }),
+        'INVALID_CAMERA',
+      ),
+    ).toMatch(/parallel/);
   });
 
   test('names the field at fault', () => {

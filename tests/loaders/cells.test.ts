@@ -36,15 +36,41 @@ function minOf(a: number[]): number {
 
 function volumes(m: MeshData): number[] {
   const s = starts(m);
-  return Array.from(m.cellTypes, (t, c) => cellVolume(t, (i) => m.points.subarray(3 * m.connectivity[s[c] + i], 3 * m.connectivity[s[c] + i] + 3)));
+  return Array.from(m.cellTypes, (t, c) =>
+    cellVolume(t, (i) => m.points.subarray(3 * m.connectivity[s[c] + i], 3 * m.connectivity[s[c] + i] + 3)),
+  );
 }
 
 /** Faces of each linear cell, turning outward on a positive cell. */
 const FACES: Record<number, number[][]> = {
-  10: [[0, 1, 3], [1, 2, 3], [2, 0, 3], [0, 2, 1]],
-  12: [[0, 4, 7, 3], [1, 2, 6, 5], [0, 1, 5, 4], [3, 7, 6, 2], [0, 3, 2, 1], [4, 5, 6, 7]],
-  13: [[0, 2, 1], [3, 4, 5], [0, 1, 4, 3], [1, 2, 5, 4], [2, 0, 3, 5]],
-  14: [[0, 3, 2, 1], [0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]],
+  10: [
+    [0, 1, 3],
+    [1, 2, 3],
+    [2, 0, 3],
+    [0, 2, 1],
+  ],
+  12: [
+    [0, 4, 7, 3],
+    [1, 2, 6, 5],
+    [0, 1, 5, 4],
+    [3, 7, 6, 2],
+    [0, 3, 2, 1],
+    [4, 5, 6, 7],
+  ],
+  13: [
+    [0, 2, 1],
+    [3, 4, 5],
+    [0, 1, 4, 3],
+    [1, 2, 5, 4],
+    [2, 0, 3, 5],
+  ],
+  14: [
+    [0, 3, 2, 1],
+    [0, 1, 4],
+    [1, 2, 4],
+    [2, 3, 4],
+    [3, 0, 4],
+  ],
 };
 
 function sameCycle(a: number[], b: number[]): boolean {
@@ -94,12 +120,13 @@ function checkFaces(m: MeshData): { interior: number; boundary: number; area: nu
   }
   for (const [e, n] of edges) {
     const [a, b] = e.split(',');
-    if (n !== 1 || edges.get(`${b},${a}`) !== 1) throw new Error(`boundary edge ${e} is not closed (${n}, ${edges.get(`${b},${a}`)})`);
+    if (n !== 1 || edges.get(`${b},${a}`) !== 1)
+      throw new Error(`boundary edge ${e} is not closed (${n}, ${edges.get(`${b},${a}`)})`);
   }
   return { interior, boundary: byKey.size - interior, area };
 }
 
-describe('node orders of higher-order cells equal VTK\'s (GetParametricCoords)', () => {
+describe("node orders of higher-order cells equal VTK's (GetParametricCoords)", () => {
   const vtk: Record<string, number[][]> = json('node_orders.json');
   const cases: [string, number[][], number[]][] = [];
   for (const t of [24, 25, 26, 29, 31, 32, 33]) {
@@ -116,41 +143,66 @@ describe('node orders of higher-order cells equal VTK\'s (GetParametricCoords)',
   });
 });
 
-const HO = ['24', '25', '26', '27', '29', '31', '32', '33', '37', '71_o2', '71_o3', '71_o4', '72_o1', '72_o2', '72_o3', '73_o2', '73_o3', '73_o4'];
+const HO = [
+  '24',
+  '25',
+  '26',
+  '27',
+  '29',
+  '31',
+  '32',
+  '33',
+  '37',
+  '71_o2',
+  '71_o3',
+  '71_o4',
+  '72_o1',
+  '72_o2',
+  '72_o3',
+  '73_o2',
+  '73_o3',
+  '73_o4',
+];
 
 describe('higher-order cells subdivide at their nodes (vtkCellTypeSource blocks, affine, f linear)', () => {
-  it.each(HO)('ho_%s: every point carries f at its position, pieces positive, tiling the cells without gap or overlap', (name) => {
-    const bytes = fixture(`ho_${name}.vtu`);
-    const m = loadMesh(bytes, { scalar: 'f' });
-    const corners = loadMesh(bytes, { scalar: 'f', higherOrder: 'corners' });
-    const t = Number(name.slice(0, 2));
-    const file = parseVtu(bytes);
-    const order = name.includes('_o') ? Number(name.split('_o')[1]) : 2;
-    // Pieces per cell: order^3 (the quadratic pyramid: 6 pyramids and 4 tetras, the 19-node one
-    // 6 pyramids and 16 tetras; the quadratic-linear wedge 4).
-    const per = t === 27 ? 10 : t === 37 ? 22 : t === 31 ? 4 : order ** 3;
-    expect(m.report.cells).toBe(file.cellTypes.length * per);
-    expect(m.report.conversions[0]).toMatch(new RegExp(`^${file.cellTypes.length} .* cells \\(VTK ${t}\\) subdivided at their nodes into `));
-    for (let i = 0; i < m.report.points; i++) {
-      const [x, y, z] = m.points.subarray(3 * i, 3 * i + 3);
-      expect(Math.abs(m.scalars[i] - f(x, y, z))).toBeLessThan(1e-6 * (1 + Math.abs(f(x, y, z))));
-    }
-    const v = volumes(m);
-    expect(minOf(v)).toBeGreaterThan(0);
-    const total = v.reduce((a, b) => a + b, 0);
-    const want = volumes(corners).reduce((a, b) => a + b, 0);
-    expect(Math.abs(total - want)).toBeLessThan(1e-12 * want);
-    const faces = checkFaces(m);
-    expect(Math.abs(faces.area - checkFaces(corners).area)).toBeLessThan(1e-9 * faces.area);
-    expect(faces.interior).toBeGreaterThan(0);
-  });
+  it.each(HO)(
+    'ho_%s: every point carries f at its position, pieces positive, tiling the cells without gap or overlap',
+    (name) => {
+      const bytes = fixture(`ho_${name}.vtu`);
+      const m = loadMesh(bytes, { scalar: 'f' });
+      const corners = loadMesh(bytes, { scalar: 'f', higherOrder: 'corners' });
+      const t = Number(name.slice(0, 2));
+      const file = parseVtu(bytes);
+      const order = name.includes('_o') ? Number(name.split('_o')[1]) : 2;
+      // Pieces per cell: order^3 (the quadratic pyramid: 6 pyramids and 4 tetras, the 19-node one
+      // 6 pyramids and 16 tetras; the quadratic-linear wedge 4).
+      const per = t === 27 ? 10 : t === 37 ? 22 : t === 31 ? 4 : order ** 3;
+      expect(m.report.cells).toBe(file.cellTypes.length * per);
+      expect(m.report.conversions[0]).toMatch(
+        new RegExp(`^${file.cellTypes.length} .* cells \\(VTK ${t}\\) subdivided at their nodes into `),
+      );
+      for (let i = 0; i < m.report.points; i++) {
+        const [x, y, z] = m.points.subarray(3 * i, 3 * i + 3);
+        expect(Math.abs(m.scalars[i] - f(x, y, z))).toBeLessThan(1e-6 * (1 + Math.abs(f(x, y, z))));
+      }
+      const v = volumes(m);
+      expect(minOf(v)).toBeGreaterThan(0);
+      const total = v.reduce((a, b) => a + b, 0);
+      const want = volumes(corners).reduce((a, b) => a + b, 0);
+      expect(Math.abs(total - want)).toBeLessThan(1e-12 * want);
+      const faces = checkFaces(m);
+      expect(Math.abs(faces.area - checkFaces(corners).area)).toBeLessThan(1e-9 * faces.area);
+      expect(faces.interior).toBeGreaterThan(0);
+    },
+  );
 
-  it.each(['25', '26', '27', '33'])('ho_%s: derived face and body centres are VTK\'s interpolation of the cell', (name) => {
+  it.each(['25', '26', '27', '33'])("ho_%s: derived face and body centres are VTK's interpolation of the cell", (name) => {
     const bytes = fixture(`ho_${name}.vtu`);
     const m = loadMesh(bytes, { scalar: 'q' });
     const nFile = parseVtu(bytes).points.length / 3;
     const want = new Map<string, { x: number[]; q: number }>();
-    for (const cell of json(`ho_${name}.expect.json`)) for (const d of cell) want.set(d.x.map((x: number) => x.toFixed(9)).join(' '), d);
+    for (const cell of json(`ho_${name}.expect.json`))
+      for (const d of cell) want.set(d.x.map((x: number) => x.toFixed(9)).join(' '), d);
     // Every derived point once (a face two cells share gives one point), each where VTK puts it.
     expect(m.report.points - nFile).toBe(want.size);
     for (let i = nFile; i < m.report.points; i++) {
@@ -187,7 +239,9 @@ describe('prisms and polyhedra fan to a centroid point', () => {
     const k = t === 15 ? 5 : 6;
     // Each prism: k quads as pyramids, its two k-gons as k - 2 triangles each.
     expect(m.report.cellCounts).toEqual({ tetra: n * 2 * (k - 2), pyramid: n * k, wedge: 0, hexahedron: 0 });
-    expect(m.report.conversions[0]).toBe(`${n} ${t === 15 ? 'pentagonal' : 'hexagonal'} prism cells (VTK ${t}) fanned to a centroid point into ${n * 2 * (k - 2)} tetra + ${n * k} pyramid`);
+    expect(m.report.conversions[0]).toBe(
+      `${n} ${t === 15 ? 'pentagonal' : 'hexagonal'} prism cells (VTK ${t}) fanned to a centroid point into ${n * 2 * (k - 2)} tetra + ${n * k} pyramid`,
+    );
     expect(minOf(volumes(m))).toBeGreaterThan(0);
     const faces = checkFaces(m);
     expect(faces.interior).toBeGreaterThan(n * k);
@@ -202,7 +256,9 @@ describe('prisms and polyhedra fan to a centroid point', () => {
     expect(cellSet(poly)).toEqual(cellSet(prisms));
     expect(minOf(volumes(poly))).toBeGreaterThan(0);
     checkFaces(poly);
-    expect(poly.report.conversions[0]).toMatch(/^27 polyhedron cells \(VTK 42\) fanned to a centroid point into 216 tetra \+ 162 pyramid$/);
+    expect(poly.report.conversions[0]).toMatch(
+      /^27 polyhedron cells \(VTK 42\) fanned to a centroid point into 216 tetra \+ 162 pyramid$/,
+    );
   });
 
   it('a polyhedron with pentagon and triangle faces, through ParsedMesh', () => {
@@ -212,8 +268,18 @@ describe('prisms and polyhedra fan to a centroid point', () => {
     const faces = new Map<number, number[][]>();
     const pentagonal = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9].map((i) => p.connectivity[i]);
     const ring = (o: number) => pentagonal.slice(o, o + 5);
-    faces.set(0, [ring(0), [...ring(5)].reverse(), ...[0, 1, 2, 3, 4].map((i) => [ring(0)[i], ring(0)[(i + 1) % 5], ring(5)[(i + 1) % 5], ring(5)[i]].reverse())]);
-    const one = { ...p, cellTypes: Uint8Array.of(42), offsets: Uint32Array.of(0, 10), connectivity: Uint32Array.from(pentagonal), polyhedra: faces };
+    faces.set(0, [
+      ring(0),
+      [...ring(5)].reverse(),
+      ...[0, 1, 2, 3, 4].map((i) => [ring(0)[i], ring(0)[(i + 1) % 5], ring(5)[(i + 1) % 5], ring(5)[i]].reverse()),
+    ]);
+    const one = {
+      ...p,
+      cellTypes: Uint8Array.of(42),
+      offsets: Uint32Array.of(0, 10),
+      connectivity: Uint32Array.from(pentagonal),
+      polyhedra: faces,
+    };
     const m = finalizeMesh(one, {});
     const ref = finalizeMesh({ ...one, cellTypes: Uint8Array.of(15), polyhedra: undefined }, {});
     // The same cells (the faces listed in another order give the same pieces in another order).
@@ -258,7 +324,8 @@ describe('real files', () => {
     const ring = (o: number) => Array.from({ length: n }, (_, i) => o + i);
     const polys = [[...ring(0)].reverse(), ring(n), ...ring(0).map((i) => [i, (i + 1) % n, n + ((i + 1) % n), n + i])];
     let vol = 0;
-    for (const f of polys) for (let i = 1; i + 1 < f.length; i++) vol += cellVolume(10, (x) => [[0, 0, 0], at(f[0]), at(f[i]), at(f[i + 1])][x]);
+    for (const f of polys)
+      for (let i = 1; i + 1 < f.length; i++) vol += cellVolume(10, (x) => [[0, 0, 0], at(f[0]), at(f[i]), at(f[i + 1])][x]);
     const got = volumes(m).reduce((a, b) => a + b, 0);
     expect(Math.abs(got - Math.abs(vol))).toBeLessThan(1e-9 * Math.abs(vol));
   });
@@ -274,23 +341,77 @@ describe('bad higher-order cells', () => {
     arrays: [],
   });
   it('a Lagrange cell whose node count fits no order is named', () => {
-    expectZError(() => finalizeMesh(one(71, 11), {}), 'INVALID_MESH', 'cell 0 has VTK type 71 (Lagrange tetrahedron) with 11 point ids, which fits no order (orders 1, 2, 3, 4, ... have 4, 10, 20, 35, ...)');
-    expectZError(() => finalizeMesh(one(72, 26), {}), 'INVALID_MESH', 'VTK type 72 (Lagrange hexahedron) with 26 point ids, which fits no order (orders 1, 2, 3, 4, ... have 8, 27, 64, 125, ...)');
-    expectZError(() => finalizeMesh(one(73, 19), { higherOrder: 'corners' }), 'INVALID_MESH', 'VTK type 73 (Lagrange wedge) with 19 point ids, which fits no order');
+    expectZError(
+      () => finalizeMesh(one(71, 11), {}),
+      'INVALID_MESH',
+      'cell 0 has VTK type 71 (Lagrange tetrahedron) with 11 point ids, which fits no order (orders 1, 2, 3, 4, ... have 4, 10, 20, 35, ...)',
+    );
+    expectZError(
+      () => finalizeMesh(one(72, 26), {}),
+      'INVALID_MESH',
+      'VTK type 72 (Lagrange hexahedron) with 26 point ids, which fits no order (orders 1, 2, 3, 4, ... have 8, 27, 64, 125, ...)',
+    );
+    expectZError(
+      () => finalizeMesh(one(73, 19), { higherOrder: 'corners' }),
+      'INVALID_MESH',
+      'VTK type 73 (Lagrange wedge) with 19 point ids, which fits no order',
+    );
   });
   it('a quadratic cell with the wrong count', () => {
-    expectZError(() => finalizeMesh(one(25, 19), {}), 'INVALID_MESH', 'cell 0 has VTK type 25 (quadratic hexahedron) with 19 point ids; a quadratic hexahedron has 20');
-    expectZError(() => finalizeMesh(one(16, 10), {}), 'INVALID_MESH', 'cell 0 has VTK type 16 (hexagonal prism) with 10 point ids; a hexagonal prism has 12');
+    expectZError(
+      () => finalizeMesh(one(25, 19), {}),
+      'INVALID_MESH',
+      'cell 0 has VTK type 25 (quadratic hexahedron) with 19 point ids; a quadratic hexahedron has 20',
+    );
+    expectZError(
+      () => finalizeMesh(one(16, 10), {}),
+      'INVALID_MESH',
+      'cell 0 has VTK type 16 (hexagonal prism) with 10 point ids; a hexagonal prism has 12',
+    );
   });
   it('a polyhedron without faces, a Bezier cell', () => {
-    expectZError(() => finalizeMesh(one(42, 4), {}), 'INVALID_MESH', 'polyhedron cell 0 has 0 faces; a polyhedron has at least 4');
-    expectZError(() => finalizeMesh(one(79, 8), {}), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 79 (Bezier hexahedron), which zsweep does not render');
-    expectZError(() => finalizeMesh(one(74, 14), {}), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 74 (Lagrange pyramid), which zsweep does not render');
-    const poly = { ...one(42, 4), polyhedra: new Map([[0, [[0, 1, 2], [0, 1, 3], [1, 2, 3], [0, 2]]]]) };
+    expectZError(
+      () => finalizeMesh(one(42, 4), {}),
+      'INVALID_MESH',
+      'polyhedron cell 0 has 0 faces; a polyhedron has at least 4',
+    );
+    expectZError(
+      () => finalizeMesh(one(79, 8), {}),
+      'UNSUPPORTED_FORMAT',
+      'cell 0 has VTK type 79 (Bezier hexahedron), which zsweep does not render',
+    );
+    expectZError(
+      () => finalizeMesh(one(74, 14), {}),
+      'UNSUPPORTED_FORMAT',
+      'cell 0 has VTK type 74 (Lagrange pyramid), which zsweep does not render',
+    );
+    const poly = {
+      ...one(42, 4),
+      polyhedra: new Map([
+        [
+          0,
+          [
+            [0, 1, 2],
+            [0, 1, 3],
+            [1, 2, 3],
+            [0, 2],
+          ],
+        ],
+      ]),
+    };
     expectZError(() => finalizeMesh(poly, {}), 'INVALID_MESH', 'cell 0 (polyhedron) has a face with 2 points');
   });
   it('a hidden higher-order cell is left out before its node count is checked', () => {
-    const m = finalizeMesh({ ...one(71, 11), cellTypes: Uint8Array.of(71, 10), offsets: Uint32Array.of(0, 11, 15), connectivity: Uint32Array.from([...Array(11).keys(), 0, 1, 2, 3]), hiddenCells: Uint8Array.of(1, 0) }, {});
+    const m = finalizeMesh(
+      {
+        ...one(71, 11),
+        cellTypes: Uint8Array.of(71, 10),
+        offsets: Uint32Array.of(0, 11, 15),
+        connectivity: Uint32Array.from([...Array(11).keys(), 0, 1, 2, 3]),
+        hiddenCells: Uint8Array.of(1, 0),
+      },
+      {},
+    );
     expect(m.report.cells).toBe(1);
     expect(m.report.warnings).toContain('1 hidden or duplicate ghost cells left out');
   });
@@ -343,7 +464,13 @@ describe('cells with nodes off the lattice, and high orders', () => {
 
   it('a Lagrange tetra of order 64 (47905 nodes) gives its 64^3 tetras', () => {
     const n = 64;
-    const m = finalizeMesh(oneCell(71, tetNodes(n).map((p) => p.map((x) => x / n))), {});
+    const m = finalizeMesh(
+      oneCell(
+        71,
+        tetNodes(n).map((p) => p.map((x) => x / n)),
+      ),
+      {},
+    );
     expect(m.report.cellCounts.tetra).toBe(n ** 3);
     const v = volumes(m);
     expect(minOf(v)).toBeGreaterThan(0);
@@ -352,7 +479,8 @@ describe('cells with nodes off the lattice, and high orders', () => {
 
   it('a polygon face of 100000 points fans without recursion limits', () => {
     const k = 100000;
-    const ring = (z: number) => Array.from({ length: k }, (_, i) => [Math.cos((2 * Math.PI * i) / k), Math.sin((2 * Math.PI * i) / k), z]);
+    const ring = (z: number) =>
+      Array.from({ length: k }, (_, i) => [Math.cos((2 * Math.PI * i) / k), Math.sin((2 * Math.PI * i) / k), z]);
     const cell = oneCell(42, [...ring(0), ...ring(1)]);
     const ids = Array.from({ length: k }, (_, i) => i);
     const faces = [[...ids].reverse(), ids.map((i) => i + k), ...ids.map((i) => [i, (i + 1) % k, k + ((i + 1) % k), k + i])];
@@ -381,7 +509,11 @@ describe('the Cells__ files of pyvista/vtk-data, one cell of each type', () => {
     ['Cells__Polygon.vtu', 'polygon'],
     ['Cells__TriangleStrip.vtk', 'triangle strip'],
   ])('%s has no 3D cell and is refused naming what it has', (name, what) => {
-    expectZError(() => loadMesh(readShared(`formats/${name}`), { fileName: name }), 'UNSUPPORTED_FORMAT', `${name}: the file has no 3D cells (1 ${what})`);
+    expectZError(
+      () => loadMesh(readShared(`formats/${name}`), { fileName: name }),
+      'UNSUPPORTED_FORMAT',
+      `${name}: the file has no 3D cells (1 ${what})`,
+    );
   });
 });
 
@@ -397,7 +529,11 @@ describe('cells left out', () => {
     expect(m.report.warnings.join('\n')).toContain('2 lower-dimensional cells left out (1 empty cell, 1 triangle)');
   });
   it('a file of empty cells and triangles only is refused, naming what it has', () => {
-    expectZError(() => loadMesh(legacy([0, 5], '0\n3 1 2 4'), { fileName: 'flat.vtk' }), 'UNSUPPORTED_FORMAT', /^flat\.vtk: the file has no 3D cells \(1 empty cell, 1 triangle\)/);
+    expectZError(
+      () => loadMesh(legacy([0, 5], '0\n3 1 2 4'), { fileName: 'flat.vtk' }),
+      'UNSUPPORTED_FORMAT',
+      /^flat\.vtk: the file has no 3D cells \(1 empty cell, 1 triangle\)/,
+    );
   });
 });
 

@@ -64,7 +64,11 @@ describe('.pvtu', () => {
 
 describe('.vtm', () => {
   it('nested blocks merge in order, named by their path', async () => {
-    expect(referencedFiles(bytesOf('blocks.vtm'), 'blocks.vtm')).toEqual(['blocks/blocks_0.vti', 'blocks/blocks_1.vts', 'blocks/blocks_2.vtr']);
+    expect(referencedFiles(bytesOf('blocks.vtm'), 'blocks.vtm')).toEqual([
+      'blocks/blocks_0.vti',
+      'blocks/blocks_1.vts',
+      'blocks/blocks_2.vtr',
+    ]);
     const m = await open('blocks.vtm');
     expect(m.report.format).toBe('vtm');
     expect(m.report.blocks).toEqual(['image', 'inner/curved', 'inner/rect']);
@@ -80,7 +84,16 @@ describe('.vtm', () => {
     expect(Array.from(m.connectivity)).toEqual(conn);
     for (const s of ['temp', 'vel (Y)', 'mat']) {
       const got = loadMesh(bytesOf('blocks.vtm'), { fileName: 'blocks.vtm', scalar: s, related: relatedOf('blocks.vtm') });
-      expect(Array.from(got.scalars), s).toEqual(refs.flatMap((r) => Array.from(loadMesh(bytesOf(`${r === refs[0] ? 'blocks_ref_image' : r === refs[1] ? 'blocks_ref_curved' : 'blocks_ref_rect'}.vtu`), { format: 'vtu', scalar: s }).scalars)));
+      expect(Array.from(got.scalars), s).toEqual(
+        refs.flatMap((r) =>
+          Array.from(
+            loadMesh(
+              bytesOf(`${r === refs[0] ? 'blocks_ref_image' : r === refs[1] ? 'blocks_ref_curved' : 'blocks_ref_rect'}.vtu`),
+              { format: 'vtu', scalar: s },
+            ).scalars,
+          ),
+        ),
+      );
     }
   });
 });
@@ -107,15 +120,25 @@ describe('.pvd', () => {
     expect(m2.report.timeStep).toBe(2);
     expectSameMesh(m2, load('series/step_2.vtu'));
     // loadMesh with only that step's file given.
-    const m1 = loadMesh(bytesOf('series.pvd'), { fileName: 'series.pvd', timeStep: 1, related: relatedOf('series.pvd', { timeStep: 1 }) });
+    const m1 = loadMesh(bytesOf('series.pvd'), {
+      fileName: 'series.pvd',
+      timeStep: 1,
+      related: relatedOf('series.pvd', { timeStep: 1 }),
+    });
     expectSameMesh(m1, load('series/step_1.vtu'));
-    await expect(open('series.pvd', { timeStep: 3 })).rejects.toThrow(/time step 3 does not exist: the file has 3 \(0\.\.2, times 0 to 1\.25\)/);
+    await expect(open('series.pvd', { timeStep: 3 })).rejects.toThrow(
+      /time step 3 does not exist: the file has 3 \(0\.\.2, times 0 to 1\.25\)/,
+    );
   });
 });
 
 describe('missing files', () => {
   it('loadMesh without the pieces: MISSING_FILE naming the first', () => {
-    expectZError(() => load('wavelet.pvti'), 'MISSING_FILE', "wavelet.pvti: 'wavelet_0.vti', named by 'wavelet.pvti', was not found");
+    expectZError(
+      () => load('wavelet.pvti'),
+      'MISSING_FILE',
+      "wavelet.pvti: 'wavelet_0.vti', named by 'wavelet.pvti', was not found",
+    );
   });
 
   it('openMesh whose reader fails: MISSING_FILE naming the file and the one naming it', async () => {
@@ -154,19 +177,27 @@ describe('an array in only some parts (issue 17 item 5)', () => {
   it('is not offered, and a warning names the parts that lack it', () => {
     const m = loadMesh(pvtu, { fileName: 'x.pvtu', related });
     expect(m.report.availableScalars).toEqual(['U']);
-    expect(m.report.warnings).toEqual(["the point array 'T' is left out: it is missing from 2 of 3 parts ('p/b.vtu', 'p/c.vtu')"]);
+    expect(m.report.warnings).toEqual([
+      "the point array 'T' is left out: it is missing from 2 of 3 parts ('p/b.vtu', 'p/c.vtu')",
+    ]);
     expect(Array.from(m.scalars)).toEqual([5, 6, 7, 8, 1, 1, 1, 1, 2, 2, 2, 2]);
   });
 
   it('asked for by name: INVALID_ARGUMENT naming the parts', () => {
-    expectZError(() => loadMesh(pvtu, { fileName: 'x.pvtu', related, scalar: 'T' }), 'INVALID_ARGUMENT', "x.pvtu: scalar 'T': the point array 'T' is missing from 2 of 3 parts ('p/b.vtu', 'p/c.vtu')");
+    expectZError(
+      () => loadMesh(pvtu, { fileName: 'x.pvtu', related, scalar: 'T' }),
+      'INVALID_ARGUMENT',
+      "x.pvtu: scalar 'T': the point array 'T' is missing from 2 of 3 parts ('p/b.vtu', 'p/c.vtu')",
+    );
   });
 
   it('references resolve relative to the file that names them (a .vtm in a folder naming a .pvtu)', () => {
     const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>
 <DataSet index="0" name="all" file="../x.pvtu"/></vtkMultiBlockDataSet></VTKFile>`);
     const rel = new Map([...related, ['x.pvtu', pvtu]]);
-    const main = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet><DataSet index="0" name="sub" file="d/sub.vtm"/></vtkMultiBlockDataSet></VTKFile>`);
+    const main = enc(
+      `<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet><DataSet index="0" name="sub" file="d/sub.vtm"/></vtkMultiBlockDataSet></VTKFile>`,
+    );
     rel.set('d/sub.vtm', vtm);
     const m = loadMesh(main, { fileName: 'main.vtm', related: rel, scalar: 'U' });
     expect(m.report.cells).toBe(3);
@@ -174,8 +205,14 @@ describe('an array in only some parts (issue 17 item 5)', () => {
   });
 
   it('a file naming itself is an error, not endless recursion', () => {
-    const self = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet><DataSet index="0" file="loop.vtm"/></vtkMultiBlockDataSet></VTKFile>`);
-    expectZError(() => loadMesh(self, { fileName: 'loop.vtm', related: new Map([['loop.vtm', self]]) }), 'PARSE_ERROR', "'loop.vtm' names itself");
+    const self = enc(
+      `<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet><DataSet index="0" file="loop.vtm"/></vtkMultiBlockDataSet></VTKFile>`,
+    );
+    expectZError(
+      () => loadMesh(self, { fileName: 'loop.vtm', related: new Map([['loop.vtm', self]]) }),
+      'PARSE_ERROR',
+      "'loop.vtm' names itself",
+    );
   });
 });
 
@@ -184,18 +221,34 @@ describe('a .vtm block zsweep does not read', () => {
     const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>
 <DataSet index="0" name="surface" file="s.vtp"/><DataSet index="1" name="volume" file="v.vtu"/></vtkMultiBlockDataSet></VTKFile>`);
     const vtp = enc('<VTKFile type="PolyData"><PolyData><Piece NumberOfPoints="0" NumberOfPolys="0"/></PolyData></VTKFile>');
-    const m = loadMesh(vtm, { fileName: 'm.vtm', related: new Map([['s.vtp', vtp], ['v.vtu', tetVtu(0, { U: [1, 2, 3, 4] })]]) });
+    const m = loadMesh(vtm, {
+      fileName: 'm.vtm',
+      related: new Map([
+        ['s.vtp', vtp],
+        ['v.vtu', tetVtu(0, { U: [1, 2, 3, 4] })],
+      ]),
+    });
     expect(m.report.blocks).toEqual(['volume']);
     expect(m.report.cells).toBe(1);
-    expect(m.report.warnings).toEqual([`block 'surface' (s.vtp) left out: PolyData (surfaces) files are not read: zsweep renders volumes (zsweep reads: ${MESH_FILE_ACCEPT.split(',').join(' ')})`]);
+    expect(m.report.warnings).toEqual([
+      `block 'surface' (s.vtp) left out: PolyData (surfaces) files are not read: zsweep renders volumes (zsweep reads: ${MESH_FILE_ACCEPT.split(',').join(' ')})`,
+    ]);
   });
 });
 
 describe('merging more kinds of parts', () => {
   it('polyhedra of two pieces keep their faces, shifted to the merged point ids', () => {
-    const pvtu = enc('<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid><Piece Source="a.vtu"/><Piece Source="b.vtu"/></PUnstructuredGrid></VTKFile>');
+    const pvtu = enc(
+      '<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid><Piece Source="a.vtu"/><Piece Source="b.vtu"/></PUnstructuredGrid></VTKFile>',
+    );
     const poly = bytesOf('poly_vtk94.vtu');
-    const m = loadMesh(pvtu, { fileName: 'two.pvtu', related: new Map([['a.vtu', poly], ['b.vtu', poly]]) });
+    const m = loadMesh(pvtu, {
+      fileName: 'two.pvtu',
+      related: new Map([
+        ['a.vtu', poly],
+        ['b.vtu', poly],
+      ]),
+    });
     const one = load('poly_vtk94.vtu');
     expect(m.report.fileCellCounts).toEqual({ polyhedron: 4, tetra: 2 });
     expect(m.report.cells).toBe(2 * one.report.cells);
@@ -207,13 +260,23 @@ describe('merging more kinds of parts', () => {
     const pvd = enc(`<VTKFile type="Collection"><Collection>
 <DataSet timestep="1" part="0" file="a.vtu"/><DataSet timestep="1" part="1" file="b.vtu"/><DataSet timestep="2" part="0" file="c.vtu"/>
 </Collection></VTKFile>`);
-    const related = new Map([['a.vtu', tetVtu(0, { U: [1, 2, 3, 4] })], ['b.vtu', tetVtu(2, { U: [5, 6, 7, 8] })]]);
+    const related = new Map([
+      ['a.vtu', tetVtu(0, { U: [1, 2, 3, 4] })],
+      ['b.vtu', tetVtu(2, { U: [5, 6, 7, 8] })],
+    ]);
     expect(referencedFiles(pvd, 'x.pvd')).toEqual(['a.vtu', 'b.vtu']);
     const m = loadMesh(pvd, { fileName: 'x.pvd', related });
-    expect(m.report.timeSteps).toEqual([{ index: 0, time: 1, file: 'a.vtu' }, { index: 1, time: 2, file: 'c.vtu' }]);
+    expect(m.report.timeSteps).toEqual([
+      { index: 0, time: 1, file: 'a.vtu' },
+      { index: 1, time: 2, file: 'c.vtu' },
+    ]);
     expect(m.report.blocks).toEqual(['a.vtu', 'b.vtu']);
     expect(Array.from(m.scalars)).toEqual([1, 2, 3, 4, 5, 6, 7, 8]);
-    expectZError(() => loadMesh(pvd, { fileName: 'x.pvd', related, timeStep: 1 }), 'MISSING_FILE', "'c.vtu', named by 'x.pvd', was not found");
+    expectZError(
+      () => loadMesh(pvd, { fileName: 'x.pvd', related, timeStep: 1 }),
+      'MISSING_FILE',
+      "'c.vtu', named by 'x.pvd', was not found",
+    );
   });
 });
 
@@ -227,7 +290,9 @@ class CountingMap extends Map<string, Uint8Array> {
 }
 
 const vtmOf = (files: string[]) =>
-  enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${files.map((f, i) => `<DataSet index="${i}" name="b${i}" file="${f}"/>`).join('')}</vtkMultiBlockDataSet></VTKFile>`);
+  enc(
+    `<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${files.map((f, i) => `<DataSet index="${i}" name="b${i}" file="${f}"/>`).join('')}</vtkMultiBlockDataSet></VTKFile>`,
+  );
 
 /** root.vtm names the 8 files of level 1, each of which names all 8 of the next, down to 8 .vtu at `depth`. */
 function nestedVtm(depth: number): CountingMap {
@@ -242,10 +307,16 @@ function nestedVtm(depth: number): CountingMap {
 
 describe('amplification', () => {
   it('a .pvtu naming one file 20,000 times is refused, the file parsed once', () => {
-    const pvtu = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${'<Piece Source="a.vtu"/>'.repeat(20000)}</PUnstructuredGrid></VTKFile>`);
+    const pvtu = enc(
+      `<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${'<Piece Source="a.vtu"/>'.repeat(20000)}</PUnstructuredGrid></VTKFile>`,
+    );
     const related = new CountingMap([['a.vtu', bytesOf('wavelet_tets.vtu')]]);
     const t0 = performance.now();
-    expectZError(() => loadMesh(pvtu, { fileName: 'amp.pvtu', related }), 'INVALID_MESH', 'amp.pvtu: the file names 20000 pieces, more than zsweep merges (10000)');
+    expectZError(
+      () => loadMesh(pvtu, { fileName: 'amp.pvtu', related }),
+      'INVALID_MESH',
+      'amp.pvtu: the file names 20000 pieces, more than zsweep merges (10000)',
+    );
     console.log(`[bench] 20,000 references to one file refused in ${(performance.now() - t0).toFixed(0)} ms`);
     expect(related.asked.get('a.vtu')).toBe(1);
   });
@@ -279,20 +350,37 @@ describe('amplification', () => {
   });
 
   it('a file whose parts are collections counts their parts: 2 pieces of 6,000 each are refused', () => {
-    const inner = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${'<Piece Source="a.vtu"/>'.repeat(6000)}</PUnstructuredGrid></VTKFile>`);
-    const related = new Map([['in.pvtu', inner], ['a.vtu', tetVtu(0, {})]]);
-    expectZError(() => loadMesh(vtmOf(['in.pvtu', 'in.pvtu']), { fileName: 'two.vtm', related }), 'INVALID_MESH', 'two.vtm: the file expands to 12000 parts (its 2 blocks');
+    const inner = enc(
+      `<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${'<Piece Source="a.vtu"/>'.repeat(6000)}</PUnstructuredGrid></VTKFile>`,
+    );
+    const related = new Map([
+      ['in.pvtu', inner],
+      ['a.vtu', tetVtu(0, {})],
+    ]);
+    expectZError(
+      () => loadMesh(vtmOf(['in.pvtu', 'in.pvtu']), { fileName: 'two.vtm', related }),
+      'INVALID_MESH',
+      'two.vtm: the file expands to 12000 parts (its 2 blocks',
+    );
   });
 });
 
 describe('deep and wide collections (fix round)', () => {
   it('6,000 nested <Block>s are a PARSE_ERROR naming the depth limit, not a stack overflow', () => {
-    const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${'<Block>'.repeat(6000)}<DataSet index="0" file="a.vtu"/>${'</Block>'.repeat(6000)}</vtkMultiBlockDataSet></VTKFile>`);
-    expectZError(() => loadMesh(vtm, { fileName: 'deep.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) }), 'PARSE_ERROR', /^deep\.vtm: VTM line 1: elements nest more than 256 deep \(<Block>\)$/);
+    const vtm = enc(
+      `<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${'<Block>'.repeat(6000)}<DataSet index="0" file="a.vtu"/>${'</Block>'.repeat(6000)}</vtkMultiBlockDataSet></VTKFile>`,
+    );
+    expectZError(
+      () => loadMesh(vtm, { fileName: 'deep.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) }),
+      'PARSE_ERROR',
+      /^deep\.vtm: VTM line 1: elements nest more than 256 deep \(<Block>\)$/,
+    );
   });
 
   it('blocks nested 250 deep still load, with their path', () => {
-    const vtm = enc(`<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${'<Block name="n">'.repeat(250)}<DataSet index="0" name="d" file="a.vtu"/>${'</Block>'.repeat(250)}</vtkMultiBlockDataSet></VTKFile>`);
+    const vtm = enc(
+      `<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>${'<Block name="n">'.repeat(250)}<DataSet index="0" name="d" file="a.vtu"/>${'</Block>'.repeat(250)}</vtkMultiBlockDataSet></VTKFile>`,
+    );
     const m = loadMesh(vtm, { fileName: 'deep.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) });
     expect(m.report.blocks).toEqual([`${'n/'.repeat(250)}d`]);
   });
@@ -301,28 +389,47 @@ describe('deep and wide collections (fix round)', () => {
     const n = 8000;
     const related = new Map<string, Uint8Array>();
     for (let i = 0; i < n; i++) related.set(`p${i}.vtu`, tetVtu(i, { [`A${i}`]: [1, 2, 3, 4] }));
-    const pvtu = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${[...related.keys()].map((f) => `<Piece Source="${f}"/>`).join('')}</PUnstructuredGrid></VTKFile>`);
+    const pvtu = enc(
+      `<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${[...related.keys()].map((f) => `<Piece Source="${f}"/>`).join('')}</PUnstructuredGrid></VTKFile>`,
+    );
     const t0 = performance.now();
     const m = loadMesh(pvtu, { fileName: 'wide.pvtu', related });
     console.log(`[bench] 8,000 pieces with 8,000 array names merged in ${(performance.now() - t0).toFixed(0)} ms`);
     expect(m.report.cells).toBe(n);
     const w = m.report.warnings;
     expect(w).toHaveLength(12);
-    expect(w[0]).toBe("the point array 'A0' is left out: it is missing from 7999 of 8000 parts ('p1.vtu', 'p2.vtu', 'p3.vtu', 'p4.vtu', 'p5.vtu', 'p6.vtu', 'p7.vtu', 'p8.vtu', 'p9.vtu', 'p10.vtu' and 7989 more)");
-    expect(w[9]).toMatch(/^the point array 'A9' is left out: it is missing from 7999 of 8000 parts \('p0\.vtu', 'p1\.vtu', .*'p8\.vtu', 'p10\.vtu' and 7989 more\)$/);
-    expect(w[10]).toBe('7990 more arrays are left out: each is missing from some of the 8000 parts or has different component counts');
-    expect(w[11]).toBe('no array is present in every piece (8000 pieces): the mesh renders with the constant scalar 0, so the transfer function shows its shape');
+    expect(w[0]).toBe(
+      "the point array 'A0' is left out: it is missing from 7999 of 8000 parts ('p1.vtu', 'p2.vtu', 'p3.vtu', 'p4.vtu', 'p5.vtu', 'p6.vtu', 'p7.vtu', 'p8.vtu', 'p9.vtu', 'p10.vtu' and 7989 more)",
+    );
+    expect(w[9]).toMatch(
+      /^the point array 'A9' is left out: it is missing from 7999 of 8000 parts \('p0\.vtu', 'p1\.vtu', .*'p8\.vtu', 'p10\.vtu' and 7989 more\)$/,
+    );
+    expect(w[10]).toBe(
+      '7990 more arrays are left out: each is missing from some of the 8000 parts or has different component counts',
+    );
+    expect(w[11]).toBe(
+      'no array is present in every piece (8000 pieces): the mesh renders with the constant scalar 0, so the transfer function shows its shape',
+    );
   });
 
   it('an array asked for is named in the error even past the first 10 left out', () => {
     const related = new Map<string, Uint8Array>();
     for (let i = 0; i < 20; i++) related.set(`p${i}.vtu`, tetVtu(i, { [`A${i}`]: [1, 2, 3, 4] }));
-    const pvtu = enc(`<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${[...related.keys()].map((f) => `<Piece Source="${f}"/>`).join('')}</PUnstructuredGrid></VTKFile>`);
-    expectZError(() => loadMesh(pvtu, { fileName: 'w.pvtu', related, scalar: 'A15' }), 'INVALID_ARGUMENT', "scalar 'A15': the point array 'A15' is missing from 19 of 20 parts");
+    const pvtu = enc(
+      `<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid>${[...related.keys()].map((f) => `<Piece Source="${f}"/>`).join('')}</PUnstructuredGrid></VTKFile>`,
+    );
+    expectZError(
+      () => loadMesh(pvtu, { fileName: 'w.pvtu', related, scalar: 'A15' }),
+      'INVALID_ARGUMENT',
+      "scalar 'A15': the point array 'A15' is missing from 19 of 20 parts",
+    );
   });
 
   it('blocks with different arrays end with a warning that none is in every block, not "the file has no data array"', () => {
-    const related = new Map([['a.vtu', tetVtu(0, { A: [1, 2, 3, 4] })], ['b.vtu', tetVtu(2, { B: [1, 2, 3, 4] })]]);
+    const related = new Map([
+      ['a.vtu', tetVtu(0, { A: [1, 2, 3, 4] })],
+      ['b.vtu', tetVtu(2, { B: [1, 2, 3, 4] })],
+    ]);
     const m = loadMesh(vtmOf(['a.vtu', 'b.vtu']), { fileName: 'ab.vtm', related });
     expect(m.report.warnings).toEqual([
       "the point array 'A' is left out: it is missing from 1 of 2 parts ('b1')",
@@ -334,7 +441,9 @@ describe('deep and wide collections (fix round)', () => {
 
   it('blocks without any array keep the generic warning', () => {
     const m = loadMesh(vtmOf(['a.vtu', 'a.vtu']), { fileName: 'none.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) });
-    expect(m.report.warnings).toEqual(['the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape']);
+    expect(m.report.warnings).toEqual([
+      'the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape',
+    ]);
   });
 });
 
@@ -348,7 +457,11 @@ describe('errors inside a named file name it and the file naming it (fix round)'
   };
 
   it('a truncated piece', () => {
-    const e = expectZError(() => loadMesh(bytesOf('wavelet.pvtu'), { fileName: 'wavelet.pvtu', related: truncated() }), 'PARSE_ERROR', /^wavelet\.pvtu: 'wavelet_1\.vtu' \(named by 'wavelet\.pvtu'\): VTU line \d+: /);
+    const e = expectZError(
+      () => loadMesh(bytesOf('wavelet.pvtu'), { fileName: 'wavelet.pvtu', related: truncated() }),
+      'PARSE_ERROR',
+      /^wavelet\.pvtu: 'wavelet_1\.vtu' \(named by 'wavelet\.pvtu'\): VTU line \d+: /,
+    );
     expect(e.message.match(/named by/g)).toHaveLength(1);
   });
 
@@ -356,13 +469,23 @@ describe('errors inside a named file name it and the file naming it (fix round)'
     const related = truncated();
     related.set('sub/w.pvtu', bytesOf('wavelet.pvtu'));
     for (const f of pieces) related.set(`sub/${f}`, related.get(f)!);
-    const e = expectZError(() => loadMesh(vtmOf(['sub/w.pvtu']), { fileName: 'top.vtm', related }), 'PARSE_ERROR', /^top\.vtm: 'sub\/wavelet_1\.vtu' \(named by 'sub\/w\.pvtu'\): VTU line \d+: /);
+    const e = expectZError(
+      () => loadMesh(vtmOf(['sub/w.pvtu']), { fileName: 'top.vtm', related }),
+      'PARSE_ERROR',
+      /^top\.vtm: 'sub\/wavelet_1\.vtu' \(named by 'sub\/w\.pvtu'\): VTU line \d+: /,
+    );
     expect(e.message.match(/named by/g)).toHaveLength(1);
   });
 
   it('keeps the code: a piece of a kind not read is UNSUPPORTED_FORMAT', () => {
-    const pvtu = enc('<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid><Piece Source="s.vtu"/></PUnstructuredGrid></VTKFile>');
+    const pvtu = enc(
+      '<VTKFile type="PUnstructuredGrid"><PUnstructuredGrid><Piece Source="s.vtu"/></PUnstructuredGrid></VTKFile>',
+    );
     const surface = enc('<VTKFile type="PolyData"><PolyData><Piece NumberOfPoints="0" NumberOfPolys="0"/></PolyData></VTKFile>');
-    expectZError(() => loadMesh(pvtu, { fileName: 'p.pvtu', related: new Map([['s.vtu', surface]]) }), 'UNSUPPORTED_FORMAT', /^p\.pvtu: 's\.vtu' \(named by 'p\.pvtu'\): VTU: VTKFile type "PolyData"/);
+    expectZError(
+      () => loadMesh(pvtu, { fileName: 'p.pvtu', related: new Map([['s.vtu', surface]]) }),
+      'UNSUPPORTED_FORMAT',
+      /^p\.pvtu: 's\.vtu' \(named by 'p\.pvtu'\): VTU: VTKFile type "PolyData"/,
+    );
   });
 });

@@ -9,8 +9,7 @@ import { writeLegacyVtk, writeVtu } from './serialize';
 
 /** Points: unit cube 0-7 (VTK hexahedron order), wedge top 8-9, pyramid apex 10, tet tip 11. */
 export const MODEL_POINTS = [
-  0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1,
-  0.5, 0, 2, 0.5, 1, 2, 0.5, 0.5, -1, 2.25, 0.5, 0.5,
+  0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1, 0.5, 0, 2, 0.5, 1, 2, 0.5, 0.5, -1, 2.25, 0.5, 0.5,
 ];
 export const MODEL_CELLS = [
   [0, 1, 2, 3, 4, 5, 6, 7], // hexahedron
@@ -47,7 +46,10 @@ export function legacyModel(): SerialMesh {
     { kind: 'NORMALS', array: { name: 'n', type: 'float32', ncomp: 3, values: seq(3 * NP, (i) => Math.fround(i / 7)) } },
     { kind: 'TENSORS', array: { name: 't', type: 'float64', ncomp: 9, values: seq(9 * NP, (i) => i * 0.5) } },
     { kind: 'TENSORS6', array: { name: 't6', type: 'float32', ncomp: 6, values: seq(6 * NP, (i) => i) } },
-    { kind: 'TEXTURE_COORDINATES', array: { name: 'uv', type: 'float32', ncomp: 2, values: seq(2 * NP, (i) => Math.fround(i / 3)) } },
+    {
+      kind: 'TEXTURE_COORDINATES',
+      array: { name: 'uv', type: 'float32', ncomp: 2, values: seq(2 * NP, (i) => Math.fround(i / 3)) },
+    },
     { kind: 'COLOR_SCALARS', name: 'col', ncomp: 4, values: seq(4 * NP, (i) => (i % 5) / 4) },
     { kind: 'LOOKUP_TABLE', name: 'lut', rgba: seq(12, (i) => (i % 3) / 2) },
     {
@@ -114,7 +116,13 @@ export const VTU_VARIANTS: Record<string, VtuOptions> = {
   'appended_base64.vtu': { format: 'appended', encoding: 'base64' },
   'appended_base64_zlib_uint64.vtu': { format: 'appended', encoding: 'base64', compressed: true, headerType: 'UInt64' },
   'bigendian_binary.vtu': { format: 'binary', byteOrder: 'BigEndian', pointType: 'float64' },
-  'bigendian_appended_raw_zlib.vtu': { format: 'appended', encoding: 'raw', compressed: true, byteOrder: 'BigEndian', blockSize: 64 },
+  'bigendian_appended_raw_zlib.vtu': {
+    format: 'appended',
+    encoding: 'raw',
+    compressed: true,
+    byteOrder: 'BigEndian',
+    blockSize: 64,
+  },
 };
 
 export const LEGACY_VARIANTS: Record<string, Parameters<typeof writeLegacyVtk>[1]> = {

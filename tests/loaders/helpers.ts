@@ -61,7 +61,9 @@ export function expectSig(x: number, readme: number, digits: number): void {
     return;
   }
   const scale = 10 ** (Math.floor(Math.log10(Math.abs(readme))) - digits + 1);
-  expect(Math.abs(x - readme), `${x} vs README ${readme} (${digits} significant digits)`).toBeLessThanOrEqual(scale / 2 + Math.abs(readme) * 1e-12);
+  expect(Math.abs(x - readme), `${x} vs README ${readme} (${digits} significant digits)`).toBeLessThanOrEqual(
+    scale / 2 + Math.abs(readme) * 1e-12,
+  );
 }
 
 /**

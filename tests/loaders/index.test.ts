@@ -22,7 +22,11 @@ describe('format detection', () => {
     expect(loadMesh(readFixture('blocks_binary_4.2.vtk')).report.format).toBe('vtk-binary');
   });
   it('an explicit format wins, and a wrong one fails with the parser of that format', () => {
-    expectZError(() => loadMesh(readFixture('ascii.vtu'), { format: 'vtk', fileName: 'x.vtu' }), 'PARSE_ERROR', 'VTK line 1: not a legacy VTK file');
+    expectZError(
+      () => loadMesh(readFixture('ascii.vtu'), { format: 'vtk', fileName: 'x.vtu' }),
+      'PARSE_ERROR',
+      'VTK line 1: not a legacy VTK file',
+    );
     expectZError(() => loadMesh(enc('x'), { format: 'ply' as never }), 'INVALID_ARGUMENT', "unknown mesh format 'ply'");
   });
 });
@@ -74,7 +78,7 @@ describe('the new formats and collections (index.ts)', () => {
   });
   it('sniffs the XML kind from the VTKFile type, and Gmsh from $MeshFormat', () => {
     expect(detectFormat(enc('<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0">'))).toBe('vti');
-    expect(detectFormat(enc('<VTKFile type=\'PUnstructuredGrid\'>'))).toBe('pvtu');
+    expect(detectFormat(enc("<VTKFile type='PUnstructuredGrid'>"))).toBe('pvtu');
     expect(detectFormat(enc('<VTKFile type="vtkMultiBlockDataSet">'))).toBe('vtm');
     expect(detectFormat(enc('<VTKFile type="Collection">'))).toBe('pvd');
     expect(detectFormat(enc('$MeshFormat\n4.1 0 8\n$EndMeshFormat\n'))).toBe('msh');
@@ -91,8 +95,16 @@ describe('the new formats and collections (index.ts)', () => {
     expect(loadMesh(readPublic('spx.off'), null).report.format).toBe('toff');
     expectZError(() => loadMesh(enc('x'), 3 as never), 'INVALID_ARGUMENT', 'options must be an object');
     expectZError(() => loadMesh(enc('x'), { timeStep: -1 }), 'INVALID_ARGUMENT', 'timeStep must be a non-negative integer');
-    expectZError(() => loadMesh(enc('x'), { higherOrder: 'all' as never }), 'INVALID_ARGUMENT', "higherOrder must be 'subdivide' or 'corners'");
-    expectZError(() => loadMesh(enc('# vtk DataFile Version 4.2\nx\nASCII\nDATASET POLYDATA\n'), { fileName: 'dir/surf.vtk' }), 'UNSUPPORTED_FORMAT', /^dir\/surf\.vtk: /);
+    expectZError(
+      () => loadMesh(enc('x'), { higherOrder: 'all' as never }),
+      'INVALID_ARGUMENT',
+      "higherOrder must be 'subdivide' or 'corners'",
+    );
+    expectZError(
+      () => loadMesh(enc('# vtk DataFile Version 4.2\nx\nASCII\nDATASET POLYDATA\n'), { fileName: 'dir/surf.vtk' }),
+      'UNSUPPORTED_FORMAT',
+      /^dir\/surf\.vtk: /,
+    );
   });
   it('openMesh reads what a collection names through the reader and reports a missing file naming both', async () => {
     const asked: string[] = [];
@@ -100,7 +112,9 @@ describe('the new formats and collections (index.ts)', () => {
       asked.push(p);
       throw new Error('ENOENT');
     };
-    const pvd = enc('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n<DataSet timestep="0" file="steps/s0.vtu"/>\n</Collection>\n</VTKFile>\n');
+    const pvd = enc(
+      '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n<DataSet timestep="0" file="steps/s0.vtu"/>\n</Collection>\n</VTKFile>\n',
+    );
     let err: unknown;
     try {
       await openMesh(pvd, read, { fileName: 'run/series.pvd' });

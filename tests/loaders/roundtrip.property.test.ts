@@ -31,9 +31,13 @@ const meshArb: fc.Arbitrary<RandomMesh> = fc
       points: fc.array(coord, { minLength: 3 * np, maxLength: 3 * np }),
       scalars: fc.array(f32, { minLength: np, maxLength: np }),
       cellList: fc.array(
-        fc.constantFrom(10, 12, 13, 14).chain((t) =>
-          fc.array(fc.integer({ min: 0, max: np - 1 }), { minLength: COUNT[t], maxLength: COUNT[t] }).map((ids) => ({ t, ids })),
-        ),
+        fc
+          .constantFrom(10, 12, 13, 14)
+          .chain((t) =>
+            fc
+              .array(fc.integer({ min: 0, max: np - 1 }), { minLength: COUNT[t], maxLength: COUNT[t] })
+              .map((ids) => ({ t, ids })),
+          ),
         { minLength: 1, maxLength: 12 },
       ),
     }),
@@ -80,11 +84,17 @@ describe('round trip of random meshes through every writer and loader', () => {
           cellTypes: m.types,
           cells: m.cells,
           pointData: [{ kind: 'SCALARS' as const, array: { name: 's', type: 'float32' as const, ncomp: 1, values: m.scalars } }],
-          cellData: [{ kind: 'SCALARS' as const, array: { name: 'c', type: 'float32' as const, ncomp: 1, values: m.cellScalar } }],
+          cellData: [
+            { kind: 'SCALARS' as const, array: { name: 'c', type: 'float32' as const, ncomp: 1, values: m.cellScalar } },
+          ],
         };
         for (const version of ['4.2', '5.1'] as const) {
           for (const binary of [false, true]) {
-            check(m, writeLegacyVtk(legacy, { binary, version, pointType: 'float64' }), `VTK ${version} ${binary ? 'binary' : 'ascii'}`);
+            check(
+              m,
+              writeLegacyVtk(legacy, { binary, version, pointType: 'float64' }),
+              `VTK ${version} ${binary ? 'binary' : 'ascii'}`,
+            );
           }
         }
         if (m.points.every((v) => Number.isFinite(Math.fround(v)))) {
@@ -109,7 +119,12 @@ describe('the ASCII number scanner', () => {
   it('reads every double exactly as Number() does, in several notations', () => {
     fc.assert(
       fc.property(fc.double({ noNaN: true }), fc.integer({ min: 1, max: 21 }), (v, digits) => {
-        for (const t of [String(v), v.toExponential(), v.toPrecision(digits), Number.isFinite(v) ? v.toExponential(digits - 1).toUpperCase() : String(v)]) {
+        for (const t of [
+          String(v),
+          v.toExponential(),
+          v.toPrecision(digits),
+          Number.isFinite(v) ? v.toExponential(digits - 1).toUpperCase() : String(v),
+        ]) {
           const text = t === 'Infinity' ? 'inf' : t === '-Infinity' ? '-inf' : t;
           expect(Object.is(scan(` ${text}\n`), Number(t)), `${text}`).toBe(true);
         }
@@ -118,8 +133,23 @@ describe('the ASCII number scanner', () => {
     );
   });
   it('handles the forms C++ streams and Fortran-ish writers produce', () => {
-    const cases: [string, number][] = [['1.', 1], ['.5', 0.5], ['-.5e-3', -0.0005], ['+7', 7], ['1e+308', 1e308], ['2.5E-324', 5e-324], ['0.000', 0], ['-0', -0], ['nan', NaN], ['-inf', -Infinity], ['Infinity', Infinity], ['123456789012345678901234567890', 1.2345678901234568e29], ['0.1000000000000000055511151231257827', 0.1]];
+    const cases: [string, number][] = [
+      ['1.', 1],
+      ['.5', 0.5],
+      ['-.5e-3', -0.0005],
+      ['+7', 7],
+      ['1e+308', 1e308],
+      ['2.5E-324', 5e-324],
+      ['0.000', 0],
+      ['-0', -0],
+      ['nan', NaN],
+      ['-inf', -Infinity],
+      ['Infinity', Infinity],
+      ['123456789012345678901234567890', 1.2345678901234568e29],
+      ['0.1000000000000000055511151231257827', 0.1],
+    ];
     for (const [s, v] of cases) expect(Object.is(scan(s), v), s).toBe(true);
-    for (const bad of ['1.2.3', '--1', '1e', 'e5', '0x10', '1,5', '.', '-']) expect(() => scan(bad), bad).toThrow(/expected a number/);
+    for (const bad of ['1.2.3', '--1', '1e', 'e5', '0x10', '1,5', '.', '-'])
+      expect(() => scan(bad), bad).toThrow(/expected a number/);
   });
 });

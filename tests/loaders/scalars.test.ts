@@ -9,14 +9,28 @@ import { expectZError } from './helpers';
 const tet = (arrays: ScalarArrayInfo[]): ParsedMesh => tetMesh({ arrays });
 
 describe('scalar labels and choice', () => {
-  const U: ScalarArrayInfo = { name: 'U', association: 'point', components: 3, read: () => Float64Array.from([3, 4, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2]) };
+  const U: ScalarArrayInfo = {
+    name: 'U',
+    association: 'point',
+    components: 3,
+    read: () => Float64Array.from([3, 4, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2]),
+  };
   const T: ScalarArrayInfo = { name: 'T', association: 'point', components: 6, read: () => new Float64Array(24).fill(1) };
   const c: ScalarArrayInfo = { name: 'c', association: 'cell', read: () => Float64Array.from([7]) };
   it('a vector offers its magnitude and X/Y/Z, a symmetric tensor its six components, as ParaView names them', () => {
     const m = finalizeMesh(tet([U, T, c]), {});
     expect(m.report.availableScalars).toEqual([
-      'U (Magnitude)', 'U (X)', 'U (Y)', 'U (Z)',
-      'T (Magnitude)', 'T (XX)', 'T (YY)', 'T (ZZ)', 'T (XY)', 'T (YZ)', 'T (XZ)',
+      'U (Magnitude)',
+      'U (X)',
+      'U (Y)',
+      'U (Z)',
+      'T (Magnitude)',
+      'T (XX)',
+      'T (YY)',
+      'T (ZZ)',
+      'T (XY)',
+      'T (YZ)',
+      'T (XZ)',
       'c',
     ]);
     // No one-component point array: the first vector's magnitude.
@@ -35,11 +49,19 @@ describe('scalar labels and choice', () => {
   });
   it('an array claiming more components than the limit is refused before any label is made', () => {
     const huge: ScalarArrayInfo = { name: 'h', association: 'point', components: 1e12, read: () => new Float64Array(0) };
-    expectZError(() => finalizeMesh(tet([huge]), {}), 'UNSUPPORTED_FORMAT', "array 'h' has 1000000000000 components; zsweep reads 1 to 1024");
+    expectZError(
+      () => finalizeMesh(tet([huge]), {}),
+      'UNSUPPORTED_FORMAT',
+      "array 'h' has 1000000000000 components; zsweep reads 1 to 1024",
+    );
   });
   it('a tuple count that does not match the points is an error naming the array', () => {
     const short: ScalarArrayInfo = { name: 'U', association: 'point', components: 3, read: () => new Float64Array(9) };
-    expectZError(() => finalizeMesh(tet([short]), {}), 'INVALID_MESH', "array 'U (Magnitude)' has 9 values for 4 tuples of 3 components");
+    expectZError(
+      () => finalizeMesh(tet([short]), {}),
+      'INVALID_MESH',
+      "array 'U (Magnitude)' has 9 values for 4 tuples of 3 components",
+    );
   });
 });
 

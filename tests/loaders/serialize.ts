@@ -36,7 +36,18 @@ export interface SerialMesh {
   fieldData?: NamedArray[];
 }
 
-const SIZE: Record<NumType, number> = { int8: 1, uint8: 1, int16: 2, uint16: 2, int32: 4, uint32: 4, int64: 8, uint64: 8, float32: 4, float64: 8 };
+const SIZE: Record<NumType, number> = {
+  int8: 1,
+  uint8: 1,
+  int16: 2,
+  uint16: 2,
+  int32: 4,
+  uint32: 4,
+  int64: 8,
+  uint64: 8,
+  float32: 4,
+  float64: 8,
+};
 const LEGACY_NAME: Record<NumType, string> = {
   int8: 'char',
   uint8: 'unsigned_char',
@@ -91,16 +102,36 @@ export function encodeValues(values: ArrayLike<number>, type: NumType, little: b
     const v = values[i];
     const o = i * size;
     switch (type) {
-      case 'int8': dv.setInt8(o, v); break;
-      case 'uint8': dv.setUint8(o, v); break;
-      case 'int16': dv.setInt16(o, v, little); break;
-      case 'uint16': dv.setUint16(o, v, little); break;
-      case 'int32': dv.setInt32(o, v, little); break;
-      case 'uint32': dv.setUint32(o, v, little); break;
-      case 'int64': dv.setBigInt64(o, BigInt(v), little); break;
-      case 'uint64': dv.setBigUint64(o, BigInt(v), little); break;
-      case 'float32': dv.setFloat32(o, v, little); break;
-      case 'float64': dv.setFloat64(o, v, little); break;
+      case 'int8':
+        dv.setInt8(o, v);
+        break;
+      case 'uint8':
+        dv.setUint8(o, v);
+        break;
+      case 'int16':
+        dv.setInt16(o, v, little);
+        break;
+      case 'uint16':
+        dv.setUint16(o, v, little);
+        break;
+      case 'int32':
+        dv.setInt32(o, v, little);
+        break;
+      case 'uint32':
+        dv.setUint32(o, v, little);
+        break;
+      case 'int64':
+        dv.setBigInt64(o, BigInt(v), little);
+        break;
+      case 'uint64':
+        dv.setBigUint64(o, BigInt(v), little);
+        break;
+      case 'float32':
+        dv.setFloat32(o, v, little);
+        break;
+      case 'float64':
+        dv.setFloat64(o, v, little);
+        break;
     }
   }
   return out;
@@ -143,7 +174,9 @@ export function writeLegacyVtk(mesh: SerialMesh, opts: LegacyOptions): Uint8Arra
   const bin = opts.binary;
   const version = opts.version ?? '4.2';
   const ptype = opts.pointType ?? 'float32';
-  o.text(`# vtk DataFile Version ${version}\n${opts.title ?? 'zsweep test mesh'}\n${bin ? 'BINARY' : 'ASCII'}\nDATASET UNSTRUCTURED_GRID\n`);
+  o.text(
+    `# vtk DataFile Version ${version}\n${opts.title ?? 'zsweep test mesh'}\n${bin ? 'BINARY' : 'ASCII'}\nDATASET UNSTRUCTURED_GRID\n`,
+  );
   const data = (values: ArrayLike<number>, type: NumType) => {
     if (bin) {
       o.bytes(encodeValues(values, type, false));
@@ -178,7 +211,10 @@ export function writeLegacyVtk(mesh: SerialMesh, opts: LegacyOptions): Uint8Arra
     data(conn, itype);
   } else {
     o.text(`CELLS ${ncells} ${conn.length + ncells}\n`);
-    data(mesh.cells.flatMap((c) => [c.length, ...c]), 'int32');
+    data(
+      mesh.cells.flatMap((c) => [c.length, ...c]),
+      'int32',
+    );
   }
   o.text(`CELL_TYPES ${ncells}\n`);
   data(mesh.cellTypes, 'int32');
@@ -207,12 +243,20 @@ export function writeLegacyVtk(mesh: SerialMesh, opts: LegacyOptions): Uint8Arra
           break;
         case 'COLOR_SCALARS':
           o.text(`COLOR_SCALARS ${pct(b.name)} ${b.ncomp}\n`);
-          if (bin) data(Array.from(b.values, (v) => Math.round(v * 255)), 'uint8');
+          if (bin)
+            data(
+              Array.from(b.values, (v) => Math.round(v * 255)),
+              'uint8',
+            );
           else data(b.values, 'float32');
           break;
         case 'LOOKUP_TABLE':
           o.text(`LOOKUP_TABLE ${pct(b.name)} ${b.rgba.length / 4}\n`);
-          if (bin) data(Array.from(b.rgba, (v) => Math.round(v * 255)), 'uint8');
+          if (bin)
+            data(
+              Array.from(b.rgba, (v) => Math.round(v * 255)),
+              'uint8',
+            );
           else data(b.rgba, 'float32');
           break;
         case 'FIELD':
@@ -252,11 +296,17 @@ export function writeLegacyVtk(mesh: SerialMesh, opts: LegacyOptions): Uint8Arra
   return o.concat();
 }
 
-export function writeToff(points: ArrayLike<number>, scalars: ArrayLike<number>, cells: number[][], twoLineHeader = false): Uint8Array {
+export function writeToff(
+  points: ArrayLike<number>,
+  scalars: ArrayLike<number>,
+  cells: number[][],
+  twoLineHeader = false,
+): Uint8Array {
   const np = points.length / 3;
   let s = '# written by the zsweep loader tests\n';
   s += twoLineHeader ? `${np}\n${cells.length}\n` : `${np} ${cells.length}\n`;
-  for (let i = 0; i < np; i++) s += `${num(points[3 * i])} ${num(points[3 * i + 1])} ${num(points[3 * i + 2])} ${num(scalars[i])}\n`;
+  for (let i = 0; i < np; i++)
+    s += `${num(points[3 * i])} ${num(points[3 * i + 1])} ${num(points[3 * i + 2])} ${num(scalars[i])}\n`;
   for (const c of cells) s += c.join(' ') + '\n';
   return new TextEncoder().encode(s);
 }

@@ -146,6 +146,11 @@ describe('TOFF: bad files', () => {
   });
 
   it('rejects a scalar name TOFF does not have, listing the available one', () => {
-    expectZError(() => loadMesh(enc(good), { format: 'toff', scalar: 'Pressure' }), 'INVALID_ARGUMENT', "'Pressure'", "available: 'scalar'");
+    expectZError(
+      () => loadMesh(enc(good), { format: 'toff', scalar: 'Pressure' }),
+      'INVALID_ARGUMENT',
+      "'Pressure'",
+      "available: 'scalar'",
+    );
   });
 });

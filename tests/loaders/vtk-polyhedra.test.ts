@@ -12,7 +12,10 @@ const FILES = ['poly_ascii_4.2.vtk', 'poly_binary_4.2.vtk', 'poly_ascii_5.1.vtk'
 
 describe.each(FILES)('%s', (name) => {
   const p = parseLegacyVtk(readFixture(`legacy/${name}`));
-  const faces = JSON.parse(new TextDecoder().decode(readFixture(`legacy/${name.replace('.vtk', '.faces.json')}`))) as Record<string, number[][]>;
+  const faces = JSON.parse(new TextDecoder().decode(readFixture(`legacy/${name.replace('.vtk', '.faces.json')}`))) as Record<
+    string,
+    number[][]
+  >;
 
   it('has the faces VTK reads, by cell', () => {
     expect(Array.from(p.cellTypes)).toEqual([42, 42, 42, 42, 42, 10]);
@@ -53,16 +56,46 @@ describe('polyhedra: bad face streams', () => {
 
   it('a good one-tetrahedron polyhedron parses', () => {
     const p = parseLegacyVtk(file(tet));
-    expect([...p.polyhedra!]).toEqual([[0, [[0, 1, 2], [0, 1, 3], [1, 2, 3], [2, 0, 3]]]]);
+    expect([...p.polyhedra!]).toEqual([
+      [
+        0,
+        [
+          [0, 1, 2],
+          [0, 1, 3],
+          [1, 2, 3],
+          [2, 0, 3],
+        ],
+      ],
+    ]);
     expect(Array.from(p.connectivity)).toEqual([0, 1, 2, 3]);
   });
 
   it('counts that do not match the stream are PARSE_ERRORs naming the cell and face', () => {
-    expectZError(() => parseLegacyVtk(file('17 40 3 0 1 2 3 0 1 3 3 1 2 3 3 2 0 3')), 'PARSE_ERROR', 'polyhedron cell 0 declares 40 faces in a face stream of 17 values');
-    expectZError(() => parseLegacyVtk(file('17 4 3 0 1 2 3 0 1 3 3 1 2 3 9 2 0 3')), 'PARSE_ERROR', 'polyhedron cell 0: face 3 of 4 declares 9 points, but 3 values of its face stream remain');
-    expectZError(() => parseLegacyVtk(file('18 4 3 0 1 2 3 0 1 3 3 1 2 3 3 2 0 3 4')), 'PARSE_ERROR', 'polyhedron cell 0: its 4 faces use 17 of the 18 values of its face stream');
-    expectZError(() => parseLegacyVtk(file('17 4 2 0 1 3 3 0 1 3 3 1 2 3 3 2 0 3')), 'PARSE_ERROR', 'face 0 of 4 declares 2 points');
-    expectZError(() => parseLegacyVtk(file('17 4 3 0 1 2 3 0 1 3 3 1 2 3 -3 2 0 3')), 'PARSE_ERROR', 'face 3 of 4 declares -3 points');
+    expectZError(
+      () => parseLegacyVtk(file('17 40 3 0 1 2 3 0 1 3 3 1 2 3 3 2 0 3')),
+      'PARSE_ERROR',
+      'polyhedron cell 0 declares 40 faces in a face stream of 17 values',
+    );
+    expectZError(
+      () => parseLegacyVtk(file('17 4 3 0 1 2 3 0 1 3 3 1 2 3 9 2 0 3')),
+      'PARSE_ERROR',
+      'polyhedron cell 0: face 3 of 4 declares 9 points, but 3 values of its face stream remain',
+    );
+    expectZError(
+      () => parseLegacyVtk(file('18 4 3 0 1 2 3 0 1 3 3 1 2 3 3 2 0 3 4')),
+      'PARSE_ERROR',
+      'polyhedron cell 0: its 4 faces use 17 of the 18 values of its face stream',
+    );
+    expectZError(
+      () => parseLegacyVtk(file('17 4 2 0 1 3 3 0 1 3 3 1 2 3 3 2 0 3')),
+      'PARSE_ERROR',
+      'face 0 of 4 declares 2 points',
+    );
+    expectZError(
+      () => parseLegacyVtk(file('17 4 3 0 1 2 3 0 1 3 3 1 2 3 -3 2 0 3')),
+      'PARSE_ERROR',
+      'face 3 of 4 declares -3 points',
+    );
   });
 
   it('a bad point id in a face keeps its value as written for the message', () => {
@@ -88,7 +121,10 @@ describe('polyhedra: loadMesh', () => {
     }
     // Values: exactly equal within ASCII (4.2, 5.1) and within binary; ASCII prints 6 digits.
     const [asc42, bin42, asc51, bin51] = [a, ...rest];
-    for (const [x, y] of [[asc42, asc51], [bin42, bin51]]) {
+    for (const [x, y] of [
+      [asc42, asc51],
+      [bin42, bin51],
+    ]) {
       expectSameArray(x.points, y.points, 'points');
       expectSameArray(x.scalars, y.scalars, 'scalars');
     }

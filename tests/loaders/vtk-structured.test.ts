@@ -22,13 +22,39 @@ const ARRAYS = json<Record<string, Record<string, RefArray>>>('arrays.json');
 const LABELS = [
   // CELL_DATA comes first in VTK's files.
   'material',
-  'flux (Magnitude)', 'flux (X)', 'flux (Y)', 'flux (Z)',
-  'strain (Magnitude)', 'strain (XX)', 'strain (YY)', 'strain (ZZ)', 'strain (XY)', 'strain (YZ)', 'strain (XZ)',
+  'flux (Magnitude)',
+  'flux (X)',
+  'flux (Y)',
+  'flux (Z)',
+  'strain (Magnitude)',
+  'strain (XX)',
+  'strain (YY)',
+  'strain (ZZ)',
+  'strain (XY)',
+  'strain (YZ)',
+  'strain (XZ)',
   'temperature',
-  'velocity (Magnitude)', 'velocity (X)', 'velocity (Y)', 'velocity (Z)',
-  'normal (Magnitude)', 'normal (X)', 'normal (Y)', 'normal (Z)',
-  'stress (Magnitude)', 'stress (XX)', 'stress (XY)', 'stress (XZ)', 'stress (YX)', 'stress (YY)', 'stress (YZ)', 'stress (ZX)', 'stress (ZY)', 'stress (ZZ)',
-  'pair (Magnitude)', 'pair (X)', 'pair (Y)',
+  'velocity (Magnitude)',
+  'velocity (X)',
+  'velocity (Y)',
+  'velocity (Z)',
+  'normal (Magnitude)',
+  'normal (X)',
+  'normal (Y)',
+  'normal (Z)',
+  'stress (Magnitude)',
+  'stress (XX)',
+  'stress (XY)',
+  'stress (XZ)',
+  'stress (YX)',
+  'stress (YY)',
+  'stress (YZ)',
+  'stress (ZX)',
+  'stress (ZY)',
+  'stress (ZZ)',
+  'pair (Magnitude)',
+  'pair (X)',
+  'pair (Y)',
 ];
 
 function sameMesh(a: MeshData, b: MeshData): void {
@@ -48,52 +74,71 @@ const STRUCTURED: [string, number, number][] = [
   ['blanked', 12, 15],
 ];
 
-describe.each(STRUCTURED.flatMap(([n, t, c]) => ['ascii', 'binary'].map((e) => [`${n}_${e}`, t, c] as const)))('%s.vtk and VTK\'s own conversion to an unstructured grid', (name, fileType, cells) => {
-  const sBytes = fixture(`${name}.vtk`);
-  const uBytes = fixture(`${name}_ug.vtk`);
-  const s = parseLegacyVtk(sBytes);
-  const u = parseLegacyVtk(uBytes);
+describe.each(STRUCTURED.flatMap(([n, t, c]) => ['ascii', 'binary'].map((e) => [`${n}_${e}`, t, c] as const)))(
+  "%s.vtk and VTK's own conversion to an unstructured grid",
+  (name, fileType, cells) => {
+    const sBytes = fixture(`${name}.vtk`);
+    const uBytes = fixture(`${name}_ug.vtk`);
+    const s = parseLegacyVtk(sBytes);
+    const u = parseLegacyVtk(uBytes);
 
-  it('parse to the same points, cells (of the file type), arrays and hidden cells', () => {
-    expect(Array.from(new Set(s.cellTypes))).toEqual([fileType]);
-    expectSameArray(s.points, u.points, 'points');
-    // VTK's conversion writes blanked cells as empty cells (type 0); both files hide them.
-    expectSameArray(s.cellTypes.map((t, c) => (s.hiddenCells?.[c] ? 0 : t)), u.cellTypes, 'cellTypes');
-    expectSameArray(s.offsets, u.offsets, 'offsets');
-    expectSameArray(s.connectivity, u.connectivity, 'connectivity');
-    expect(s.arrays.map((a) => [a.name, a.association, a.components ?? 1])).toEqual(u.arrays.map((a) => [a.name, a.association, a.components ?? 1]));
-    s.arrays.forEach((a, i) => expectSameArray(a.read(), u.arrays[i].read(), a.name));
-    expect(s.hiddenCells && Array.from(s.hiddenCells)).toEqual(u.hiddenCells && Array.from(u.hiddenCells));
-  });
+    it('parse to the same points, cells (of the file type), arrays and hidden cells', () => {
+      expect(Array.from(new Set(s.cellTypes))).toEqual([fileType]);
+      expectSameArray(s.points, u.points, 'points');
+      // VTK's conversion writes blanked cells as empty cells (type 0); both files hide them.
+      expectSameArray(
+        s.cellTypes.map((t, c) => (s.hiddenCells?.[c] ? 0 : t)),
+        u.cellTypes,
+        'cellTypes',
+      );
+      expectSameArray(s.offsets, u.offsets, 'offsets');
+      expectSameArray(s.connectivity, u.connectivity, 'connectivity');
+      expect(s.arrays.map((a) => [a.name, a.association, a.components ?? 1])).toEqual(
+        u.arrays.map((a) => [a.name, a.association, a.components ?? 1]),
+      );
+      s.arrays.forEach((a, i) => expectSameArray(a.read(), u.arrays[i].read(), a.name));
+      expect(s.hiddenCells && Array.from(s.hiddenCells)).toEqual(u.hiddenCells && Array.from(u.hiddenCells));
+    });
 
-  it('load to the same mesh for every scalar; the ghost array is not a scalar', () => {
-    const a = loadMesh(sBytes, { fileName: `${name}.vtk` });
-    const b = loadMesh(uBytes, { fileName: `${name}_ug.vtk` });
-    expect(a.report.availableScalars).toEqual(LABELS);
-    expect(b.report.availableScalars).toEqual(LABELS);
-    expect(a.report.cells).toBe(cells);
-    expect(a.report.cellCounts.hexahedron).toBe(cells);
-    expect(a.report.scalarName).toBe('temperature');
-    sameMesh(a, b);
-    for (const scalar of ['velocity (Magnitude)', 'stress (YZ)', 'flux (Y)', 'strain (Magnitude)']) {
-      sameMesh(loadMesh(sBytes, { scalar }), loadMesh(uBytes, { scalar }));
-    }
-  });
-});
+    it('load to the same mesh for every scalar; the ghost array is not a scalar', () => {
+      const a = loadMesh(sBytes, { fileName: `${name}.vtk` });
+      const b = loadMesh(uBytes, { fileName: `${name}_ug.vtk` });
+      expect(a.report.availableScalars).toEqual(LABELS);
+      expect(b.report.availableScalars).toEqual(LABELS);
+      expect(a.report.cells).toBe(cells);
+      expect(a.report.cellCounts.hexahedron).toBe(cells);
+      expect(a.report.scalarName).toBe('temperature');
+      sameMesh(a, b);
+      for (const scalar of ['velocity (Magnitude)', 'stress (YZ)', 'flux (Y)', 'strain (Magnitude)']) {
+        sameMesh(loadMesh(sBytes, { scalar }), loadMesh(uBytes, { scalar }));
+      }
+    });
+  },
+);
 
 describe('structured datasets: geometry and values against VTK', () => {
   it('STRUCTURED_POINTS: points from ORIGIN and SPACING, x fastest; voxels in VTK order', () => {
     const p = parseLegacyVtk(fixture('image_ascii.vtk'));
     // DIMENSIONS 5 4 3, ORIGIN -1 0.5 2, SPACING 0.5 0.75 1.25 (legacy_vtk.py image()).
     expect(p.points.length).toBe(60 * 3);
-    const at = (i: number, j: number, k: number) => Array.from(p.points.subarray(3 * (i + 5 * (j + 4 * k)), 3 * (i + 5 * (j + 4 * k)) + 3));
+    const at = (i: number, j: number, k: number) =>
+      Array.from(p.points.subarray(3 * (i + 5 * (j + 4 * k)), 3 * (i + 5 * (j + 4 * k)) + 3));
     expect(at(0, 0, 0)).toEqual([-1, 0.5, 2]);
     expect(at(4, 3, 2)).toEqual([1, 2.75, 4.5]);
     expect(at(1, 2, 1)).toEqual([-0.5, 2, 3.25]);
     expect(p.cellTypes.length).toBe(24);
     // Cell (1, 0, 0): voxel order, x then y then z.
     const id = (i: number, j: number, k: number) => i + 5 * (j + 4 * k);
-    expect(Array.from(p.connectivity.subarray(8, 16))).toEqual([id(1, 0, 0), id(2, 0, 0), id(1, 1, 0), id(2, 1, 0), id(1, 0, 1), id(2, 0, 1), id(1, 1, 1), id(2, 1, 1)]);
+    expect(Array.from(p.connectivity.subarray(8, 16))).toEqual([
+      id(1, 0, 0),
+      id(2, 0, 0),
+      id(1, 1, 0),
+      id(2, 1, 0),
+      id(1, 0, 1),
+      id(2, 0, 1),
+      id(1, 1, 1),
+      id(2, 1, 1),
+    ]);
   });
 
   it.each(['image_ascii.vtk', 'curvilinear_binary.vtk'])('%s: every array has the components and values VTK reads', (name) => {
@@ -149,8 +194,14 @@ describe('structured datasets: geometry and values against VTK', () => {
     const a = parseLegacyVtk(fixture('colors_ascii.vtk')).arrays;
     const b = parseLegacyVtk(fixture('colors_binary.vtk')).arrays;
     // legacy_vtk.py colors(): cell scalars uvw (float, 3), point colour scalars rgb (uint8, 3).
-    expect(a.map((x) => [x.name, x.association, x.components])).toEqual([['uvw', 'cell', 3], ['rgb', 'point', 3]]);
-    expect(b.map((x) => [x.name, x.association, x.components])).toEqual([['uvw', 'cell', 3], ['rgb', 'point', 3]]);
+    expect(a.map((x) => [x.name, x.association, x.components])).toEqual([
+      ['uvw', 'cell', 3],
+      ['rgb', 'point', 3],
+    ]);
+    expect(b.map((x) => [x.name, x.association, x.components])).toEqual([
+      ['uvw', 'cell', 3],
+      ['rgb', 'point', 3],
+    ]);
     const rgb = Array.from({ length: 18 }, (_, i) => [(i * 13) % 256, 255 - i * 7, 100 + i]).flat();
     expect(Array.from(a[1].read())).toEqual(rgb);
     expect(Array.from(b[1].read())).toEqual(rgb);
@@ -158,14 +209,27 @@ describe('structured datasets: geometry and values against VTK', () => {
     expect(Array.from(a[0].read())).toEqual(uvw);
     expect(Array.from(b[0].read())).toEqual(uvw);
     const m = loadMesh(fixture('colors_binary.vtk'));
-    expect(m.report.availableScalars).toEqual(['uvw (Magnitude)', 'uvw (X)', 'uvw (Y)', 'uvw (Z)', 'rgb (Magnitude)', 'rgb (X)', 'rgb (Y)', 'rgb (Z)']);
+    expect(m.report.availableScalars).toEqual([
+      'uvw (Magnitude)',
+      'uvw (X)',
+      'uvw (Y)',
+      'uvw (Z)',
+      'rgb (Magnitude)',
+      'rgb (X)',
+      'rgb (Y)',
+      'rgb (Z)',
+    ]);
     // Default: the magnitude of the first point vector, before any cell array.
     expect(m.report.scalarName).toBe('rgb (Magnitude)');
     expect(m.scalars[0]).toBe(Math.fround(Math.hypot(0, 255, 100)));
   });
 
   it('a grid one layer thick has quads only and is refused with one line', () => {
-    expectZError(() => loadMesh(fixture('flat_ascii.vtk'), { fileName: 'flat_ascii.vtk' }), 'UNSUPPORTED_FORMAT', /^flat_ascii\.vtk: the file has no 3D cells \(6 quads\)/);
+    expectZError(
+      () => loadMesh(fixture('flat_ascii.vtk'), { fileName: 'flat_ascii.vtk' }),
+      'UNSUPPORTED_FORMAT',
+      /^flat_ascii\.vtk: the file has no 3D cells \(6 quads\)/,
+    );
   });
 });
 
@@ -178,17 +242,19 @@ interface RealRef {
 }
 const REAL = json<Record<string, RealRef>>('real.json');
 
-describe.each(Object.keys(REAL))('real file %s (../shared/data/formats) against VTK\'s reader', (name) => {
+describe.each(Object.keys(REAL))("real file %s (../shared/data/formats) against VTK's reader", (name) => {
   const bytes = readShared(`formats/${name}`);
   const ref = REAL[name];
   const p = parseLegacyVtk(bytes);
 
-  it('has VTK\'s points, cell types and arrays', () => {
+  it("has VTK's points, cell types and arrays", () => {
     expect(p.points.length / 3).toBe(ref.points);
     const types: Record<string, number> = {};
     for (const t of p.cellTypes) types[t] = (types[t] ?? 0) + 1;
     expect(types).toEqual(ref.cellTypes);
-    expect(p.arrays.map((a) => [a.name, a.association, a.components ?? 1])).toEqual(ref.arrays.map((a) => [a.name, a.association, a.components]));
+    expect(p.arrays.map((a) => [a.name, a.association, a.components ?? 1])).toEqual(
+      ref.arrays.map((a) => [a.name, a.association, a.components]),
+    );
     p.arrays.forEach((a, i) => {
       const v = Array.from(a.read());
       expect(v.slice(0, 8).map(Math.fround)).toEqual(ref.arrays[i].first.map(Math.fround));
@@ -209,18 +275,26 @@ describe.each(Object.keys(REAL))('real file %s (../shared/data/formats) against 
     it('loads and renders as it is', () => {
       const m = loadMesh(bytes, { fileName: name });
       expect(m.report.cells).toBe(Object.values(ref.cellTypes).reduce((a, b) => a + b, 0));
-      expect(m.report.warnings).toEqual(ref.arrays.length ? [] : ['the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape']);
+      expect(m.report.warnings).toEqual(
+        ref.arrays.length
+          ? []
+          : ['the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape'],
+      );
     });
   } else if (only.every((t) => t < 10)) {
     it('has no 3D cell and is refused with one line naming the file', () => {
-      const err = expectZError(() => loadMesh(bytes, { fileName: name }), 'UNSUPPORTED_FORMAT', `${name}: the file has no 3D cells`);
+      const err = expectZError(
+        () => loadMesh(bytes, { fileName: name }),
+        'UNSUPPORTED_FORMAT',
+        `${name}: the file has no 3D cells`,
+      );
       expect(err.message).not.toContain('\n');
     });
   }
 });
 
 describe('real STRUCTURED_POINTS files: COLOR_SCALARS with two components', () => {
-  it('texThres.vtk offers texture (Magnitude), (X), (Y) with VTK\'s byte values', () => {
+  it("texThres.vtk offers texture (Magnitude), (X), (Y) with VTK's byte values", () => {
     const p = parseLegacyVtk(readShared('formats/texThres.vtk'));
     expect(p.arrays.map((a) => [a.name, a.components])).toEqual([['texture', 2]]);
     const v = p.arrays[0].read();

@@ -2,7 +2,16 @@
 import { zlibSync } from 'fflate';
 import { describe, expect, it } from 'vitest';
 import { loadMesh, parseVtu } from '../../web/loaders/index';
-import { MODEL_CELLS, MODEL_CELL_SCALARS, MODEL_POINTS, MODEL_POINT_SCALARS, MODEL_TYPES, NP, VTU_VARIANTS, vtuModel } from './fixtures';
+import {
+  MODEL_CELLS,
+  MODEL_CELL_SCALARS,
+  MODEL_POINTS,
+  MODEL_POINT_SCALARS,
+  MODEL_TYPES,
+  NP,
+  VTU_VARIANTS,
+  vtuModel,
+} from './fixtures';
 import { enc, expectSameArray, expectReadme, expectZError, minMax, readFixture, readShared } from './helpers';
 import type { VtuMesh } from './serialize';
 import { encodeValues, writeVtu } from './serialize';
@@ -26,14 +35,25 @@ describe.each(Object.keys(VTU_VARIANTS))('VTU fixture %s', (name) => {
     expect(m.report.cellCounts).toEqual({ tetra: 2, pyramid: 1, wedge: 1, hexahedron: 1 });
     expect(m.bounds).toEqual([0, 2.25, 0, 1, -1, 2]);
     // The 3-component 'vel' is offered by magnitude and component.
-    expect(m.report.availableScalars).toEqual(['temp', 'vel (Magnitude)', 'vel (X)', 'vel (Y)', 'vel (Z)', 'pressure', 'mat', 'quality']);
+    expect(m.report.availableScalars).toEqual([
+      'temp',
+      'vel (Magnitude)',
+      'vel (X)',
+      'vel (Y)',
+      'vel (Z)',
+      'pressure',
+      'mat',
+      'quality',
+    ]);
     expect(m.report.warnings).toEqual([]);
   });
 
   it.each([...MODEL_POINT_SCALARS, ...MODEL_CELL_SCALARS].map((a) => a.name))('loads scalar %s exactly', (scalar) => {
     const s = loadMesh(bytes, { format: 'vtu', scalar });
     const pa = MODEL_POINT_SCALARS.find((a) => a.name === scalar);
-    const want = pa ? Array.from(pa.values, Math.fround) : cellToPoint(MODEL_CELL_SCALARS.find((a) => a.name === scalar)!.values, MODEL_CELLS, NP);
+    const want = pa
+      ? Array.from(pa.values, Math.fround)
+      : cellToPoint(MODEL_CELL_SCALARS.find((a) => a.name === scalar)!.values, MODEL_CELLS, NP);
     expect(Array.from(s.scalars)).toEqual(want);
   });
 });
@@ -137,7 +157,10 @@ const edit = (b: Uint8Array, from: string | RegExp, to: string) => {
   if (out === t) throw new Error(`test edit found no ${String(from)}`);
   return fromText(out);
 };
-const load = (b: Uint8Array, o = {}) => () => loadMesh(b, { format: 'vtu', ...o });
+const load =
+  (b: Uint8Array, o = {}) =>
+  () =>
+    loadMesh(b, { format: 'vtu', ...o });
 
 describe('VTU: bad files', () => {
   it('the good tiny files load', () => {
@@ -158,27 +181,65 @@ describe('VTU: bad files', () => {
   it('counts that disagree with the data', () => {
     // Points come first in the reading order, so they are the array found wrong.
     const bin = writeVtu(tet, { format: 'binary' });
-    expectZError(load(edit(bin, 'NumberOfPoints="4"', 'NumberOfPoints="5"')), 'PARSE_ERROR', "DataArray 'Points'", 'its header says 48 bytes, but 15 Float32 values need 60');
+    expectZError(
+      load(edit(bin, 'NumberOfPoints="4"', 'NumberOfPoints="5"')),
+      'PARSE_ERROR',
+      "DataArray 'Points'",
+      'its header says 48 bytes, but 15 Float32 values need 60',
+    );
     const asc = writeVtu(tet, { format: 'ascii' });
-    expectZError(load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="5"')), 'PARSE_ERROR', /VTU line \d+/, 'unexpected end of file, expected value 12 of 15 of Points');
-    expectZError(load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="3"')), 'PARSE_ERROR', /VTU line \d+/, 'Points holds more than the 9 values expected');
+    expectZError(
+      load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="5"')),
+      'PARSE_ERROR',
+      /VTU line \d+/,
+      'unexpected end of file, expected value 12 of 15 of Points',
+    );
+    expectZError(
+      load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="3"')),
+      'PARSE_ERROR',
+      /VTU line \d+/,
+      'Points holds more than the 9 values expected',
+    );
     expectZError(load(edit(asc, 'NumberOfCells="1"', 'NumberOfCells="2"')), 'PARSE_ERROR', /VTU line \d+/, "DataArray 'offsets'");
     const zl = writeVtu(tet, { format: 'binary', compressed: true });
-    expectZError(load(edit(zl, 'NumberOfPoints="4"', 'NumberOfPoints="6"')), 'PARSE_ERROR', "DataArray 'Points'", 'compression header gives 48 bytes', 'need 72');
+    expectZError(
+      load(edit(zl, 'NumberOfPoints="4"', 'NumberOfPoints="6"')),
+      'PARSE_ERROR',
+      "DataArray 'Points'",
+      'compression header gives 48 bytes',
+      'need 72',
+    );
     const app = writeVtu(tet, { format: 'appended', encoding: 'raw' });
-    expectZError(load(edit(app, 'NumberOfPoints="4"', 'NumberOfPoints="7"')), 'PARSE_ERROR', "DataArray 'Points'", 'header says 48 bytes, but 21 Float32 values need 84');
+    expectZError(
+      load(edit(app, 'NumberOfPoints="4"', 'NumberOfPoints="7"')),
+      'PARSE_ERROR',
+      "DataArray 'Points'",
+      'header says 48 bytes, but 21 Float32 values need 84',
+    );
     // The point data's own count check, with the Points left consistent.
-    const sOnly = edit(bin, /(<DataArray type="Float32" Name="s" format="binary">\s*)\S+/, (() => {
-      const raw = new Uint8Array([...encodeValues([20], 'uint32', true), ...encodeValues([1, 2, 3, 4, 5], 'float32', true)]);
-      return '$1' + btoa(String.fromCharCode(...raw));
-    })());
+    const sOnly = edit(
+      bin,
+      /(<DataArray type="Float32" Name="s" format="binary">\s*)\S+/,
+      (() => {
+        const raw = new Uint8Array([...encodeValues([20], 'uint32', true), ...encodeValues([1, 2, 3, 4, 5], 'float32', true)]);
+        return '$1' + btoa(String.fromCharCode(...raw));
+      })(),
+    );
     expectZError(load(sOnly), 'PARSE_ERROR', "DataArray 's'", 'its header says 20 bytes, but 4 Float32 values need 16');
   });
 
   it('a huge declared count fails fast', () => {
     const asc = writeVtu(tet, { format: 'ascii' });
-    expectZError(load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="1000000000000"')), 'PARSE_ERROR', 'NumberOfPoints="1000000000000" is more than zsweep supports');
-    expectZError(load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="4000000000"')), 'PARSE_ERROR', /12000000000 values need at least 23999999999 bytes of text/);
+    expectZError(
+      load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="1000000000000"')),
+      'PARSE_ERROR',
+      'NumberOfPoints="1000000000000" is more than zsweep supports',
+    );
+    expectZError(
+      load(edit(asc, 'NumberOfPoints="4"', 'NumberOfPoints="4000000000"')),
+      'PARSE_ERROR',
+      /12000000000 values need at least 23999999999 bytes of text/,
+    );
     // A header that claims a huge array, consistent with the huge count: refused before inflating.
     const hugeHeader = (n: number) => {
       const z = zlibSync(new Uint8Array(16));
@@ -190,31 +251,80 @@ describe('VTU: bad files', () => {
     };
     expectZError(load(hugeHeader(300000000)), 'PARSE_ERROR', /compressed bytes cannot inflate to the 3600000000 bytes declared/);
     const raw = writeVtu(tet, { format: 'appended', encoding: 'raw', headerType: 'UInt64' });
-    expectZError(load(edit(raw, 'NumberOfPoints="4"', 'NumberOfPoints="4000000000"')), 'PARSE_ERROR', "DataArray 'Points'", 'but 12000000000 Float32 values need 48000000000');
+    expectZError(
+      load(edit(raw, 'NumberOfPoints="4"', 'NumberOfPoints="4000000000"')),
+      'PARSE_ERROR',
+      "DataArray 'Points'",
+      'but 12000000000 Float32 values need 48000000000',
+    );
   });
 
   it('bad point ids: out of range and negative', () => {
     for (const o of [{ format: 'ascii' }, { format: 'binary' }, { format: 'appended', compressed: true }] as const) {
-      expectZError(load(writeVtu({ ...tet, cells: [[0, 1, 2, 4]] }, o)), 'INVALID_MESH', 'cell 0 (tetra) refers to point 4 at vertex 3, but the mesh has 4 points');
-      expectZError(load(writeVtu({ ...tet, cells: [[0, -3, 2, 1]] }, o)), 'INVALID_MESH', 'cell 0 (tetra) has a negative point id -3 at vertex 1');
+      expectZError(
+        load(writeVtu({ ...tet, cells: [[0, 1, 2, 4]] }, o)),
+        'INVALID_MESH',
+        'cell 0 (tetra) refers to point 4 at vertex 3, but the mesh has 4 points',
+      );
+      expectZError(
+        load(writeVtu({ ...tet, cells: [[0, -3, 2, 1]] }, o)),
+        'INVALID_MESH',
+        'cell 0 (tetra) has a negative point id -3 at vertex 1',
+      );
     }
-    expectZError(load(writeVtu({ ...tet, cells: [[0, 1, 2, 9]] }, { format: 'binary', idType: 'int32', byteOrder: 'BigEndian' })), 'INVALID_MESH', 'refers to point 9 at vertex 3');
+    expectZError(
+      load(writeVtu({ ...tet, cells: [[0, 1, 2, 9]] }, { format: 'binary', idType: 'int32', byteOrder: 'BigEndian' })),
+      'INVALID_MESH',
+      'refers to point 9 at vertex 3',
+    );
   });
 
   it('NaN and Inf in coordinates and scalars', () => {
-    for (const o of [{ format: 'ascii' }, { format: 'binary' }, { format: 'appended', encoding: 'base64', compressed: true }] as const) {
-      expectZError(load(writeVtu({ ...tet, points: [0, 0, 0, 1, 0, 0, 0, NaN, 0, 0, 0, 1] }, o)), 'INVALID_MESH', 'point 2 has a non-finite coordinate: y = NaN');
-      expectZError(load(writeVtu({ ...tet, points: [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, -Infinity] }, o)), 'INVALID_MESH', 'point 3 has a non-finite coordinate: z = -Infinity');
-      expectZError(load(writeVtu({ ...tet, pointData: [{ name: 's', type: 'float32', ncomp: 1, values: [1, Infinity, 3, 4] }] }, o)), 'INVALID_MESH', "scalar 's' at point 1 is Infinity");
-      expectZError(load(writeVtu({ ...tet, pointData: [], cellData: [{ name: 'c', type: 'float64', ncomp: 1, values: [NaN] }] }, o)), 'INVALID_MESH', "cell scalar 'c' at cell 0 is NaN");
+    for (const o of [
+      { format: 'ascii' },
+      { format: 'binary' },
+      { format: 'appended', encoding: 'base64', compressed: true },
+    ] as const) {
+      expectZError(
+        load(writeVtu({ ...tet, points: [0, 0, 0, 1, 0, 0, 0, NaN, 0, 0, 0, 1] }, o)),
+        'INVALID_MESH',
+        'point 2 has a non-finite coordinate: y = NaN',
+      );
+      expectZError(
+        load(writeVtu({ ...tet, points: [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, -Infinity] }, o)),
+        'INVALID_MESH',
+        'point 3 has a non-finite coordinate: z = -Infinity',
+      );
+      expectZError(
+        load(writeVtu({ ...tet, pointData: [{ name: 's', type: 'float32', ncomp: 1, values: [1, Infinity, 3, 4] }] }, o)),
+        'INVALID_MESH',
+        "scalar 's' at point 1 is Infinity",
+      );
+      expectZError(
+        load(writeVtu({ ...tet, pointData: [], cellData: [{ name: 'c', type: 'float64', ncomp: 1, values: [NaN] }] }, o)),
+        'INVALID_MESH',
+        "cell scalar 'c' at cell 0 is NaN",
+      );
     }
   });
 
   it('cells zsweep does not render: lower-dimensional alone, a polyhedron without faces, a short wedge', () => {
-    expectZError(load(writeVtu({ ...tet, cellTypes: [5], cells: [[0, 1, 2]] }, { format: 'binary' })), 'UNSUPPORTED_FORMAT', 'the file has no 3D cells (1 triangle)');
+    expectZError(
+      load(writeVtu({ ...tet, cellTypes: [5], cells: [[0, 1, 2]] }, { format: 'binary' })),
+      'UNSUPPORTED_FORMAT',
+      'the file has no 3D cells (1 triangle)',
+    );
     expectZError(load(writeVtu({ ...tet, cellTypes: [42] }, { format: 'ascii' })), 'PARSE_ERROR', /polyhedr/);
-    expectZError(load(writeVtu({ ...tet, cellTypes: [13] }, { format: 'ascii' })), 'INVALID_MESH', 'cell 0 has VTK type 13 (wedge) with 4 point ids; a wedge has 6');
-    expectZError(load(writeVtu({ ...tet, cellTypes: [80], cells: [[0, 1, 2, 3, 0, 1]] }, { format: 'ascii' })), 'UNSUPPORTED_FORMAT', 'cell 0 has VTK type 80 (Bezier wedge), which zsweep does not render');
+    expectZError(
+      load(writeVtu({ ...tet, cellTypes: [13] }, { format: 'ascii' })),
+      'INVALID_MESH',
+      'cell 0 has VTK type 13 (wedge) with 4 point ids; a wedge has 6',
+    );
+    expectZError(
+      load(writeVtu({ ...tet, cellTypes: [80], cells: [[0, 1, 2, 3, 0, 1]] }, { format: 'ascii' })),
+      'UNSUPPORTED_FORMAT',
+      'cell 0 has VTK type 80 (Bezier wedge), which zsweep does not render',
+    );
   });
 
   it('quadratic cells: 25 -> 8 hexahedra (7 derived centres), 24 -> 8 tetras; corners: 24 -> 10, 25 -> 12, unused mid-edge nodes dropped', () => {
@@ -251,27 +361,71 @@ describe('VTU: bad files', () => {
   });
 
   it('an empty mesh is INVALID_MESH', () => {
-    expectZError(load(writeVtu({ points: [], cellTypes: [], cells: [] }, { format: 'binary' })), 'INVALID_MESH', 'empty mesh: the file has no points');
-    expectZError(load(writeVtu({ ...tet, cellTypes: [], cells: [] }, { format: 'appended' })), 'INVALID_MESH', 'empty mesh: the file has no cells');
+    expectZError(
+      load(writeVtu({ points: [], cellTypes: [], cells: [] }, { format: 'binary' })),
+      'INVALID_MESH',
+      'empty mesh: the file has no points',
+    );
+    expectZError(
+      load(writeVtu({ ...tet, cellTypes: [], cells: [] }, { format: 'appended' })),
+      'INVALID_MESH',
+      'empty mesh: the file has no cells',
+    );
   });
 
   it('garbage bytes, corrupt data and malformed XML', () => {
     const g = new Uint8Array(400);
     for (let i = 0; i < g.length; i++) g[i] = (i * 97 + 13) & 255;
     expectZError(load(g), 'PARSE_ERROR', /^VTU line \d+: /);
-    expectZError(load(enc('<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid">\n<UnstructuredGrid>\n</Piece>')), 'PARSE_ERROR', 'line 4', '</Piece> closes <UnstructuredGrid>');
-    expectZError(load(enc('<?xml version="1.0"?>\n<VTKFile type="PolyData"></VTKFile>')), 'UNSUPPORTED_FORMAT', 'VTKFile type "PolyData" is not supported');
+    expectZError(
+      load(enc('<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid">\n<UnstructuredGrid>\n</Piece>')),
+      'PARSE_ERROR',
+      'line 4',
+      '</Piece> closes <UnstructuredGrid>',
+    );
+    expectZError(
+      load(enc('<?xml version="1.0"?>\n<VTKFile type="PolyData"></VTKFile>')),
+      'UNSUPPORTED_FORMAT',
+      'VTKFile type "PolyData" is not supported',
+    );
     expectZError(load(enc('<Foo/>')), 'PARSE_ERROR', 'root element is <Foo>');
     const bin = writeVtu(tet, { format: 'binary' });
-    expectZError(load(edit(bin, /format="binary">\s+\S/, 'format="binary">\n  *')), 'PARSE_ERROR', "invalid base64 character '*'");
+    expectZError(
+      load(edit(bin, /format="binary">\s+\S/, 'format="binary">\n  *')),
+      'PARSE_ERROR',
+      "invalid base64 character '*'",
+    );
     const zl = writeVtu(tet, { format: 'binary', compressed: true });
     expectZError(load(edit(zl, /eJ[A-Za-z0-9+/]{4}/, 'eJAAAA')), 'PARSE_ERROR', /zlib block 0 of 1 (is corrupt|inflates to)/);
-    expectZError(load(edit(zl, 'vtkZLibDataCompressor', 'vtkLZ4DataCompressor')), 'UNSUPPORTED_FORMAT', 'compressor "vtkLZ4DataCompressor" is not supported');
-    expectZError(load(edit(bin, 'type="Float32" Name="s"', 'type="Float17" Name="s"'), { scalar: 's' }), 'PARSE_ERROR', "DataArray 's' has an unknown type 'Float17'");
-    expectZError(load(edit(bin, '<DataArray type="UInt8" Name="types" format="binary"', '<DataArray type="UInt8" Name="types" format="appended" offset="0"')), 'PARSE_ERROR', "DataArray 'types' is format=\"appended\" but the file has no <AppendedData>");
+    expectZError(
+      load(edit(zl, 'vtkZLibDataCompressor', 'vtkLZ4DataCompressor')),
+      'UNSUPPORTED_FORMAT',
+      'compressor "vtkLZ4DataCompressor" is not supported',
+    );
+    expectZError(
+      load(edit(bin, 'type="Float32" Name="s"', 'type="Float17" Name="s"'), { scalar: 's' }),
+      'PARSE_ERROR',
+      "DataArray 's' has an unknown type 'Float17'",
+    );
+    expectZError(
+      load(
+        edit(
+          bin,
+          '<DataArray type="UInt8" Name="types" format="binary"',
+          '<DataArray type="UInt8" Name="types" format="appended" offset="0"',
+        ),
+      ),
+      'PARSE_ERROR',
+      'DataArray \'types\' is format="appended" but the file has no <AppendedData>',
+    );
   });
 
   it('a missing scalar name lists the available ones', () => {
-    expectZError(load(readFixture('binary_zlib.vtu'), { scalar: 'nosuch' }), 'INVALID_ARGUMENT', "no scalar named 'nosuch'", "available: 'temp', 'vel (Magnitude)', 'vel (X)', 'vel (Y)', 'vel (Z)', 'pressure', 'mat', 'quality'");
+    expectZError(
+      load(readFixture('binary_zlib.vtu'), { scalar: 'nosuch' }),
+      'INVALID_ARGUMENT',
+      "no scalar named 'nosuch'",
+      "available: 'temp', 'vel (Magnitude)', 'vel (X)', 'vel (Y)', 'vel (Z)', 'pressure', 'mat', 'quality'",
+    );
   });
 });

@@ -51,7 +51,9 @@ describe('many ascii Pieces (issue 17 item 1)', () => {
       expect(m.report.blocks?.length).toBe(n);
       expect(m.scalarRange).toEqual([0, n]);
     }
-    console.log(`[bench] ascii .vtu: 1,000 pieces ${times[0].toFixed(0)} ms, 10,000 pieces ${times[1].toFixed(0)} ms (ratio ${(times[1] / times[0]).toFixed(1)})`);
+    console.log(
+      `[bench] ascii .vtu: 1,000 pieces ${times[0].toFixed(0)} ms, 10,000 pieces ${times[1].toFixed(0)} ms (ratio ${(times[1] / times[0]).toFixed(1)})`,
+    );
   });
 
   it('an error in the last of 10,000 pieces counts lines once, and names the line', () => {
@@ -69,19 +71,33 @@ describe('many ascii Pieces (issue 17 item 1)', () => {
 
 describe('ids out of range inside a Piece (issue 17 item 7)', () => {
   it('are reported as written, with the piece', () => {
-    expectZError(() => loadMesh(manyPieces(3, 1), { fileName: 'p.vtu' }), 'INVALID_MESH', 'p.vtu: cell 0 of piece 1 (tetra) refers to point 7 at vertex 3, but piece 1 has 4 points (ids 0..3)');
+    expectZError(
+      () => loadMesh(manyPieces(3, 1), { fileName: 'p.vtu' }),
+      'INVALID_MESH',
+      'p.vtu: cell 0 of piece 1 (tetra) refers to point 7 at vertex 3, but piece 1 has 4 points (ids 0..3)',
+    );
     // A negative id, and one past 2^32, as written.
     const t = new TextDecoder().decode(manyPieces(3, 2));
     const neg = enc(t.replace('0 1 2 7', '0 1 -5 3'));
-    expectZError(() => loadMesh(neg, { fileName: 'p.vtu' }), 'INVALID_MESH', 'p.vtu: cell 0 of piece 2 (tetra) has a negative point id -5 at vertex 2');
+    expectZError(
+      () => loadMesh(neg, { fileName: 'p.vtu' }),
+      'INVALID_MESH',
+      'p.vtu: cell 0 of piece 2 (tetra) has a negative point id -5 at vertex 2',
+    );
     const huge = enc(t.replace('0 1 2 7', '0 1 2 4294967297'));
-    expectZError(() => loadMesh(huge, { fileName: 'p.vtu' }), 'INVALID_MESH', 'p.vtu: cell 0 of piece 2 (tetra) refers to point 4294967297 at vertex 3, but piece 2 has 4 points');
+    expectZError(
+      () => loadMesh(huge, { fileName: 'p.vtu' }),
+      'INVALID_MESH',
+      'p.vtu: cell 0 of piece 2 (tetra) refers to point 4294967297 at vertex 3, but piece 2 has 4 points',
+    );
   });
 });
 
 /** A one-tet .vtu whose Points are one zlib-compressed base64 array with the given header words. */
 function zlibPoints(headerWords: number[] | bigint[], data: Uint8Array, uint64 = false, np = 4): Uint8Array {
-  const words = uint64 ? new BigUint64Array((headerWords as bigint[]).map((w) => BigInt(w))) : new Uint32Array(headerWords as number[]);
+  const words = uint64
+    ? new BigUint64Array((headerWords as bigint[]).map((w) => BigInt(w)))
+    : new Uint32Array(headerWords as number[]);
   const b64 = (u: Uint8Array) => Buffer.from(u).toString('base64');
   const head = b64(new Uint8Array(words.buffer));
   return enc(`<VTKFile type="UnstructuredGrid" header_type="${uint64 ? 'UInt64' : 'UInt32'}" compressor="vtkZLibDataCompressor"><UnstructuredGrid>
@@ -100,7 +116,12 @@ describe('sizes past the limits (issue 17 item 6)', () => {
 
   it('a zlib block that inflates past its declared size', () => {
     const bomb = zlibSync(new Uint8Array(1 << 24)); // 16 MiB of zeros in ~16 KB
-    expectZError(() => loadMesh(zlibPoints([1, 48, 48, bomb.length], bomb)), 'PARSE_ERROR', "DataArray '(unnamed)'", 'zlib block 0 of 1 inflates to more than 48 bytes, expected 48');
+    expectZError(
+      () => loadMesh(zlibPoints([1, 48, 48, bomb.length], bomb)),
+      'PARSE_ERROR',
+      "DataArray '(unnamed)'",
+      'zlib block 0 of 1 inflates to more than 48 bytes, expected 48',
+    );
   });
 
   it('a compression header claiming more than the 4 GiB an array may take, checked before allocating', () => {
@@ -111,24 +132,40 @@ describe('sizes past the limits (issue 17 item 6)', () => {
     const data = new Uint8Array(5 << 20).map((_, i) => (i * 2654435761) >>> 24);
     const csize = data.length / 4;
     const words = [nblocks, 2 ** 31, need - (nblocks - 1) * 2 ** 31, csize, csize, data.length - 2 * csize];
-    expectZError(() => loadMesh(zlibPoints(words.map(BigInt), data, true, np)), 'PARSE_ERROR', `1200000000 Float32 values need 4800000000 bytes, more than one array may take (4294967296, the WebAssembly memory limit)`);
+    expectZError(
+      () => loadMesh(zlibPoints(words.map(BigInt), data, true, np)),
+      'PARSE_ERROR',
+      `1200000000 Float32 values need 4800000000 bytes, more than one array may take (4294967296, the WebAssembly memory limit)`,
+    );
   });
 
   it('a UInt64 header word past 2^53 is named, not "NaN bytes (... blocks of Infinity)"', () => {
-    const e = expectZError(() => loadMesh(zlibPoints([1n, 2n ** 60n, 48n, BigInt(block.length)], block, true)), 'PARSE_ERROR', 'its UInt64 header word 1 is more than 2^53 (corrupt header)');
+    const e = expectZError(
+      () => loadMesh(zlibPoints([1n, 2n ** 60n, 48n, BigInt(block.length)], block, true)),
+      'PARSE_ERROR',
+      'its UInt64 header word 1 is more than 2^53 (corrupt header)',
+    );
     expect(e.message).not.toMatch(/NaN|Infinity/);
   });
 
   it('an attribute value longer than 1 MiB is refused before it becomes a string', () => {
     const long = 'x'.repeat(2 << 20);
-    expectZError(() => loadMesh(enc(`<VTKFile type="UnstructuredGrid" note="${long}"><UnstructuredGrid/></VTKFile>`), { fileName: 'a.vtu' }), 'PARSE_ERROR', `a.vtu: VTU line 1: attribute note of <VTKFile> is ${2 << 20} bytes long, more than 1048576`);
+    expectZError(
+      () => loadMesh(enc(`<VTKFile type="UnstructuredGrid" note="${long}"><UnstructuredGrid/></VTKFile>`), { fileName: 'a.vtu' }),
+      'PARSE_ERROR',
+      `a.vtu: VTU line 1: attribute note of <VTKFile> is ${2 << 20} bytes long, more than 1048576`,
+    );
   });
 });
 
 describe('smaller findings', () => {
   it('NumberOfPoints="" is an error, not 0', () => {
     const t = new TextDecoder().decode(manyPieces(1)).replace('NumberOfPoints="4"', 'NumberOfPoints=""');
-    expectZError(() => loadMesh(enc(t), { fileName: 'e.vtu' }), 'PARSE_ERROR', 'e.vtu: VTU line 4: <Piece> needs a non-negative integer NumberOfPoints, found ""');
+    expectZError(
+      () => loadMesh(enc(t), { fileName: 'e.vtu' }),
+      'PARSE_ERROR',
+      'e.vtu: VTU line 4: <Piece> needs a non-negative integer NumberOfPoints, found ""',
+    );
   });
 
   it('loadMesh(null) and loadMesh(bytes, null) are ZSweepErrors or load', () => {
@@ -173,12 +210,18 @@ describe('fuzz: corrupted collection files', () => {
   const dir = resolve(FIXTURES, 'xml');
   it.each(['wavelet.pvti', 'wavelet.pvts', 'wavelet.pvtr', 'wavelet.pvtu', 'blocks.vtm', 'series.pvd'])('%s', (name) => {
     const good = new Uint8Array(readFileSync(resolve(dir, name)));
-    const related = new Map(readdirSync(dir, { recursive: true }).map(String).filter((f) => /\.vt[uisr]$/.test(f)).map((f) => [f.replace(/\\/g, '/'), new Uint8Array(readFileSync(resolve(dir, f)))]));
+    const related = new Map(
+      readdirSync(dir, { recursive: true })
+        .map(String)
+        .filter((f) => /\.vt[uisr]$/.test(f))
+        .map((f) => [f.replace(/\\/g, '/'), new Uint8Array(readFileSync(resolve(dir, f)))]),
+    );
     const rand = rng(0x85ebca6b ^ good.length);
     let errors = 0;
     for (let k = 0; k < 60; k++) {
       const b = k < 20 ? good.subarray(0, Math.floor((good.length * (k + 1)) / 21)) : good.slice();
-      if (k >= 20) for (let n = 1 + Math.floor(rand() * 3); n > 0; n--) b[Math.floor(rand() * b.length)] = Math.floor(rand() * 256);
+      if (k >= 20)
+        for (let n = 1 + Math.floor(rand() * 3); n > 0; n--) b[Math.floor(rand() * b.length)] = Math.floor(rand() * 256);
       try {
         loadMesh(b, { fileName: name, related });
       } catch (e) {
@@ -194,7 +237,13 @@ describe('fuzz: corrupted collection files', () => {
 describe('found by fuzzing', () => {
   it('NumberOfComponents="99999999999999999999" is an error, not billions of scalar labels (heap exhausted)', () => {
     const t = new TextDecoder('latin1').decode(readFileSync(resolve(FIXTURES, 'xml/i_binary.vti')));
-    const bad = Uint8Array.from(t.replace('NumberOfComponents="6"', 'NumberOfComponents="99999999999999999999"'), (c) => c.charCodeAt(0));
-    expectZError(() => loadMesh(bad, { fileName: 'c.vti' }), 'PARSE_ERROR', `c.vti: VTI line 20: DataArray 'stress' has NumberOfComponents="99999999999999999999", more than zsweep reads (1024)`);
+    const bad = Uint8Array.from(t.replace('NumberOfComponents="6"', 'NumberOfComponents="99999999999999999999"'), (c) =>
+      c.charCodeAt(0),
+    );
+    expectZError(
+      () => loadMesh(bad, { fileName: 'c.vti' }),
+      'PARSE_ERROR',
+      `c.vti: VTI line 20: DataArray 'stress' has NumberOfComponents="99999999999999999999", more than zsweep reads (1024)`,
+    );
   });
 });

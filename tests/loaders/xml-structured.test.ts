@@ -57,16 +57,27 @@ describe.each([
   const refScalars = allScalars(xml(`${prefix}_ref.vtu`), `${prefix}_ref.vtu`, labels);
 
   it('the reference offers point, vector, tensor and cell arrays', () => {
-    expect([...labels].sort()).toEqual([
-      'temp',
-      'vel (Magnitude)', 'vel (X)', 'vel (Y)', 'vel (Z)',
-      'stress (Magnitude)', 'stress (XX)', 'stress (YY)', 'stress (ZZ)', 'stress (XY)', 'stress (YZ)', 'stress (XZ)',
-      'mat',
-    ].sort());
+    expect([...labels].sort()).toEqual(
+      [
+        'temp',
+        'vel (Magnitude)',
+        'vel (X)',
+        'vel (Y)',
+        'vel (Z)',
+        'stress (Magnitude)',
+        'stress (XX)',
+        'stress (YY)',
+        'stress (ZZ)',
+        'stress (XY)',
+        'stress (YZ)',
+        'stress (XZ)',
+        'mat',
+      ].sort(),
+    );
     expect(ref.report.fileCellCounts).toEqual({ [fileCell]: ref.report.fileCells });
   });
 
-  it.each(ENCODINGS)('%s: the same mesh and scalars as VTK\'s conversion to .vtu', (enc) => {
+  it.each(ENCODINGS)("%s: the same mesh and scalars as VTK's conversion to .vtu", (enc) => {
     const name = `${prefix}_${enc}.${ext}`;
     const m = load(name);
     expect(m.report.format).toBe(ext);
@@ -113,14 +124,18 @@ describe('pieces', () => {
   it('a piece outside the WholeExtent, or pieces that leave a gap, are errors', () => {
     const t = new TextDecoder().decode(xml('wavelet_3pieces.vti'));
     const bad = (s: string) => () => loadMesh(new TextEncoder().encode(s), { fileName: 'x.vti' });
-    expect(bad(t.replace('<Piece Extent="2 6 0 2 0 4">', '<Piece Extent="2 7 0 2 0 4">'))).toThrow(/piece 1's Extent 2 7 0 2 0 4 lies outside the WholeExtent 0 6 0 5 0 4/);
-    expect(bad(t.replace('WholeExtent="0 6 0 5 0 4"', 'WholeExtent="0 6 0 6 0 4"'))).toThrow(/the pieces do not cover the WholeExtent 0 6 0 6 0 4/);
+    expect(bad(t.replace('<Piece Extent="2 6 0 2 0 4">', '<Piece Extent="2 7 0 2 0 4">'))).toThrow(
+      /piece 1's Extent 2 7 0 2 0 4 lies outside the WholeExtent 0 6 0 5 0 4/,
+    );
+    expect(bad(t.replace('WholeExtent="0 6 0 5 0 4"', 'WholeExtent="0 6 0 6 0 4"'))).toThrow(
+      /the pieces do not cover the WholeExtent 0 6 0 6 0 4/,
+    );
     expect(bad(t.replace('WholeExtent="0 6 0 5 0 4"', 'WholeExtent="0 6 0 5 4"'))).toThrow(/needs WholeExtent of 6 numbers/);
   });
 });
 
 describe('the real multicomb_0.vts (../shared/data/formats)', () => {
-  it('equals VTK\'s conversion of it to .vtu', () => {
+  it("equals VTK's conversion of it to .vtu", () => {
     const m = loadMesh(readShared('formats/multicomb_0.vts'), { fileName: 'multicomb_0.vts' });
     const ref = load('multicomb_0_ref.vtu');
     expect(m.report.format).toBe('vts');

@@ -7,7 +7,8 @@ import { ZSweepRenderer } from '../../web/core/renderer';
 import { loadMesh } from '../../web/loaders';
 import { REPO } from './scenes';
 
-const load = (name: string) => loadMesh(new Uint8Array(readFileSync(`${REPO}tests/loaders/fixtures/cells/${name}`)), { fileName: name });
+const load = (name: string) =>
+  loadMesh(new Uint8Array(readFileSync(`${REPO}tests/loaders/fixtures/cells/${name}`)), { fileName: name });
 
 let r: ZSweepRenderer;
 beforeAll(async () => {
@@ -17,8 +18,28 @@ afterAll(() => r.dispose());
 
 describe('the core takes the subdivided cells as they are', () => {
   const files = [
-    ...['24', '25', '26', '27', '29', '31', '32', '33', '37', '71_o2', '71_o3', '71_o4', '72_o2', '72_o3', '73_o2', '73_o3', '73_o4'].map((n) => `ho_${n}.vtu`),
-    'prisms_15.vtu', 'prisms_16.vtu', 'polyhedra_42.vtu',
+    ...[
+      '24',
+      '25',
+      '26',
+      '27',
+      '29',
+      '31',
+      '32',
+      '33',
+      '37',
+      '71_o2',
+      '71_o3',
+      '71_o4',
+      '72_o2',
+      '72_o3',
+      '73_o2',
+      '73_o3',
+      '73_o4',
+    ].map((n) => `ho_${n}.vtu`),
+    'prisms_15.vtu',
+    'prisms_16.vtu',
+    'polyhedra_42.vtu',
   ];
   test.each(files)('%s', (name) => {
     const m = load(name);

@@ -38,7 +38,14 @@ function coreLayout(): CoreLayout {
 }
 
 /** The core's verdict on a camera given as the contract's fields (no JS checks). */
-function coreAcceptsCamera(c: { eye: number[]; target: number[]; up: number[]; projection: string; height?: number; fovy?: number }): string | null {
+function coreAcceptsCamera(c: {
+  eye: number[];
+  target: number[];
+  up: number[];
+  projection: string;
+  height?: number;
+  fovy?: number;
+}): string | null {
   const L = WRAPPER_LAYOUT.camera;
   const v = new Float64Array(L.length);
   L.forEach((name, i) => {
@@ -119,7 +126,11 @@ describe('one validation: JS refuses exactly what the core refuses', () => {
       const tf: TransferFunctionJSON = { points: [] };
       for (let i = 0; i < n; i++) tf.points.push([i, 0.5, 0.5, 0.5, 0.5]);
       const js = jsAccepts(() => parseTransferFunction(tf));
-      expect({ n, js: js === null, core: status === 0 }).toEqual({ n, js: n <= LIMITS.maxTransferFunctionPoints, core: n <= LIMITS.maxTransferFunctionPoints });
+      expect({ n, js: js === null, core: status === 0 }).toEqual({
+        n,
+        js: n <= LIMITS.maxTransferFunctionPoints,
+        core: n <= LIMITS.maxTransferFunctionPoints,
+      });
       if (js) expect(js).toBe(`transfer function has ${n} points, more than the limit of ${LIMITS.maxTransferFunctionPoints}`);
       if (status !== 0) expect(cString(m._zs_last_error_message(handle) >>> 0)).toBe(js);
     }
@@ -152,7 +163,13 @@ describe('renders', () => {
     const c = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2];
     const l = Math.hypot(...dir);
     const radius = Math.hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]) / 2;
-    return { eye: c.map((v, i) => v - (dir[i] / l) * dist), target: c, up: [0, 1, 0], projection: 'orthographic', height: 1.1 * radius };
+    return {
+      eye: c.map((v, i) => v - (dir[i] / l) * dist),
+      target: c,
+      up: [0, 1, 0],
+      projection: 'orthographic',
+      height: 1.1 * radius,
+    };
   }
 
   test('far orthographic eyes (1e3 to 1e20) give the near eye image bit for bit', () => {
@@ -161,7 +178,10 @@ describe('renders', () => {
     r.setMesh(notch);
     r.setTransferFunction(tfOf(notch, 4, 100));
     r.setOptions({ width: 96, height: 48 });
-    for (const dir of [[0.2, 0.3, -1], [0, 0, -1]]) {
+    for (const dir of [
+      [0.2, 0.3, -1],
+      [0, 0, -1],
+    ]) {
       r.setCamera(axisCamera(notch, dir, 1.5 * radius)); // just outside the bounding sphere
       r.render();
       const near8 = r.readPixels();
@@ -171,8 +191,16 @@ describe('renders', () => {
       for (const dist of [1e3, 1e13, 1e16, 1e20]) {
         r.setCamera(axisCamera(notch, dir, dist));
         r.render();
-        expect({ dir, dist, same8: Buffer.compare(Buffer.from(r.readPixels()), Buffer.from(near8)) === 0 }).toEqual({ dir, dist, same8: true });
-        expect({ dir, dist, sameFloat: Buffer.compare(Buffer.from(r.readFloatPixels().buffer), Buffer.from(nearF.buffer)) === 0 }).toEqual({ dir, dist, sameFloat: true });
+        expect({ dir, dist, same8: Buffer.compare(Buffer.from(r.readPixels()), Buffer.from(near8)) === 0 }).toEqual({
+          dir,
+          dist,
+          same8: true,
+        });
+        expect({
+          dir,
+          dist,
+          sameFloat: Buffer.compare(Buffer.from(r.readFloatPixels().buffer), Buffer.from(nearF.buffer)) === 0,
+        }).toEqual({ dir, dist, sameFloat: true });
       }
     }
   });

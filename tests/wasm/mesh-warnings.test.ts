@@ -12,7 +12,13 @@ function legacy(points: number[][], cells: number[][]): Uint8Array {
   );
 }
 
-const P = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [0.3, 0.3, 0]];
+const P = [
+  [0, 0, 0],
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+  [0.3, 0.3, 0],
+];
 
 describe('mesh warnings', () => {
   let r: ZSweepRenderer;
@@ -25,11 +31,27 @@ describe('mesh warnings', () => {
     expect(r.setMesh(loadMesh(legacy(P, [[0, 1, 2, 3]]))).warnings ?? []).toEqual([]);
   });
   test('a flat tetra on a good one\'s face: the zero-volume warning only, not "cells overlap and cancel"', () => {
-    const w = r.setMesh(loadMesh(legacy(P, [[0, 1, 2, 3], [0, 1, 2, 4]]))).warnings ?? [];
+    const w =
+      r.setMesh(
+        loadMesh(
+          legacy(P, [
+            [0, 1, 2, 3],
+            [0, 1, 2, 4],
+          ]),
+        ),
+      ).warnings ?? [];
     expect(w).toEqual(['1 of 2 cells have zero volume and add nothing to the image']);
   });
   test('two copies of one tetra overlap and cancel: warned', () => {
-    const w = r.setMesh(loadMesh(legacy(P, [[0, 1, 2, 3], [0, 1, 2, 3]]))).warnings ?? [];
+    const w =
+      r.setMesh(
+        loadMesh(
+          legacy(P, [
+            [0, 1, 2, 3],
+            [0, 1, 2, 3],
+          ]),
+        ),
+      ).warnings ?? [];
     expect(w.length).toBe(1);
     expect(w[0]).toContain('cells overlap and cancel');
   });

@@ -17,7 +17,9 @@ describe('module loading errors', () => {
     }
     expect(err).toBeInstanceOf(ZSweepError);
     expect((err as ZSweepError).code).toBe('INVALID_ARGUMENT');
-    expect((err as ZSweepError).message).toContain('cannot read the WebAssembly module file:///nonexistent/zsweep_core.wasm: no such file');
+    expect((err as ZSweepError).message).toContain(
+      'cannot read the WebAssembly module file:///nonexistent/zsweep_core.wasm: no such file',
+    );
     const r = await ZSweepRenderer.create({ build: 'single' });
     expect(r.build).toBe('single');
     r.dispose();

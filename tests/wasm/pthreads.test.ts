@@ -10,7 +10,13 @@ import { loadMesh } from '../../web/loaders';
 import type { MeshData } from '../../web/core/types';
 import { REPO } from './scenes';
 
-const TF = { points: [[0.2, 0.1, 0.3, 1, 0.05], [0.6, 1, 0.8, 0.1, 0.6], [1, 1, 0.1, 0, 1.5]] as [number, number, number, number, number][] };
+const TF = {
+  points: [
+    [0.2, 0.1, 0.3, 1, 0.05],
+    [0.6, 1, 0.8, 0.1, 0.6],
+    [1, 1, 0.1, 0, 1.5],
+  ] as [number, number, number, number, number][],
+};
 const CAMERA = { eye: [20, 10, 14], target: [7.03, 3.47, -3.97], up: [0, 1, 0], projection: 'perspective', fovy: 40 } as const;
 
 let spx: MeshData;

@@ -97,11 +97,17 @@ describe('module and analytic image', () => {
     expect(r.loadReport()).toEqual(rep);
   });
 
-  test('skipInvisible leaves the image unchanged; threads are capped at the build\'s maxThreads', () => {
+  test("skipInvisible leaves the image unchanged; threads are capped at the build's maxThreads", () => {
     const spx = loadMesh(readFileSync(`${REPO}public/data/spx.off`), { fileName: 'spx.off' });
     r.setMesh(spx);
     // tau = 0 below s = 0.6: the interior cells there are invisible.
-    r.setTransferFunction({ points: [[0.6, 1, 1, 1, 0], [0.6, 1, 0.5, 0, 1], [1, 0, 0.5, 1, 2]] });
+    r.setTransferFunction({
+      points: [
+        [0.6, 1, 1, 1, 0],
+        [0.6, 1, 0.5, 0, 1],
+        [1, 0, 0.5, 1, 2],
+      ],
+    });
     r.setCamera({ eye: [20, 10, 14], target: [7.03, 3.47, -3.97], up: [0, 1, 0], projection: 'perspective', fovy: 40 });
     r.setOptions({ width: 64, height: 48, skipInvisible: true, threads: 4 });
     const skipping = r.render();
@@ -171,8 +177,26 @@ describe('module and analytic image', () => {
 describe('argument checks', () => {
   const tfCases: [string, unknown, RegExp][] = [
     ['NaN s', { points: [[NaN, 1, 1, 1, 1]] }, /points\[0\]\[0\]/],
-    ['NaN tau', { points: [[0, 1, 1, 1, 1], [1, 1, 1, 1, NaN]] }, /points\[1\]\[4\]/],
-    ['unsorted', { points: [[0.5, 1, 1, 1, 1], [0.2, 1, 1, 1, 1]] }, /sorted/],
+    [
+      'NaN tau',
+      {
+        points: [
+          [0, 1, 1, 1, 1],
+          [1, 1, 1, 1, NaN],
+        ],
+      },
+      /points\[1\]\[4\]/,
+    ],
+    [
+      'unsorted',
+      {
+        points: [
+          [0.5, 1, 1, 1, 1],
+          [0.2, 1, 1, 1, 1],
+        ],
+      },
+      /sorted/,
+    ],
     ['empty', { points: [] }, /non-empty/],
     ['colour above 1', { points: [[0, 1.5, 0, 0, 1]] }, /points\[0\]\[1\] \(r\)/],
     ['negative tau', { points: [[0, 1, 0, 0, -1]] }, /tau/],
@@ -272,9 +296,16 @@ describe('failed calls keep the previous state', () => {
     r.render();
     expect(r.readPixels()).toEqual(before);
 
-    expect(codeOf(() => r.setTransferFunction({ points: [[1, 0, 0, 0, 1], [0, 0, 0, 0, 1]] }))).toBe(
-      'INVALID_TRANSFER_FUNCTION',
-    );
+    expect(
+      codeOf(() =>
+        r.setTransferFunction({
+          points: [
+            [1, 0, 0, 0, 1],
+            [0, 0, 0, 0, 1],
+          ],
+        }),
+      ),
+    ).toBe('INVALID_TRANSFER_FUNCTION');
     expect(codeOf(() => r.setCamera({ ...TOP, projection: 'perspective' } as unknown as CameraJSON))).toBe('INVALID_CAMERA');
     expect(codeOf(() => r.setOptions({ width: 64, height: -1 }))).toBe('INVALID_ARGUMENT');
     expect(codeOf(() => r.setOptions({ width: 200000 }))).not.toBe('INTERNAL');

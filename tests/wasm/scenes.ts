@@ -77,10 +77,22 @@ export function mixedCells(): MeshData {
   types.push(12);
   // a cube at x in [0, 1], y in [1.5, 2.5] split into 5 tetrahedra sharing faces
   const c = [
-    add(0, 1.5, 0), add(1, 1.5, 0), add(1, 2.5, 0), add(0, 2.5, 0),
-    add(0, 1.5, 1), add(1, 1.5, 1), add(1, 2.5, 1), add(0, 2.5, 1),
+    add(0, 1.5, 0),
+    add(1, 1.5, 0),
+    add(1, 2.5, 0),
+    add(0, 2.5, 0),
+    add(0, 1.5, 1),
+    add(1, 1.5, 1),
+    add(1, 2.5, 1),
+    add(0, 2.5, 1),
   ];
-  for (const t of [[0, 1, 3, 4], [1, 2, 3, 6], [1, 4, 5, 6], [3, 4, 6, 7], [1, 3, 4, 6]]) {
+  for (const t of [
+    [0, 1, 3, 4],
+    [1, 2, 3, 6],
+    [1, 4, 5, 6],
+    [3, 4, 6, 7],
+    [1, 3, 4, 6],
+  ]) {
     conn.push(...t.map((k) => c[k]));
     types.push(10);
   }

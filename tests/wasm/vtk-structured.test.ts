@@ -43,7 +43,7 @@ function firstDifference(a: ArrayLike<number>, b: ArrayLike<number>): number {
 
 const NAMES = ['image', 'rectilinear', 'curvilinear', 'blanked'].flatMap((n) => [`${n}_ascii`, `${n}_binary`]);
 
-describe.each(NAMES)('%s.vtk renders as VTK\'s unstructured conversion of it', (name) => {
+describe.each(NAMES)("%s.vtk renders as VTK's unstructured conversion of it", (name) => {
   test.each(['temperature', 'velocity (Magnitude)', 'material'])('scalar %s: identical images', (scalar) => {
     const a = render(loadMesh(read(`${name}.vtk`), { scalar }));
     const b = render(loadMesh(read(`${name}_ug.vtk`), { scalar }));
@@ -60,7 +60,10 @@ test('the comparison sees a difference: another scalar, or blanked cells shown, 
   // The blanked grid with its ghost array ignored (the same cells, none hidden) renders differently.
   const blanked = loadMesh(read('blanked_binary.vtk'));
   const text = new TextDecoder('latin1').decode(read('blanked_ascii.vtk')).replace(/vtkGhostType/g, 'notGhost');
-  const shown = loadMesh(Uint8Array.from(text, (c) => c.charCodeAt(0)), { scalar: 'temperature' });
+  const shown = loadMesh(
+    Uint8Array.from(text, (c) => c.charCodeAt(0)),
+    { scalar: 'temperature' },
+  );
   expect(shown.report.cells).toBe(blanked.report.cells + 3);
   expect(firstDifference(render(blanked).rgba, render(shown).rgba)).toBeGreaterThanOrEqual(0);
 });

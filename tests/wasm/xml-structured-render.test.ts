@@ -7,12 +7,13 @@ import type { MeshData, TransferFunctionJSON } from '../../web/core/types';
 import { loadMesh } from '../../web/loaders';
 import { GRAY_TF, REPO, frame } from './scenes';
 
-const fixture = (name: string) => loadMesh(new Uint8Array(readFileSync(`${REPO}tests/loaders/fixtures/xml/${name}`)), { fileName: name });
+const fixture = (name: string) =>
+  loadMesh(new Uint8Array(readFileSync(`${REPO}tests/loaders/fixtures/xml/${name}`)), { fileName: name });
 
 /** GRAY_TF's points spread over the mesh's scalar range. */
 function tfFor(m: MeshData): TransferFunctionJSON {
   const [lo, hi] = m.scalarRange;
-  return { points: GRAY_TF.points.map(([s, ...rest]) => [lo + s * (hi - lo), ...rest] as typeof GRAY_TF.points[number]) };
+  return { points: GRAY_TF.points.map(([s, ...rest]) => [lo + s * (hi - lo), ...rest] as (typeof GRAY_TF.points)[number]) };
 }
 
 let r: ZSweepRenderer;
@@ -21,7 +22,11 @@ beforeEach(async () => {
 });
 afterEach(() => r.dispose());
 
-function render(m: MeshData, tf: TransferFunctionJSON, view: [number, number, number]): { rgba: Uint8ClampedArray; f: Float32Array } {
+function render(
+  m: MeshData,
+  tf: TransferFunctionJSON,
+  view: [number, number, number],
+): { rgba: Uint8ClampedArray; f: Float32Array } {
   r.setMesh(m);
   r.setTransferFunction(tf);
   r.setCamera(frame(m.bounds, view, 'perspective'));
@@ -33,7 +38,7 @@ function render(m: MeshData, tf: TransferFunctionJSON, view: [number, number, nu
 describe.each([
   ['i_appended_raw_zlib.vti', 'i_ref.vtu'],
   ['s_bigendian_binary_uint64.vts', 's_ref.vtu'],
-])('%s and VTK\'s conversion %s', (structured, ref) => {
+])("%s and VTK's conversion %s", (structured, ref) => {
   test.each([[[1, 0.6, 0.4]], [[-0.3, -1, 0.7]]] as [[number, number, number]][])('render identically from %j', (view) => {
     const a = fixture(structured);
     const b = fixture(ref);

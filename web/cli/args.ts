@@ -121,7 +121,18 @@ function background(v: string): [number, number, number] {
 /** The options each command takes; flags take no value. */
 const OPTIONS: Record<'render' | 'info', { values: string[]; flags: string[] }> = {
   render: {
-    values: ['--tf', '--camera', '--size', '--out', '--stats', '--integrator', '--background', '--frames', '--rotate', '--threads'],
+    values: [
+      '--tf',
+      '--camera',
+      '--size',
+      '--out',
+      '--stats',
+      '--integrator',
+      '--background',
+      '--frames',
+      '--rotate',
+      '--threads',
+    ],
     flags: [],
   },
   info: { values: [], flags: ['--json'] },
@@ -134,7 +145,8 @@ export function parseArgs(argv: string[]): CliArgs {
   if (argv.length === 0) throw new UsageError('missing command; try "zsweep --help"');
   if (argv.includes('-h') || argv.includes('--help')) return { command: 'help' };
   const [command, ...rest] = argv;
-  if (command !== 'render' && command !== 'info') throw new UsageError(`unknown command ${JSON.stringify(command)}; try "zsweep --help"`);
+  if (command !== 'render' && command !== 'info')
+    throw new UsageError(`unknown command ${JSON.stringify(command)}; try "zsweep --help"`);
   const takesValue = new Set([...OPTIONS[command].values, ...MESH_VALUES]);
   const isFlag = new Set([...OPTIONS[command].flags, ...MESH_FLAGS]);
 
@@ -154,7 +166,8 @@ export function parseArgs(argv: string[]): CliArgs {
     if (!takesValue.has(a)) throw new UsageError(`unknown option ${a} for ${command}; try "zsweep --help"`);
     const n = a === '--size' ? 2 : 1;
     const values = rest.slice(i + 1, i + 1 + n);
-    if (values.length < n || values.some((v) => v.startsWith('--') && v.length > 2)) throw new UsageError(`${a} needs ${n === 2 ? 'two values' : 'a value'}`);
+    if (values.length < n || values.some((v) => v.startsWith('--') && v.length > 2))
+      throw new UsageError(`${a} needs ${n === 2 ? 'two values' : 'a value'}`);
     given.set(a, values);
     i += n;
   }
@@ -173,7 +186,9 @@ export function parseArgs(argv: string[]): CliArgs {
     scalar: value('--scalar'),
     timeStep: given.has('--time-step') ? integer('--time-step', value('--time-step'), 0, 2 ** 31 - 1) : undefined,
     cornersOnly: given.has('--corners-only'),
-    maxInputBytes: given.has('--max-input-bytes') ? integer('--max-input-bytes', value('--max-input-bytes'), 1, MAX_INPUT_BYTES) : undefined,
+    maxInputBytes: given.has('--max-input-bytes')
+      ? integer('--max-input-bytes', value('--max-input-bytes'), 1, MAX_INPUT_BYTES)
+      : undefined,
   };
   if (mesh.mesh === '') throw new UsageError('MESH needs a file name, got ""');
   if (command === 'info') return { command, ...mesh, json: given.has('--json') };
@@ -181,7 +196,8 @@ export function parseArgs(argv: string[]): CliArgs {
   const out = path('--out');
   if (out === undefined) throw new UsageError('render needs --out');
   // The only image format written: a .jpg holding PNG bytes would mislead every program.
-  if (!/\.png$/i.test(out)) throw new UsageError(`--out must name a .png file (the only format written), got ${JSON.stringify(out)}`);
+  if (!/\.png$/i.test(out))
+    throw new UsageError(`--out must name a .png file (the only format written), got ${JSON.stringify(out)}`);
   const [w, h] = given.get('--size') ?? [String(OPTION_DEFAULTS.width), String(OPTION_DEFAULTS.height)];
   const integrator = value('--integrator') ?? 'exact';
   if (integrator !== 'exact' && integrator !== 'paper' && integrator !== 'table') {
@@ -189,7 +205,8 @@ export function parseArgs(argv: string[]): CliArgs {
   }
   const rotate = given.has('--rotate') ? finite('--rotate', value('--rotate')) : 0;
   if (Math.abs(rotate) > 360) throw new UsageError(`--rotate must be between -360 and 360 degrees, got ${value('--rotate')}`);
-  if (given.has('--rotate') && !given.has('--frames')) throw new UsageError('--rotate needs --frames N (N > 1) to have an effect');
+  if (given.has('--rotate') && !given.has('--frames'))
+    throw new UsageError('--rotate needs --frames N (N > 1) to have an effect');
   const stats = path('--stats');
   return {
     command,

@@ -36,7 +36,8 @@ export function formatInfo(file: string, mesh: MeshData): string {
     const of = a.components > 1 ? `${a.components} components, magnitude` : '1 component,';
     lines.push(`  ${a.association} ${a.name}: ${of} range ${range(a.range)}`);
   }
-  if (r.availableScalars.length > 0) lines.push(`scalars offered (--scalar): ${r.availableScalars.map((s) => JSON.stringify(s)).join(', ')}`);
+  if (r.availableScalars.length > 0)
+    lines.push(`scalars offered (--scalar): ${r.availableScalars.map((s) => JSON.stringify(s)).join(', ')}`);
   if (r.blocks?.length) lines.push(`blocks: ${r.blocks.length} (${r.blocks.join(', ')})`);
   if (r.timeSteps?.length) {
     lines.push(`time steps (--time-step): ${r.timeSteps.length}, read: ${r.timeStep ?? 0}`);

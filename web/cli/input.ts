@@ -54,7 +54,13 @@ function limitText(limit: number): string {
 }
 
 /** What a file that is not a regular one is, as a phrase. */
-function kind(st: { isDirectory(): boolean; isFIFO(): boolean; isSocket(): boolean; isCharacterDevice(): boolean; isBlockDevice(): boolean }): string {
+function kind(st: {
+  isDirectory(): boolean;
+  isFIFO(): boolean;
+  isSocket(): boolean;
+  isCharacterDevice(): boolean;
+  isBlockDevice(): boolean;
+}): string {
   if (st.isDirectory()) return 'is a directory';
   if (st.isFIFO()) return 'is a pipe (FIFO), not a regular file';
   if (st.isSocket()) return 'is a socket, not a regular file';
@@ -158,7 +164,8 @@ export async function readMesh(args: MeshArgs, extra: { arrayRanges?: boolean } 
   let total = main.length;
   const folder = dirname(args.mesh);
   const read = async (ref: string): Promise<Uint8Array> => {
-    if (/^[A-Za-z][A-Za-z0-9+.-]+:/.test(ref)) throw new ZSweepError('MISSING_FILE', `'${ref}' is a URL; the command line reads files only`);
+    if (/^[A-Za-z][A-Za-z0-9+.-]+:/.test(ref))
+      throw new ZSweepError('MISSING_FILE', `'${ref}' is a URL; the command line reads files only`);
     const path = isAbsolute(ref) ? ref : resolve(folder, ref);
     let b: Buffer;
     try {

@@ -102,7 +102,8 @@ async function render(args: RenderArgs, io: Io): Promise<void> {
   });
   try {
     const threads = Math.min(args.threads, renderer.maxThreads);
-    if (threads < args.threads) io.err(`note: --threads ${args.threads} capped to ${threads}, the most this WebAssembly module runs`);
+    if (threads < args.threads)
+      io.err(`note: --threads ${args.threads} capped to ${threads}, the most this WebAssembly module runs`);
     const coreReport = about(`MESH ${JSON.stringify(args.mesh)}`, () => renderer.setMesh(mesh));
     warn(io, coreWarnings(coreReport));
     about(tfLabel, () => renderer.setTransferFunction(tf));
@@ -120,7 +121,8 @@ async function render(args: RenderArgs, io: Io): Promise<void> {
     const frames: (RenderStats & { frame: number; rotationDeg: number })[] = [];
     for (let f = 0; f < args.frames; f++) {
       const deg = f * args.rotate;
-      if (f > 0 && args.rotate !== 0) about(`${camLabel} rotated by ${deg} degrees`, () => renderer.setCamera(rotateCamera(camera, deg)));
+      if (f > 0 && args.rotate !== 0)
+        about(`${camLabel} rotated by ${deg} degrees`, () => renderer.setCamera(rotateCamera(camera, deg)));
       const stats = about(`render of frame ${f + 1}`, () => renderer.render());
       frames.push({ frame: f + 1, rotationDeg: deg, ...stats });
       io.out(

@@ -9,7 +9,8 @@ export async function checkOutput(flag: string, path: string): Promise<void> {
   if (target?.isDirectory()) throw new CliError(`${flag} ${JSON.stringify(path)} is a directory`, 2);
   const dir = dirname(resolve(path));
   const parent = await stat(dir).catch(() => undefined);
-  if (!parent?.isDirectory()) throw new CliError(`${flag} ${JSON.stringify(path)}: directory ${JSON.stringify(dir)} does not exist`, 2);
+  if (!parent?.isDirectory())
+    throw new CliError(`${flag} ${JSON.stringify(path)}: directory ${JSON.stringify(dir)} does not exist`, 2);
 }
 
 /** Where `path` lands: its folder's real path with its name (an existing file: its own real path). */
@@ -43,7 +44,8 @@ async function keep(path: string, backup: string): Promise<boolean> {
  * what was renamed in place of nothing is removed, and every temporary file.
  */
 export async function writeAll(files: [path: string, data: Uint8Array | string][]): Promise<void> {
-  const aside = (path: string, what: string): string => resolve(dirname(resolve(path)), `.${basename(path)}.${process.pid}.${what}`);
+  const aside = (path: string, what: string): string =>
+    resolve(dirname(resolve(path)), `.${basename(path)}.${process.pid}.${what}`);
   const tmp = files.map(([path]) => aside(path, 'tmp'));
   const backup = files.map(([path]) => aside(path, 'old'));
   const kept: boolean[] = [];

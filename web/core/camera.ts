@@ -76,7 +76,14 @@ export function frameBounds(bounds: Bounds, opts: FrameOptions = {}): CameraJSON
   // A box of no size (all points in one place) is framed as if it were a unit cube.
   const radius = 0.5 * Math.hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]) || 0.5;
   if (!(bounds[1] > bounds[0] || bounds[3] > bounds[2] || bounds[5] > bounds[4])) {
-    bounds = [center0(bounds, 0) - 0.5, center0(bounds, 0) + 0.5, center0(bounds, 2) - 0.5, center0(bounds, 2) + 0.5, center0(bounds, 4) - 0.5, center0(bounds, 4) + 0.5];
+    bounds = [
+      center0(bounds, 0) - 0.5,
+      center0(bounds, 0) + 0.5,
+      center0(bounds, 2) - 0.5,
+      center0(bounds, 2) + 0.5,
+      center0(bounds, 4) - 0.5,
+      center0(bounds, 4) + 0.5,
+    ];
   }
   const aspect = opts.aspect ?? 1;
   const margin = opts.margin ?? 1.05;
@@ -101,7 +108,13 @@ export function frameBounds(bounds: Bounds, opts: FrameOptions = {}): CameraJSON
     for (const [x, y] of corners) half = Math.max(half, Math.abs(y), Math.abs(x) / aspect);
     const height = 2 * half * margin;
     // Nearer than 1.01 radius only when the limit leaves no room: then the eye cuts the mesh.
-    return { eye: add(center, mul(dir, Math.min(2 * radius, limit))), target: center, up: [...up], projection: 'orthographic', height };
+    return {
+      eye: add(center, mul(dir, Math.min(2 * radius, limit))),
+      target: center,
+      up: [...up],
+      projection: 'orthographic',
+      height,
+    };
   };
   if (opts.projection === 'orthographic') return orthographic();
   const projection = 'perspective';

@@ -177,7 +177,9 @@ const moduleBuilds = new WeakMap<ZSweepWasmExports, ModuleBuild>();
 
 /** Whether this realm can share WebAssembly memory with Workers. */
 function canSharePages(): boolean {
-  return typeof SharedArrayBuffer === 'function' && (globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true;
+  return (
+    typeof SharedArrayBuffer === 'function' && (globalThis as { crossOriginIsolated?: boolean }).crossOriginIsolated === true
+  );
 }
 
 /** The build 'auto' stands for here; null means "try pthreads, fall back to single". */
@@ -463,7 +465,8 @@ export class ZSweepRenderer {
     try {
       for (const a of arrays) {
         const p = m._malloc(Math.max(a.byteLength, 8)) >>> 0;
-        if (!p) throw new ZSweepError('OUT_OF_MEMORY', `out of WebAssembly memory copying a mesh of ${mesh.scalars.length} points`);
+        if (!p)
+          throw new ZSweepError('OUT_OF_MEMORY', `out of WebAssembly memory copying a mesh of ${mesh.scalars.length} points`);
         ptrs.push(p);
       }
       const heap = heapOf(m); // after the mallocs, which may have grown memory

@@ -33,11 +33,7 @@ function vec3(code: ZSweepErrorCode, name: string, v: unknown): [number, number,
   if (!Array.isArray(v) || v.length !== 3) {
     throw new ZSweepError(code, `${name} must be an array of 3 numbers, got ${describe(v)}`);
   }
-  return [
-    finiteNumber(code, `${name}[0]`, v[0]),
-    finiteNumber(code, `${name}[1]`, v[1]),
-    finiteNumber(code, `${name}[2]`, v[2]),
-  ];
+  return [finiteNumber(code, `${name}[0]`, v[0]), finiteNumber(code, `${name}[1]`, v[1]), finiteNumber(code, `${name}[2]`, v[2])];
 }
 
 /**
@@ -154,10 +150,7 @@ export function parseCamera(json: unknown): CameraJSON {
     }
     return { eye, target, up, projection: 'perspective', fovy };
   }
-  throw new ZSweepError(
-    code,
-    `camera "projection" must be "orthographic" or "perspective", got ${describe(json.projection)}`,
-  );
+  throw new ZSweepError(code, `camera "projection" must be "orthographic" or "perspective", got ${describe(json.projection)}`);
 }
 
 /** Vertex count per VTK cell type id the core renders. */
@@ -227,7 +220,17 @@ export function mergeOptions(current: RenderOptions, partial: unknown): RenderOp
   const code = 'INVALID_ARGUMENT';
   if (!isRecord(partial)) throw new ZSweepError(code, `options must be an object, got ${describe(partial)}`);
   const out: RenderOptions = { ...current, background: [...current.background] };
-  const known = new Set(['width', 'height', 'integrator', 'background', 'initialK', 'reuseOrder', 'threads', 'skipInvisible', 'memoryBudgetBytes']);
+  const known = new Set([
+    'width',
+    'height',
+    'integrator',
+    'background',
+    'initialK',
+    'reuseOrder',
+    'threads',
+    'skipInvisible',
+    'memoryBudgetBytes',
+  ]);
   for (const key of Object.keys(partial)) {
     if (!known.has(key)) throw new ZSweepError(code, `unknown render option "${key}"`);
   }

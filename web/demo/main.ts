@@ -123,7 +123,8 @@ viewer.on('progress', (e) => {
   handle.progress.push({ phase, fraction });
   if (handle.progress.length > 1000) handle.progress.splice(0, 500);
   progress.value = fraction;
-  progressLabel.textContent = phase === 'render' && fraction >= 1 ? 'Done' : `${phaseNames[phase]} ${Math.round(fraction * 100)}%`;
+  progressLabel.textContent =
+    phase === 'render' && fraction >= 1 ? 'Done' : `${phaseNames[phase]} ${Math.round(fraction * 100)}%`;
 });
 
 const errorBox = $('error');
@@ -216,7 +217,15 @@ function showMesh(r: LoadReport): void {
   const steps = r.mesh.timeSteps ?? [];
   timeField.hidden = steps.length < 2;
   timeSelect.replaceChildren(
-    ...steps.map((t) => new Option(`${t.index + 1} of ${steps.length}: t = ${formatNumber(t.time)}`, String(t.index), false, t.index === r.mesh.timeStep)),
+    ...steps.map(
+      (t) =>
+        new Option(
+          `${t.index + 1} of ${steps.length}: t = ${formatNumber(t.time)}`,
+          String(t.index),
+          false,
+          t.index === r.mesh.timeStep,
+        ),
+    ),
   );
   // Shown for files with higher-order cells, which the loaders subdivide unless told 'corners'.
   cornersField.hidden = !Object.keys(r.mesh.fileCellCounts ?? {}).some((name) => HIGHER_ORDER_3D.test(name));
@@ -253,7 +262,11 @@ function shownState(): Shown | null {
   const report = viewer.loadReport;
   const camera = viewer.camera;
   if (!current || !report || !camera) return null;
-  const read: ReadOptions = { scalar: report.mesh.scalarName || undefined, timeStep: report.mesh.timeStep, higherOrder: higherOrder() };
+  const read: ReadOptions = {
+    scalar: report.mesh.scalarName || undefined,
+    timeStep: report.mesh.timeStep,
+    higherOrder: higherOrder(),
+  };
   return { source: current, read, tf: model.toJSON(), camera };
 }
 
@@ -276,7 +289,12 @@ async function loadSource(
   const report =
     source.kind === 'url'
       ? await viewer.load(source.url, { ...read, camera: opts.camera })
-      : await viewer.load(source.main.file, { ...read, camera: opts.camera, fileName: baseName(source.main.path), files: relatedFiles(source.main.path, source.files) });
+      : await viewer.load(source.main.file, {
+          ...read,
+          camera: opts.camera,
+          fileName: baseName(source.main.path),
+          files: relatedFiles(source.main.path, source.files),
+        });
   current = source;
   return show(report, scene ? { kind: 'scene', tf: scene.toJSON() } : { kind: 'default' }, previous);
 }
@@ -302,7 +320,15 @@ async function show(report: LoadReport, tf: TfMode, previous: Shown | null): Pro
     // Each branch but 'keep' ends in one model change, which sends the TF and asks for the frame.
     model.setDataRange(range, tf.kind === 'data-range');
     if (tf.kind === 'scene') model.setFromJSON(tf.tf);
-    else if (tf.kind === 'default') model.update({ range, scale: DEFAULT_DEPTH / diag, opacity: [{ x: 0, y: 0 }, { x: 1, y: 1 }] });
+    else if (tf.kind === 'default')
+      model.update({
+        range,
+        scale: DEFAULT_DEPTH / diag,
+        opacity: [
+          { x: 0, y: 0 },
+          { x: 1, y: 1 },
+        ],
+      });
     else if (tf.kind === 'keep') synced = applyModel(false);
     await synced;
     return report;
@@ -322,19 +348,33 @@ async function loadDataset(entry: DatasetEntry): Promise<LoadReport> {
     fetchJSON(`scenes/${entry.id}.tf.json`).catch(() => undefined),
     fetchJSON(`scenes/${entry.id}.camera.json`).catch(() => undefined),
   ]);
-  return loadSource({ kind: 'url', url: entry.file }, { tf: tf as TransferFunctionJSON | undefined, camera: camera as CameraJSON | undefined });
+  return loadSource(
+    { kind: 'url', url: entry.file },
+    { tf: tf as TransferFunctionJSON | undefined, camera: camera as CameraJSON | undefined },
+  );
 }
 
 async function loadUrl(url: string, opts: { tf?: string; camera?: string; scalar?: string } = {}): Promise<LoadReport> {
-  const [tf, camera] = await Promise.all([opts.tf ? fetchJSON(opts.tf) : undefined, opts.camera ? fetchJSON(opts.camera) : undefined]);
-  return loadSource({ kind: 'url', url }, { tf: tf as TransferFunctionJSON, camera: camera as CameraJSON, read: { scalar: opts.scalar } });
+  const [tf, camera] = await Promise.all([
+    opts.tf ? fetchJSON(opts.tf) : undefined,
+    opts.camera ? fetchJSON(opts.camera) : undefined,
+  ]);
+  return loadSource(
+    { kind: 'url', url },
+    { tf: tf as TransferFunctionJSON, camera: camera as CameraJSON, read: { scalar: opts.scalar } },
+  );
 }
 
 /** Opens what the user picked or dropped: one mesh file, or a collection with its files. */
 function openFiles(files: PathFile[]): void {
   const main = pickMainFile(files);
   if (!main) {
-    showError(new ZSweepError('UNSUPPORTED_FORMAT', `no mesh file among ${files.map((f) => f.path).join(', ') || 'the files given'} (zsweep opens ${MESH_FILE_ACCEPT})`));
+    showError(
+      new ZSweepError(
+        'UNSUPPORTED_FORMAT',
+        `no mesh file among ${files.map((f) => f.path).join(', ') || 'the files given'} (zsweep opens ${MESH_FILE_ACCEPT})`,
+      ),
+    );
     return;
   }
   loadSource({ kind: 'file', main, files }).catch(() => {}); // shown through the 'error' event
@@ -426,7 +466,11 @@ async function start(): Promise<void> {
   const data = params.get('data');
   if (data) {
     datasetSelect.value = '';
-    await loadUrl(data, { tf: params.get('tf') ?? undefined, camera: params.get('camera') ?? undefined, scalar: params.get('scalar') ?? undefined });
+    await loadUrl(data, {
+      tf: params.get('tf') ?? undefined,
+      camera: params.get('camera') ?? undefined,
+      scalar: params.get('scalar') ?? undefined,
+    });
   } else {
     const id = params.get('dataset') ?? index.default;
     const entry = index.datasets.find((d) => d.id === id) ?? index.datasets[0];

@@ -131,7 +131,13 @@ export function toIds(values: ArrayLike<number>, out: Uint32Array, outOff: numbe
 }
 
 /** Decodes integer ids directly into a Uint32Array (the hot path of cell connectivity). */
-export function decodeIds(bytes: Uint8Array, off: number, count: number, type: DType, little: boolean): { ids: Uint32Array; bad?: BadId } {
+export function decodeIds(
+  bytes: Uint8Array,
+  off: number,
+  count: number,
+  type: DType,
+  little: boolean,
+): { ids: Uint32Array; bad?: BadId } {
   const ids = new Uint32Array(count);
   if (type === 'int32' || type === 'int64') {
     const dv = new DataView(bytes.buffer, bytes.byteOffset + off, count * DTYPE_SIZE[type]);

@@ -11,7 +11,16 @@
  * the same new point from both sides (keyed by the file ids and weights it is made of).
  */
 import { ZSweepError } from '../core/errors';
-import { cellTypeCount, cellTypeName, HIGHER_ORDER, hexNodes, lagrangeNodeCount, LINEAR_POINT_COUNT, tetNodes, wedgeNodes } from './celltypes';
+import {
+  cellTypeCount,
+  cellTypeName,
+  HIGHER_ORDER,
+  hexNodes,
+  lagrangeNodeCount,
+  LINEAR_POINT_COUNT,
+  tetNodes,
+  wedgeNodes,
+} from './celltypes';
 import type { HigherOrderType, LatticePoint } from './celltypes';
 import type { ParsedMesh } from './mesh';
 
@@ -45,18 +54,38 @@ function invalid(msg: string): never {
 type Vec = ArrayLike<number>;
 
 function tetVolume(a: Vec, b: Vec, c: Vec, d: Vec): number {
-  const ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
-  const vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
-  const wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
+  const ux = b[0] - a[0],
+    uy = b[1] - a[1],
+    uz = b[2] - a[2];
+  const vx = c[0] - a[0],
+    vy = c[1] - a[1],
+    vz = c[2] - a[2];
+  const wx = d[0] - a[0],
+    wy = d[1] - a[1],
+    wz = d[2] - a[2];
   return (ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx)) / 6;
 }
 
 /** Tetrahedra of each linear type, each positive on VTK's reference cell. */
 const VOLUME_TETS: Readonly<Record<number, number[][]>> = {
   10: [[0, 1, 2, 3]],
-  12: [[0, 1, 2, 6], [0, 2, 3, 6], [0, 3, 7, 6], [0, 7, 4, 6], [0, 4, 5, 6], [0, 5, 1, 6]],
-  13: [[0, 1, 2, 3], [1, 2, 3, 4], [2, 3, 4, 5]],
-  14: [[0, 1, 2, 4], [0, 2, 3, 4]],
+  12: [
+    [0, 1, 2, 6],
+    [0, 2, 3, 6],
+    [0, 3, 7, 6],
+    [0, 7, 4, 6],
+    [0, 4, 5, 6],
+    [0, 5, 1, 6],
+  ],
+  13: [
+    [0, 1, 2, 3],
+    [1, 2, 3, 4],
+    [2, 3, 4, 5],
+  ],
+  14: [
+    [0, 1, 2, 4],
+    [0, 2, 3, 4],
+  ],
 };
 
 /** Signed volume of a linear cell (exact when its faces are planar): positive unless inverted. */
@@ -91,11 +120,33 @@ interface Subdivision {
   unused: number;
 }
 
-const UPRIGHT = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]];
+const UPRIGHT = [
+  [0, 0, 0],
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+];
 /** The octahedron's vertices; split along the diagonal 0-5 (a fixed choice). */
-const OCTAHEDRON = [[1, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 1], [0, 0, 1], [0, 1, 1]];
-const OCTAHEDRON_TETS = [[0, 5, 1, 2], [0, 5, 2, 3], [0, 5, 3, 4], [0, 5, 4, 1]];
-const INVERTED = [[1, 1, 0], [1, 0, 1], [0, 1, 1], [1, 1, 1]];
+const OCTAHEDRON = [
+  [1, 0, 0],
+  [0, 1, 0],
+  [1, 1, 0],
+  [1, 0, 1],
+  [0, 0, 1],
+  [0, 1, 1],
+];
+const OCTAHEDRON_TETS = [
+  [0, 5, 1, 2],
+  [0, 5, 2, 3],
+  [0, 5, 3, 4],
+  [0, 5, 4, 1],
+];
+const INVERTED = [
+  [1, 1, 0],
+  [1, 0, 1],
+  [0, 1, 1],
+  [1, 1, 1],
+];
 
 function add(p: number[], q: number[]): LatticePoint {
   return [p[0] + q[0], p[1] + q[1], p[2] + q[2]];
@@ -105,26 +156,48 @@ function add(p: number[], q: number[]): LatticePoint {
 function latticePieces(family: 'tet' | 'hex' | 'wedge', n: number, nk: number): { type: number; at: LatticePoint[] }[] {
   const out: { type: number; at: LatticePoint[] }[] = [];
   if (family === 'hex') {
-    for (let k = 0; k < n; k++) for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) {
-      const q = [[i, j, k], [i + 1, j, k], [i + 1, j + 1, k], [i, j + 1, k]] as LatticePoint[];
-      out.push({ type: 12, at: [...q, ...q.map((p) => add(p, [0, 0, 1]))] });
-    }
+    for (let k = 0; k < n; k++)
+      for (let j = 0; j < n; j++)
+        for (let i = 0; i < n; i++) {
+          const q = [
+            [i, j, k],
+            [i + 1, j, k],
+            [i + 1, j + 1, k],
+            [i, j + 1, k],
+          ] as LatticePoint[];
+          out.push({ type: 12, at: [...q, ...q.map((p) => add(p, [0, 0, 1]))] });
+        }
   } else if (family === 'wedge') {
-    for (let k = 0; k < nk; k++) for (let j = 0; j < n; j++) for (let i = 0; i + j < n; i++) {
-      const tris = [[[i, j, k], [i + 1, j, k], [i, j + 1, k]]];
-      if (i + j < n - 1) tris.push([[i + 1, j, k], [i + 1, j + 1, k], [i, j + 1, k]]);
-      for (const t of tris as LatticePoint[][]) out.push({ type: 13, at: [...t, ...t.map((p) => add(p, [0, 0, 1]))] });
-    }
+    for (let k = 0; k < nk; k++)
+      for (let j = 0; j < n; j++)
+        for (let i = 0; i + j < n; i++) {
+          const tris = [
+            [
+              [i, j, k],
+              [i + 1, j, k],
+              [i, j + 1, k],
+            ],
+          ];
+          if (i + j < n - 1)
+            tris.push([
+              [i + 1, j, k],
+              [i + 1, j + 1, k],
+              [i, j + 1, k],
+            ]);
+          for (const t of tris as LatticePoint[][]) out.push({ type: 13, at: [...t, ...t.map((p) => add(p, [0, 0, 1]))] });
+        }
   } else {
-    for (let k = 0; k < n; k++) for (let j = 0; j + k < n; j++) for (let i = 0; i + j + k < n; i++) {
-      const o = [i, j, k];
-      out.push({ type: 10, at: UPRIGHT.map((d) => add(o, d)) });
-      if (i + j + k < n - 1) {
-        const oct = OCTAHEDRON.map((d) => add(o, d));
-        for (const t of OCTAHEDRON_TETS) out.push({ type: 10, at: t.map((x) => oct[x]) });
-      }
-      if (i + j + k < n - 2) out.push({ type: 10, at: INVERTED.map((d) => add(o, d)) });
-    }
+    for (let k = 0; k < n; k++)
+      for (let j = 0; j + k < n; j++)
+        for (let i = 0; i + j + k < n; i++) {
+          const o = [i, j, k];
+          out.push({ type: 10, at: UPRIGHT.map((d) => add(o, d)) });
+          if (i + j + k < n - 1) {
+            const oct = OCTAHEDRON.map((d) => add(o, d));
+            for (const t of OCTAHEDRON_TETS) out.push({ type: 10, at: t.map((x) => oct[x]) });
+          }
+          if (i + j + k < n - 2) out.push({ type: 10, at: INVERTED.map((d) => add(o, d)) });
+        }
   }
   return out;
 }
@@ -132,14 +205,19 @@ function latticePieces(family: 'tet' | 'hex' | 'wedge', n: number, nk: number): 
 /** The 8-node serendipity value at the centre of a quad of the lattice: corners -1/4, mid-edges 1/2. */
 function quadCentre(p: LatticePoint, u: number[], w: number[]): [LatticePoint, number][] {
   const out: [LatticePoint, number][] = [];
-  for (const a of [-1, 0, 1]) for (const b of [-1, 0, 1]) {
-    if (a === 0 && b === 0) continue;
-    out.push([[p[0] + a * u[0] + b * w[0], p[1] + a * u[1] + b * w[1], p[2] + a * u[2] + b * w[2]], a && b ? -0.25 : 0.5]);
-  }
+  for (const a of [-1, 0, 1])
+    for (const b of [-1, 0, 1]) {
+      if (a === 0 && b === 0) continue;
+      out.push([[p[0] + a * u[0] + b * w[0], p[1] + a * u[1] + b * w[1], p[2] + a * u[2] + b * w[2]], a && b ? -0.25 : 0.5]);
+    }
   return out;
 }
 
-const AXES = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+const AXES = [
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+];
 
 /**
  * Weights of a lattice point the file does not give, as the cell's own shape functions give
@@ -157,10 +235,12 @@ function derivedWeights(type: number, p: LatticePoint, n: number): [LatticePoint
   if (normal !== undefined) return quadCentre(p, AXES[(normal + 1) % 3], AXES[(normal + 2) % 3]);
   if (type === 33) return quadCentre(p, AXES[0], AXES[1]);
   const out: [LatticePoint, number][] = [];
-  for (let k = 0; k <= 2; k++) for (let j = 0; j <= 2; j++) for (let i = 0; i <= 2; i++) {
-    const odd = (i & 1) + (j & 1) + (k & 1);
-    if (odd < 2) out.push([[i, j, k], odd ? 0.25 : -0.25]);
-  }
+  for (let k = 0; k <= 2; k++)
+    for (let j = 0; j <= 2; j++)
+      for (let i = 0; i <= 2; i++) {
+        const odd = (i & 1) + (j & 1) + (k & 1);
+        if (odd < 2) out.push([[i, j, k], odd ? 0.25 : -0.25]);
+      }
   return out;
 }
 
@@ -172,13 +252,40 @@ function derivedWeights(type: number, p: LatticePoint, n: number): [LatticePoint
  * faces 0-1-4, 1-2-4, 2-3-4, 3-0-4 and 18 at its centroid.
  */
 const PYRAMID_REFERENCE: number[][] = [
-  [0, 0, 0], [2, 0, 0], [2, 2, 0], [0, 2, 0], [1, 1, 2],
-  [1, 0, 0], [2, 1, 0], [1, 2, 0], [0, 1, 0], [0.5, 0.5, 1], [1.5, 0.5, 1], [1.5, 1.5, 1], [0.5, 1.5, 1], [1, 1, 0],
-  [1, 1 / 3, 2 / 3], [5 / 3, 1, 2 / 3], [1, 5 / 3, 2 / 3], [1 / 3, 1, 2 / 3], [1, 1, 0.5],
+  [0, 0, 0],
+  [2, 0, 0],
+  [2, 2, 0],
+  [0, 2, 0],
+  [1, 1, 2],
+  [1, 0, 0],
+  [2, 1, 0],
+  [1, 2, 0],
+  [0, 1, 0],
+  [0.5, 0.5, 1],
+  [1.5, 0.5, 1],
+  [1.5, 1.5, 1],
+  [0.5, 1.5, 1],
+  [1, 1, 0],
+  [1, 1 / 3, 2 / 3],
+  [5 / 3, 1, 2 / 3],
+  [1, 5 / 3, 2 / 3],
+  [1 / 3, 1, 2 / 3],
+  [1, 1, 0.5],
 ];
-const PYRAMID_CORNERS_AND_TOP = [[0, 5, 13, 8, 9], [5, 1, 6, 13, 10], [13, 6, 2, 7, 11], [8, 13, 7, 3, 12], [9, 10, 11, 12, 4]];
+const PYRAMID_CORNERS_AND_TOP = [
+  [0, 5, 13, 8, 9],
+  [5, 1, 6, 13, 10],
+  [13, 6, 2, 7, 11],
+  [8, 13, 7, 3, 12],
+  [9, 10, 11, 12, 4],
+];
 /** The tetrahedra between the corner pyramids, each on the middle triangle of a side face. */
-const PYRAMID_SIDE_TETS = [[5, 13, 9, 10], [6, 13, 10, 11], [7, 13, 11, 12], [8, 13, 12, 9]];
+const PYRAMID_SIDE_TETS = [
+  [5, 13, 9, 10],
+  [6, 13, 10, 11],
+  [7, 13, 11, 12],
+  [8, 13, 12, 9],
+];
 const PYRAMID_PIECES = [...PYRAMID_CORNERS_AND_TOP, [9, 12, 11, 10, 13], ...PYRAMID_SIDE_TETS];
 /**
  * The 19-node pyramid uses its face and body nodes too: each side tetra fanned to the node of
@@ -187,9 +294,16 @@ const PYRAMID_PIECES = [...PYRAMID_CORNERS_AND_TOP, [9, 12, 11, 10, 13], ...PYRA
  */
 const TRIQUADRATIC_PYRAMID_PIECES = [
   ...PYRAMID_CORNERS_AND_TOP,
-  ...PYRAMID_SIDE_TETS.flatMap(([m, c, a, b], f) => [[m, b, 14 + f, c], [b, a, 14 + f, c], [a, m, 14 + f, c]]),
+  ...PYRAMID_SIDE_TETS.flatMap(([m, c, a, b], f) => [
+    [m, b, 14 + f, c],
+    [b, a, 14 + f, c],
+    [a, m, 14 + f, c],
+  ]),
   [9, 10, 11, 12, 18],
-  [13, 9, 10, 18], [13, 10, 11, 18], [13, 11, 12, 18], [13, 12, 9, 18],
+  [13, 9, 10, 18],
+  [13, 10, 11, 18],
+  [13, 11, 12, 18],
+  [13, 12, 9, 18],
 ];
 /**
  * VTK's 15-node Lagrange tetra: the 10 nodes of order 2, face nodes 10-13 (faces 0-1-2, 0-1-3,
@@ -198,11 +312,29 @@ const TRIQUADRATIC_PYRAMID_PIECES = [
  * each fanned to the body node: 24 tetras.
  */
 const TET15_REFERENCE: number[][] = [
-  [0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [0.5, 0, 0], [0.5, 0.5, 0], [0, 0.5, 0], [0, 0, 0.5], [0.5, 0, 0.5], [0, 0.5, 0.5],
-  [1 / 3, 1 / 3, 0], [1 / 3, 0, 1 / 3], [1 / 3, 1 / 3, 1 / 3], [0, 1 / 3, 1 / 3], [0.25, 0.25, 0.25],
+  [0, 0, 0],
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+  [0.5, 0, 0],
+  [0.5, 0.5, 0],
+  [0, 0.5, 0],
+  [0, 0, 0.5],
+  [0.5, 0, 0.5],
+  [0, 0.5, 0.5],
+  [1 / 3, 1 / 3, 0],
+  [1 / 3, 0, 1 / 3],
+  [1 / 3, 1 / 3, 1 / 3],
+  [0, 1 / 3, 1 / 3],
+  [0.25, 0.25, 0.25],
 ];
 /** Each face as its ring corner, mid-edge, corner, ... and its face node. */
-const TET15_FACES = [[[0, 4, 1, 5, 2, 6], 10], [[0, 4, 1, 8, 3, 7], 11], [[1, 5, 2, 9, 3, 8], 12], [[0, 6, 2, 9, 3, 7], 13]] as const;
+const TET15_FACES = [
+  [[0, 4, 1, 5, 2, 6], 10],
+  [[0, 4, 1, 8, 3, 7], 11],
+  [[1, 5, 2, 9, 3, 8], 12],
+  [[0, 6, 2, 9, 3, 7], 13],
+] as const;
 const TET15_PIECES = TET15_FACES.flatMap(([ring, face]) => ring.map((v, i) => [v, ring[(i + 1) % 6], face, 14]));
 
 /** vtkQuadraticPyramid's shape functions at the base centre: corners -1/4, base mid-edges 1/2. */
@@ -212,7 +344,13 @@ const PYRAMID_BASE_CENTRE = { ids: [0, 1, 2, 3, 5, 6, 7, 8], weights: [-0.25, -0
  * Pieces as local node lists, each turned positive on the reference positions `ref` (a positive
  * reference cell of volume `volume`), packed. Their volumes must add up to the cell's.
  */
-function pack(nodes: number, pieces: { type: number; v: number[] }[], ref: Vec[], volume: number, derived: Subdivision['derived']): Subdivision {
+function pack(
+  nodes: number,
+  pieces: { type: number; v: number[] }[],
+  ref: Vec[],
+  volume: number,
+  derived: Subdivision['derived'],
+): Subdivision {
   const types = new Uint8Array(pieces.length);
   const starts = new Uint32Array(pieces.length + 1);
   const verts: number[] = [];
@@ -230,7 +368,8 @@ function pack(nodes: number, pieces: { type: number; v: number[] }[], ref: Vec[]
     starts[i + 1] = verts.length;
     for (const x of v) if (x < nodes) used[x] = 1;
   });
-  if (Math.abs(total - volume) > 1e-9 * volume) throw new ZSweepError('INTERNAL', `subdivision of ${nodes}-node cells covers ${total} of ${volume}`);
+  if (Math.abs(total - volume) > 1e-9 * volume)
+    throw new ZSweepError('INTERNAL', `subdivision of ${nodes}-node cells covers ${total} of ${volume}`);
   const unused = nodes - used.reduce((x, y) => x + y, 0);
   return { nodes, types, starts, verts: Uint32Array.from(verts), derived, unused };
 }
@@ -243,10 +382,20 @@ function fileIndexOf(family: string, k: number, i: number): number {
 function buildSubdivision(type: number, h: HigherOrderType, k: number): Subdivision {
   if (h.family === 'pyramid') {
     const derived = type === 27 ? [PYRAMID_BASE_CENTRE] : [];
-    const pieces = (type === 27 ? PYRAMID_PIECES : TRIQUADRATIC_PYRAMID_PIECES).map((v) => ({ type: v.length === 5 ? 14 : 10, v: [...v] }));
+    const pieces = (type === 27 ? PYRAMID_PIECES : TRIQUADRATIC_PYRAMID_PIECES).map((v) => ({
+      type: v.length === 5 ? 14 : 10,
+      v: [...v],
+    }));
     return pack(k, pieces, PYRAMID_REFERENCE, 8 / 3, derived);
   }
-  if (h.family === 'tet' && k === 15) return pack(k, TET15_PIECES.map((v) => ({ type: 10, v: [...v] })), TET15_REFERENCE, 1 / 6, []);
+  if (h.family === 'tet' && k === 15)
+    return pack(
+      k,
+      TET15_PIECES.map((v) => ({ type: 10, v: [...v] })),
+      TET15_REFERENCE,
+      1 / 6,
+      [],
+    );
   const n = h.order ?? orderOf(h.family, k);
   const nk = h.orderK ?? n;
   const lattice = h.family === 'tet' ? tetNodes(n) : h.family === 'hex' ? hexNodes(n) : wedgeNodes(n, nk);
@@ -293,15 +442,21 @@ function subdivision(type: number, h: HigherOrderType, k: number): Subdivision {
 /** Point-count check of a higher-order cell: a fixed count, or one of a Lagrange order. */
 function checkNodes(c: number, t: number, h: HigherOrderType, k: number): void {
   if (h.nodes !== undefined) {
-    if (k !== h.nodes) invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; a ${cellTypeName(t)} has ${h.nodes}`);
+    if (k !== h.nodes)
+      invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; a ${cellTypeName(t)} has ${h.nodes}`);
     return;
   }
   const f = h.family as 'tet' | 'hex' | 'wedge';
   if (orderOf(f, k) === 0) {
     const counts = [1, 2, 3, 4].map((n) => lagrangeNodeCount(f, n)).join(', ');
-    invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids, which fits no order (orders 1, 2, 3, 4, ... have ${counts}, ...)`);
+    invalid(
+      `cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids, which fits no order (orders 1, 2, 3, 4, ... have ${counts}, ...)`,
+    );
   }
-  if (k > 65535) invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; zsweep subdivides cells of at most 65535 nodes`);
+  if (k > 65535)
+    invalid(
+      `cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; zsweep subdivides cells of at most 65535 nodes`,
+    );
 }
 
 // ---- the output ----
@@ -429,7 +584,10 @@ class Tally {
 
   lines(how: (t: number) => string): string[] {
     return [...this.byType].map(([t, e]) => {
-      const made = [...e.made].sort(([a], [b]) => a - b).map(([lt, n]) => `${n} ${cellTypeName(lt)}`).join(' + ');
+      const made = [...e.made]
+        .sort(([a], [b]) => a - b)
+        .map(([lt, n]) => `${n} ${cellTypeName(lt)}`)
+        .join(' + ');
       const note = e.unused ? ` (${e.unused} face and body nodes of each left unused)` : '';
       return `${e.cells} ${cellTypeName(t)} cells (VTK ${t}) ${how(t)} ${made}${note}`;
     });
@@ -460,7 +618,11 @@ function prismFaces(ids: ArrayLike<number>): number[][] {
 function fanToCentroid(faces: number[][], c: number, t: number, pts: Float64Array, out: Out): void {
   const ids = [...new Set(faces.flat())].sort((a, b) => a - b);
   const w = 1 / ids.length;
-  const centre = out.derivedPoint(ids, ids.map(() => w), ids.length);
+  const centre = out.derivedPoint(
+    ids,
+    ids.map(() => w),
+    ids.length,
+  );
   const cp = [0, 0, 0];
   for (const i of ids) for (let a = 0; a < 3; a++) cp[a] += w * pts[3 * i + a];
   const at = (i: number): Vec => (i === centre ? cp : pts.subarray(3 * i, 3 * i + 3));
@@ -506,7 +668,8 @@ export function toLinearCells(p: ParsedMesh, nFilePoints: number, mode: HigherOr
     }
     const linear = LINEAR_POINT_COUNT[t];
     if (linear !== undefined) {
-      if (k !== linear) invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; a ${cellTypeName(t)} has ${linear}`);
+      if (k !== linear)
+        invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; a ${cellTypeName(t)} has ${linear}`);
       out.cellAt(t, connectivity, s, k, c);
       continue;
     }
@@ -528,12 +691,16 @@ export function toLinearCells(p: ParsedMesh, nFilePoints: number, mode: HigherOr
       for (const j of VOXEL_TO_HEX) out.conn[out.nconn++] = connectivity[s + j];
       converted.add(t, out, before);
     } else if (PRISM_POINTS[t]) {
-      if (k !== PRISM_POINTS[t]) invalid(`cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; a ${cellTypeName(t)} has ${PRISM_POINTS[t]}`);
+      if (k !== PRISM_POINTS[t])
+        invalid(
+          `cell ${c} has VTK type ${t} (${cellTypeName(t)}) with ${k} point ids; a ${cellTypeName(t)} has ${PRISM_POINTS[t]}`,
+        );
       fanToCentroid(prismFaces(connectivity.subarray(s, s + k)), c, t, p.points, out);
       converted.add(t, out, before);
     } else if (t === 42) {
       const faces = p.polyhedra?.get(c);
-      if (!faces || faces.length < 4) invalid(`polyhedron cell ${c} has ${faces?.length ?? 0} faces; a polyhedron has at least 4`);
+      if (!faces || faces.length < 4)
+        invalid(`polyhedron cell ${c} has ${faces?.length ?? 0} faces; a polyhedron has at least 4`);
       fanToCentroid(faces, c, t, p.points, out);
       converted.add(t, out, before);
     } else if (LOWER_DIMENSIONAL.has(t)) {

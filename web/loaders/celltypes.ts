@@ -74,7 +74,12 @@ export function cellTypeName(t: number): string {
 }
 
 /** Plurals of the names' last words that do not take an s. */
-const IRREGULAR_PLURALS: Record<string, string> = { hexahedron: 'hexahedra', polyhedron: 'polyhedra', tetrahedron: 'tetrahedra', vertex: 'vertices' };
+const IRREGULAR_PLURALS: Record<string, string> = {
+  hexahedron: 'hexahedra',
+  polyhedron: 'polyhedra',
+  tetrahedron: 'tetrahedra',
+  vertex: 'vertices',
+};
 
 /** "1 tetra", "127 lines", "2 hexahedra": a count of cells of one type, for messages. */
 export function cellTypeCount(n: number, t: number): string {
@@ -154,14 +159,31 @@ function triangleNodes(v: LatticePoint[], n: number, out: LatticePoint[], interi
   }
   if (!interiorOnly) {
     out.push(...v);
-    for (const [a, b] of [[0, 1], [1, 2], [2, 0]]) for (let s = 1; s < n; s++) out.push(step(v[a], v[b], s, n));
+    for (const [a, b] of [
+      [0, 1],
+      [1, 2],
+      [2, 0],
+    ])
+      for (let s = 1; s < n; s++) out.push(step(v[a], v[b], s, n));
   }
   if (n >= 3) triangleNodes(inner(v, n), n - 3, out);
 }
 
-const TET_EDGES = [[0, 1], [1, 2], [2, 0], [0, 3], [1, 3], [2, 3]];
+const TET_EDGES = [
+  [0, 1],
+  [1, 2],
+  [2, 0],
+  [0, 3],
+  [1, 3],
+  [2, 3],
+];
 /** The corners of each face as VTK orders the face's own nodes (vtkHigherOrderTetra). */
-const TET_FACES = [[0, 1, 3], [2, 3, 1], [0, 3, 2], [0, 2, 1]];
+const TET_FACES = [
+  [0, 1, 3],
+  [2, 3, 1],
+  [0, 3, 2],
+  [0, 2, 1],
+];
 
 function tetNodesOf(v: LatticePoint[], n: number, out: LatticePoint[]): void {
   if (n === 0) {
@@ -170,20 +192,57 @@ function tetNodesOf(v: LatticePoint[], n: number, out: LatticePoint[]): void {
   }
   out.push(...v);
   for (const [a, b] of TET_EDGES) for (let s = 1; s < n; s++) out.push(step(v[a], v[b], s, n));
-  for (const f of TET_FACES) triangleNodes(f.map((i) => v[i]), n, out, true);
+  for (const f of TET_FACES)
+    triangleNodes(
+      f.map((i) => v[i]),
+      n,
+      out,
+      true,
+    );
   if (n >= 4) tetNodesOf(inner(v, n), n - 4, out);
 }
 
 /** VTK's node order of a Lagrange tetrahedron of order n (corners, edges, faces, interior). */
 export function tetNodes(n: number): LatticePoint[] {
   const out: LatticePoint[] = [];
-  tetNodesOf([[0, 0, 0], [n, 0, 0], [0, n, 0], [0, 0, n]], n, out);
+  tetNodesOf(
+    [
+      [0, 0, 0],
+      [n, 0, 0],
+      [0, n, 0],
+      [0, 0, n],
+    ],
+    n,
+    out,
+  );
   return out;
 }
 
-const HEX_CORNERS: LatticePoint[] = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
+const HEX_CORNERS: LatticePoint[] = [
+  [0, 0, 0],
+  [1, 0, 0],
+  [1, 1, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+  [1, 0, 1],
+  [1, 1, 1],
+  [0, 1, 1],
+];
 /** Edges run along the axes (vtkHigherOrderHexahedron), not around the faces. */
-const HEX_EDGES = [[0, 1], [1, 2], [3, 2], [0, 3], [4, 5], [5, 6], [7, 6], [4, 7], [0, 4], [1, 5], [2, 6], [3, 7]];
+const HEX_EDGES = [
+  [0, 1],
+  [1, 2],
+  [3, 2],
+  [0, 3],
+  [4, 5],
+  [5, 6],
+  [7, 6],
+  [4, 7],
+  [0, 4],
+  [1, 5],
+  [2, 6],
+  [3, 7],
+];
 
 /**
  * VTK's node order of a Lagrange hexahedron of order n (also the triquadratic hexahedron's,
@@ -193,7 +252,11 @@ export function hexNodes(n: number): LatticePoint[] {
   const c = HEX_CORNERS.map((p) => p.map((x) => x * n) as LatticePoint);
   const out: LatticePoint[] = [...c];
   for (const [a, b] of HEX_EDGES) for (let s = 1; s < n; s++) out.push(step(c[a], c[b], s, n));
-  for (const [axis, u, w] of [[0, 1, 2], [1, 0, 2], [2, 0, 1]]) {
+  for (const [axis, u, w] of [
+    [0, 1, 2],
+    [1, 0, 2],
+    [2, 0, 1],
+  ]) {
     for (const side of [0, n]) {
       for (let b = 1; b < n; b++) {
         for (let a = 1; a < n; a++) {
@@ -218,10 +281,18 @@ export function hexNodes(n: number): LatticePoint[] {
  * interiors run in rows (i first, then j), not as nested triangles.
  */
 export function wedgeNodes(n: number, nk = n): LatticePoint[] {
-  const tri = (k: number): LatticePoint[] => [[0, 0, k], [n, 0, k], [0, n, k]];
+  const tri = (k: number): LatticePoint[] => [
+    [0, 0, k],
+    [n, 0, k],
+    [0, n, k],
+  ];
   const [bottom, top] = [tri(0), tri(nk)];
   const out: LatticePoint[] = [...bottom, ...top];
-  const edges = [[0, 1], [1, 2], [2, 0]];
+  const edges = [
+    [0, 1],
+    [1, 2],
+    [2, 0],
+  ];
   for (const t of [bottom, top]) for (const [a, b] of edges) for (let s = 1; s < n; s++) out.push(step(t[a], t[b], s, n));
   for (let a = 0; a < 3; a++) for (let k = 1; k < nk; k++) out.push([bottom[a][0], bottom[a][1], k]);
   const rows = (k: number) => {
@@ -239,9 +310,6 @@ export function wedgeNodes(n: number, nk = n): LatticePoint[] {
 /** Checks that a cell type read as an integer fits the Uint8 cellTypes array. */
 export function checkCellTypeValue(cell: number, t: number): void {
   if (!Number.isInteger(t) || t < 0 || t > 255) {
-    throw new ZSweepError(
-      'UNSUPPORTED_FORMAT',
-      `cell ${cell} has VTK type ${t}, which is not a VTK cell type`,
-    );
+    throw new ZSweepError('UNSUPPORTED_FORMAT', `cell ${cell} has VTK type ${t}, which is not a VTK cell type`);
   }
 }

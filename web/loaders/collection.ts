@@ -40,7 +40,10 @@ export interface Part {
 
 /** Lists names for a message: at most 10, then how many more (of `total`). */
 function listNames(names: string[], total = names.length): string {
-  const head = names.slice(0, 10).map((n) => `'${n}'`).join(', ');
+  const head = names
+    .slice(0, 10)
+    .map((n) => `'${n}'`)
+    .join(', ');
   return total > 10 ? `${head} and ${total - 10} more` : head;
 }
 
@@ -66,7 +69,12 @@ export const NO_COMMON_ARRAY = 'no array is present in every ';
  * them (the first 10 such arrays; then one warning counts the rest); if `wanted` names one,
  * that is an INVALID_ARGUMENT error instead. Linear in the arrays listed.
  */
-export function commonArrays(parts: { name: string; arrays: ScalarArrayInfo[] }[], warnings: string[], wanted?: string, kind = 'parts'): ScalarArrayInfo[][] {
+export function commonArrays(
+  parts: { name: string; arrays: ScalarArrayInfo[] }[],
+  warnings: string[],
+  wanted?: string,
+  kind = 'parts',
+): ScalarArrayInfo[][] {
   // Per array: its infos and the (ascending) indices of the parts that have it.
   const byKey = new Map<string, { infos: ScalarArrayInfo[]; at: number[] }>();
   parts.forEach((p, i) => {
@@ -101,10 +109,14 @@ export function commonArrays(parts: { name: string; arrays: ScalarArrayInfo[] }[
     warnings.push(`the ${label} is left out: it ${why}`);
   }
   if (leftOut > MAX_LEFT_OUT_WARNINGS) {
-    warnings.push(`${leftOut - MAX_LEFT_OUT_WARNINGS} more arrays are left out: each is missing from some of the ${parts.length} parts or has different component counts`);
+    warnings.push(
+      `${leftOut - MAX_LEFT_OUT_WARNINGS} more arrays are left out: each is missing from some of the ${parts.length} parts or has different component counts`,
+    );
   }
   if (out.length === 0 && byKey.size > 0) {
-    warnings.push(`${NO_COMMON_ARRAY}${kind.replace(/s$/, '')} (${parts.length} ${kind}): the mesh renders with the constant scalar 0, so the transfer function shows its shape`);
+    warnings.push(
+      `${NO_COMMON_ARRAY}${kind.replace(/s$/, '')} (${parts.length} ${kind}): the mesh renders with the constant scalar 0, so the transfer function shows its shape`,
+    );
   }
   return out;
 }
@@ -133,7 +145,10 @@ function badPointId(m: ParsedMesh, name: string, c: number, i: number, pn: numbe
   const what = `cell ${c} of ${name} (${cellTypeName(m.cellTypes[c])})`;
   const j = i - m.offsets[c];
   if (v < 0) throw new ZSweepError('INVALID_MESH', `${what} has a negative point id ${v} at vertex ${j}`);
-  throw new ZSweepError('INVALID_MESH', `${what} refers to point ${v} at vertex ${j}, but ${name} has ${pn} points (ids 0..${pn - 1})`);
+  throw new ZSweepError(
+    'INVALID_MESH',
+    `${what} refers to point ${v} at vertex ${j}, but ${name} has ${pn} points (ids 0..${pn - 1})`,
+  );
 }
 
 /**
@@ -152,7 +167,10 @@ function checkExpansion(meshes: ParsedMesh[], kind: string): number {
   for (const m of meshes) n += leavesOf(m);
   // MAX_RELATED_FILES is read at call time: index.ts imports this module.
   if (n > MAX_RELATED_FILES) {
-    const what = n === meshes.length ? `names ${n} ${kind}` : `expands to ${n} parts (its ${meshes.length} ${kind} through the files they name, a file named several times counting each time)`;
+    const what =
+      n === meshes.length
+        ? `names ${n} ${kind}`
+        : `expands to ${n} parts (its ${meshes.length} ${kind} through the files they name, a file named several times counting each time)`;
     throw new ZSweepError('INVALID_MESH', `the file ${what}, more than zsweep merges (${MAX_RELATED_FILES})`);
   }
   return n;
@@ -160,7 +178,10 @@ function checkExpansion(meshes: ParsedMesh[], kind: string): number {
 
 /** Concatenates parts into one mesh: points and cells appended, point ids shifted by the points before. */
 export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'pieces' | 'blocks', wanted?: string): ParsedMesh {
-  const leaves = checkExpansion(parts.map((p) => p.mesh), kind);
+  const leaves = checkExpansion(
+    parts.map((p) => p.mesh),
+    kind,
+  );
   let np = 0;
   let nc = 0;
   let nconn = 0;
@@ -170,7 +191,10 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     nconn += mesh.connectivity.length;
   }
   if (Math.max(np * 24, nconn * 4) > MAX_ARRAY_BYTES) {
-    throw new ZSweepError('INVALID_MESH', `the ${parts.length} ${kind} hold ${np} points and ${nconn} point ids together, more than one mesh may take (${MAX_ARRAY_BYTES} bytes an array)`);
+    throw new ZSweepError(
+      'INVALID_MESH',
+      `the ${parts.length} ${kind} hold ${np} points and ${nconn} point ids together, more than one mesh may take (${MAX_ARRAY_BYTES} bytes an array)`,
+    );
   }
   const points = new Float64Array(np * 3);
   const offsets = new Uint32Array(nc + 1);
@@ -203,11 +227,17 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
         for (const f of faces) {
           for (const v of f) {
             if (!(Number.isInteger(v) && v >= 0 && v < pn)) {
-              throw new ZSweepError('INVALID_MESH', `polyhedron cell ${c} of ${name} has a face with point id ${v}, but ${name} has ${pn} points (ids 0..${pn - 1})`);
+              throw new ZSweepError(
+                'INVALID_MESH',
+                `polyhedron cell ${c} of ${name} has a face with point id ${v}, but ${name} has ${pn} points (ids 0..${pn - 1})`,
+              );
             }
           }
         }
-        polyhedra.set(co + c, faces.map((f) => f.map((v) => v + po)));
+        polyhedra.set(
+          co + c,
+          faces.map((f) => f.map((v) => v + po)),
+        );
       }
     }
     for (const w of m.warnings) warnings.push(`${name}: ${w}`);
@@ -267,9 +297,16 @@ function openDoc(bytes: Uint8Array, format: CollectionFormat): Doc {
   const label = format.toUpperCase();
   const { root } = parseXml(bytes, label);
   const type = format === 'vtm' || format === 'pvd' ? ROOT_TYPE[format] : PARALLEL[format].type;
-  if (root.name !== 'VTKFile') throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(bytes, root.start)}: the root element is <${root.name}>, expected <VTKFile>`);
+  if (root.name !== 'VTKFile')
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${label} line ${lineOf(bytes, root.start)}: the root element is <${root.name}>, expected <VTKFile>`,
+    );
   if (root.attrs.type !== type) {
-    throw new ZSweepError('UNSUPPORTED_FORMAT', `${label}: VTKFile type "${root.attrs.type ?? ''}" is not supported here; expected ${type}`);
+    throw new ZSweepError(
+      'UNSUPPORTED_FORMAT',
+      `${label}: VTKFile type "${root.attrs.type ?? ''}" is not supported here; expected ${type}`,
+    );
   }
   const top = root.children.find((c) => c.name === type);
   if (!top) throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(bytes, root.start)}: <VTKFile> has no <${type}>`);
@@ -331,13 +368,21 @@ function pvdSteps(d: Doc): PvdStep[] {
 function chosenStep(steps: PvdStep[], timeStep: number | undefined): number {
   const i = timeStep ?? 0;
   if (!(Number.isInteger(i) && i >= 0 && i < steps.length)) {
-    throw new ZSweepError('INVALID_ARGUMENT', `time step ${i} does not exist: the file has ${steps.length} (0..${steps.length - 1}, times ${steps[0].time} to ${steps[steps.length - 1].time})`);
+    throw new ZSweepError(
+      'INVALID_ARGUMENT',
+      `time step ${i} does not exist: the file has ${steps.length} (0..${steps.length - 1}, times ${steps[0].time} to ${steps[steps.length - 1].time})`,
+    );
   }
   return i;
 }
 
 /** The files the collection names directly, as written in it (for the time step chosen). */
-export function collectionReferences(bytes: Uint8Array, _key: string, format: CollectionFormat, opts: { timeStep?: number }): string[] {
+export function collectionReferences(
+  bytes: Uint8Array,
+  _key: string,
+  format: CollectionFormat,
+  opts: { timeStep?: number },
+): string[] {
   const d = openDoc(bytes, format);
   if (format === 'vtm') return vtmDataSets(d).flatMap((s) => (s.file ? [s.file] : []));
   if (format === 'pvd') {
@@ -369,14 +414,21 @@ function parseParallel(d: Doc, format: keyof typeof PARALLEL, open: (ref: string
   const meshes = sources.map((s) => ({ name: s.source, mesh: open(s.source) }));
   const want = PARALLEL[format].piece;
   for (const m of meshes) {
-    if (m.mesh.format !== want) throw new ZSweepError('PARSE_ERROR', `${d.label}: piece '${m.name}' is a .${m.mesh.format} file, but a .${format} names .${want} pieces`);
+    if (m.mesh.format !== want)
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${d.label}: piece '${m.name}' is a .${m.mesh.format} file, but a .${format} names .${want} pieces`,
+      );
   }
   if (want === 'vtu') {
     const merged = mergeParts(meshes, format, 'pieces', wanted);
     return withLeaves(leavesOf(merged), { ...merged, format });
   }
   // Structured pieces: one grid over the parallel file's WholeExtent.
-  const leaves = checkExpansion(meshes.map((m) => m.mesh), 'pieces');
+  const leaves = checkExpansion(
+    meshes.map((m) => m.mesh),
+    'pieces',
+  );
   const pieces: GridPiece[] = [];
   for (const m of meshes) {
     const g = gridOf(m.mesh)!;
@@ -386,7 +438,14 @@ function parseParallel(d: Doc, format: keyof typeof PARALLEL, open: (ref: string
   const g: GridFile = {
     format: want,
     whole: extentOf(d.top, 'WholeExtent', d.label, d.b),
-    ...(want === 'vti' ? { image: d.top.attrs.Origin !== undefined || d.top.attrs.Spacing !== undefined ? imageGeometry(d.top, d.label, d.b) : first.image } : {}),
+    ...(want === 'vti'
+      ? {
+          image:
+            d.top.attrs.Origin !== undefined || d.top.attrs.Spacing !== undefined
+              ? imageGeometry(d.top, d.label, d.b)
+              : first.image,
+        }
+      : {}),
     pieces,
   };
   const mesh = assembleGrid(g, d.label, wanted);
@@ -409,7 +468,10 @@ function parseVtm(d: Doc, open: (ref: string) => ParsedMesh, wanted?: string): P
     }
   }
   if (parts.length === 0) {
-    throw new ZSweepError('UNSUPPORTED_FORMAT', left.length ? `no block can be read: ${left.join('; ')}` : 'the multiblock file names no dataset file');
+    throw new ZSweepError(
+      'UNSUPPORTED_FORMAT',
+      left.length ? `no block can be read: ${left.join('; ')}` : 'the multiblock file names no dataset file',
+    );
   }
   const mesh = mergeParts(parts, 'vtm', 'blocks', wanted);
   mesh.warnings.push(...left);

@@ -92,7 +92,9 @@ export function checkGridSize(
   const n = dims[0] * dims[1] * dims[2];
   if (n > Math.min(MAX_GRID_POINTS, Math.max(MAX_EMPTY_GRID_POINTS, fileBytes * inflation))) {
     const data = inflation > 1 ? `, compressed at most ${inflation}:1,` : '';
-    fail(`${what} make ${n} points, more than the file's ${fileBytes} bytes${data} hold data for (a grid may have ${MAX_EMPTY_GRID_POINTS} points, or one per byte of its data)`);
+    fail(
+      `${what} make ${n} points, more than the file's ${fileBytes} bytes${data} hold data for (a grid may have ${MAX_EMPTY_GRID_POINTS} points, or one per byte of its data)`,
+    );
   }
   return n;
 }
@@ -106,7 +108,8 @@ export function checkGridSize(
 export function gridCells(dims: [number, number, number], voxels: boolean, what: string): GridCells {
   const [nx, ny, nz] = dims;
   for (const n of dims) {
-    if (!Number.isInteger(n) || n < 1) throw new ZSweepError('PARSE_ERROR', `${what}: dimensions ${dims.join(' x ')} are not positive integers`);
+    if (!Number.isInteger(n) || n < 1)
+      throw new ZSweepError('PARSE_ERROR', `${what}: dimensions ${dims.join(' x ')} are not positive integers`);
   }
   // Axes with more than one point layer; cells span those.
   const axes = [nx, ny, nz].map((n, a) => (n > 1 ? a : -1)).filter((a) => a >= 0);

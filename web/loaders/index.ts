@@ -142,7 +142,8 @@ function notReadBySignature(bytes: Uint8Array): keyof typeof NOT_READ | undefine
 
 function notReadByExtension(fileName: string): keyof typeof NOT_READ | undefined {
   const ext = /\.([^./\\]+)$/.exec(fileName)?.[1]?.toLowerCase() ?? '';
-  for (const [k, v] of Object.entries(NOT_READ)) if ((v.exts as readonly string[]).includes(ext)) return k as keyof typeof NOT_READ;
+  for (const [k, v] of Object.entries(NOT_READ))
+    if ((v.exts as readonly string[]).includes(ext)) return k as keyof typeof NOT_READ;
   return undefined;
 }
 
@@ -163,7 +164,8 @@ export function detectFormat(bytes: Uint8Array, fileName?: string): MeshFormat {
   if (startsWith(bytes, p, '# vtk DataFile')) return 'vtk';
   if (startsWith(bytes, p, '$MeshFormat')) return 'msh';
   while (p < bytes.length && (bytes[p] === 32 || bytes[p] === 9 || bytes[p] === 10 || bytes[p] === 13)) p++;
-  if (startsWith(bytes, p, '<?xml') || startsWith(bytes, p, '<VTKFile') || startsWith(bytes, p, '<Xdmf')) return sniffXmlType(bytes);
+  if (startsWith(bytes, p, '<?xml') || startsWith(bytes, p, '<VTKFile') || startsWith(bytes, p, '<Xdmf'))
+    return sniffXmlType(bytes);
   return 'toff';
 }
 
@@ -197,7 +199,13 @@ export function resolveRelative(fromFile: string, ref: string): string {
 
 /** The base name of a path or URL, the key of the main file itself. */
 export function baseName(path: string): string {
-  return path.replace(/\\/g, '/').replace(/[?#].*$/, '').split('/').pop() ?? path;
+  return (
+    path
+      .replace(/\\/g, '/')
+      .replace(/[?#].*$/, '')
+      .split('/')
+      .pop() ?? path
+  );
 }
 
 /** Errors already naming the file they come from, so that outer collections do not name theirs too. */
@@ -231,7 +239,13 @@ function openNamed(path: string, key: string, options: LoadMeshOptions, parsed: 
  * Parses one file (a collection parses the files it names, from options.related, through
  * `parsed`: the files parsed so far in this load).
  */
-export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat, options: LoadMeshOptions, parsed = new Map<string, ParsedMesh>()): ParsedMesh {
+export function parseMeshFile(
+  bytes: Uint8Array,
+  key: string,
+  format: MeshFormat,
+  options: LoadMeshOptions,
+  parsed = new Map<string, ParsedMesh>(),
+): ParsedMesh {
   if (bytes.length === 0) throw new ZSweepError('PARSE_ERROR', 'the file is empty');
   switch (format) {
     case 'toff':
@@ -260,20 +274,27 @@ export function parseMeshFile(bytes: Uint8Array, key: string, format: MeshFormat
     default:
       throw new ZSweepError(
         'INVALID_ARGUMENT',
-        `unknown mesh format '${String(format)}'; expected one of ${Object.keys(FORMATS).map((f) => `'${f}'`).join(', ')}`,
+        `unknown mesh format '${String(format)}'; expected one of ${Object.keys(FORMATS)
+          .map((f) => `'${f}'`)
+          .join(', ')}`,
       );
   }
 }
 
 function checkOptions(opts: LoadMeshOptions | null | undefined): LoadMeshOptions {
   if (opts === undefined || opts === null) return {};
-  if (typeof opts !== 'object') throw new ZSweepError('INVALID_ARGUMENT', `loadMesh options must be an object, not ${typeof opts}`);
-  if (opts.fileName !== undefined && typeof opts.fileName !== 'string') throw new ZSweepError('INVALID_ARGUMENT', 'loadMesh: fileName must be a string');
+  if (typeof opts !== 'object')
+    throw new ZSweepError('INVALID_ARGUMENT', `loadMesh options must be an object, not ${typeof opts}`);
+  if (opts.fileName !== undefined && typeof opts.fileName !== 'string')
+    throw new ZSweepError('INVALID_ARGUMENT', 'loadMesh: fileName must be a string');
   if (opts.timeStep !== undefined && !(Number.isInteger(opts.timeStep) && opts.timeStep >= 0)) {
     throw new ZSweepError('INVALID_ARGUMENT', `loadMesh: timeStep must be a non-negative integer, not ${String(opts.timeStep)}`);
   }
   if (opts.higherOrder !== undefined && opts.higherOrder !== 'subdivide' && opts.higherOrder !== 'corners') {
-    throw new ZSweepError('INVALID_ARGUMENT', `loadMesh: higherOrder must be 'subdivide' or 'corners', not ${JSON.stringify(opts.higherOrder)}`);
+    throw new ZSweepError(
+      'INVALID_ARGUMENT',
+      `loadMesh: higherOrder must be 'subdivide' or 'corners', not ${JSON.stringify(opts.higherOrder)}`,
+    );
   }
   return opts;
 }
@@ -290,7 +311,8 @@ function named(e: unknown, fileName: string | undefined): unknown {
  */
 function withoutContradiction(m: MeshData): MeshData {
   const w = m.report.warnings;
-  if (w.some((x) => x.startsWith(NO_COMMON_ARRAY))) m.report.warnings = w.filter((x) => !x.startsWith('the file has no data array'));
+  if (w.some((x) => x.startsWith(NO_COMMON_ARRAY)))
+    m.report.warnings = w.filter((x) => !x.startsWith('the file has no data array'));
   return m;
 }
 

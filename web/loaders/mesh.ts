@@ -10,15 +10,7 @@ import { LOWER_DIMENSIONAL, toLinearCells } from './cells';
 import type { LinearCells } from './cells';
 import { computeScalars } from './scalars';
 
-export type NumArray =
-  | Float32Array
-  | Float64Array
-  | Int8Array
-  | Uint8Array
-  | Int16Array
-  | Uint16Array
-  | Int32Array
-  | Uint32Array;
+export type NumArray = Float32Array | Float64Array | Int8Array | Uint8Array | Int16Array | Uint16Array | Int32Array | Uint32Array;
 
 /**
  * A data array of the file, decoded only when it is chosen: `components` values per tuple,
@@ -141,7 +133,9 @@ function checkStructure(p: ParsedMesh, nFilePoints: number): void {
       for (const f of faces) {
         for (const v of f) {
           if (!(v >= 0 && v < nFilePoints && Number.isInteger(v))) {
-            invalid(`polyhedron cell ${c} has a face with point id ${v}, but the mesh has ${nFilePoints} points (ids 0..${nFilePoints - 1})`);
+            invalid(
+              `polyhedron cell ${c} has a face with point id ${v}, but the mesh has ${nFilePoints} points (ids 0..${nFilePoints - 1})`,
+            );
           }
         }
       }
@@ -265,7 +259,12 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
   }
 
   const byType = new Map(countTypes(lin.cellTypes));
-  const cellCounts = { tetra: byType.get(10) ?? 0, pyramid: byType.get(14) ?? 0, wedge: byType.get(13) ?? 0, hexahedron: byType.get(12) ?? 0 };
+  const cellCounts = {
+    tetra: byType.get(10) ?? 0,
+    pyramid: byType.get(14) ?? 0,
+    wedge: byType.get(13) ?? 0,
+    hexahedron: byType.get(12) ?? 0,
+  };
   const fileCellCounts: Record<string, number> = {};
   for (const [t, n] of countTypes(p.cellTypes)) fileCellCounts[cellTypeName(t)] = n;
 
@@ -312,7 +311,8 @@ function describeCellTypes(types: Uint8Array): string {
 /** Hidden cells that are not lower-dimensional: what a file whose every cell is hidden had. */
 function hidden3DCells(p: ParsedMesh): number {
   let n = 0;
-  if (p.hiddenCells) for (let c = 0; c < p.cellTypes.length; c++) if (p.hiddenCells[c] && !LOWER_DIMENSIONAL.has(p.cellTypes[c])) n++;
+  if (p.hiddenCells)
+    for (let c = 0; c < p.cellTypes.length; c++) if (p.hiddenCells[c] && !LOWER_DIMENSIONAL.has(p.cellTypes[c])) n++;
   return n;
 }
 

@@ -87,9 +87,17 @@ function findChoice(choices: Choice[], wanted: string): Choice {
   // A plain name of an array that also has a cell twin: the point array; "NAME (point)" / "(cell)".
   const m = /^(.*) \((point|cell)\)$/.exec(wanted);
   const found =
-    choices.find((c) => c.array.name === wanted && c.array.association === 'point' && (componentsOf(c.array) === 1 || c.component === -1)) ??
+    choices.find(
+      (c) => c.array.name === wanted && c.array.association === 'point' && (componentsOf(c.array) === 1 || c.component === -1),
+    ) ??
     choices.find((c) => c.array.name === wanted && (componentsOf(c.array) === 1 || c.component === -1)) ??
-    (m ? choices.find((c) => c.label === m[1] || (c.array.name === m[1] && c.array.association === m[2] && (componentsOf(c.array) === 1 || c.component === -1))) : undefined);
+    (m
+      ? choices.find(
+          (c) =>
+            c.label === m[1] ||
+            (c.array.name === m[1] && c.array.association === m[2] && (componentsOf(c.array) === 1 || c.component === -1)),
+        )
+      : undefined);
   if (found) return found;
   const list = choices.length ? choices.map((c) => `'${c.label}'`).join(', ') : 'none (the file has no data arrays)';
   throw new ZSweepError('INVALID_ARGUMENT', `no scalar named '${wanted}' in this file; available: ${list}`);
@@ -98,7 +106,10 @@ function findChoice(choices: Choice[], wanted: string): Choice {
 /** One value per tuple: the component, or the magnitude. */
 function tupleValues(values: NumArray, ncomp: number, component: number, tuples: number, label: string): Float64Array {
   if (values.length !== tuples * ncomp) {
-    throw new ZSweepError('INVALID_MESH', `array '${label}' has ${values.length} values for ${tuples} tuples of ${ncomp} components`);
+    throw new ZSweepError(
+      'INVALID_MESH',
+      `array '${label}' has ${values.length} values for ${tuples} tuples of ${ncomp} components`,
+    );
   }
   const out = new Float64Array(tuples);
   if (component >= 0) {
@@ -139,7 +150,8 @@ export interface ScalarResult {
 function toFloat32(v: number, label: string, where: string): number {
   const f = Math.fround(v);
   if (!Number.isFinite(f)) {
-    if (Number.isFinite(v)) throw new ZSweepError('INVALID_MESH', `scalar '${label}' at ${where} is ${v}, outside the float32 range`);
+    if (Number.isFinite(v))
+      throw new ZSweepError('INVALID_MESH', `scalar '${label}' at ${where} is ${v}, outside the float32 range`);
     throw new ZSweepError('INVALID_MESH', `scalar '${label}' at ${where} is ${v}`);
   }
   return f;
@@ -154,7 +166,9 @@ export function computeScalars(arrays: ScalarArrayInfo[], wanted: string | undef
   const values = new Float32Array(ctx.npoints);
   const choice = wanted === undefined ? defaultChoice(choices) : findChoice(choices, wanted);
   if (!choice) {
-    warnings.push('the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape');
+    warnings.push(
+      'the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape',
+    );
     return { values, name: '', labels, arrays: report, warnings, conversions };
   }
   const { array, component, label } = choice;
@@ -197,7 +211,9 @@ export function computeScalars(arrays: ScalarArrayInfo[], wanted: string | undef
       }
     }
     for (let i = 0; i < ctx.npoints; i++) if (cnt[i] > 0) values[i] = toFloat32(sum[i] / cnt[i], label, `point ${i} (averaged)`);
-    conversions.push(`cell scalar '${label}' averaged to points (mean of the cells around each point, as ParaView's Cell Data to Point Data)`);
+    conversions.push(
+      `cell scalar '${label}' averaged to points (mean of the cells around each point, as ParaView's Cell Data to Point Data)`,
+    );
   }
   if (ctx.ranges) {
     for (let i = 0; i < arrays.length; i++) {

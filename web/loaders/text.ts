@@ -8,8 +8,7 @@
 import { ZSweepError } from '../core/errors';
 
 const POW10 = [
-  1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-  1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+  1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
 const SPACE = 32;
@@ -160,7 +159,8 @@ export class TextScanner {
     while (p < stop && b[p] !== eol) p++;
     let end = p;
     if (end > start && b[end - 1] === CR) end--;
-    if (end - start > MAX_LINE_LENGTH) this.fail(`a line of more than ${MAX_LINE_LENGTH} characters, where a text line was expected`);
+    if (end - start > MAX_LINE_LENGTH)
+      this.fail(`a line of more than ${MAX_LINE_LENGTH} characters, where a text line was expected`);
     if (p < n) {
       p++;
       this.line++;
@@ -178,7 +178,8 @@ export class TextScanner {
     let p = start;
     const stop = Math.min(n, start + MAX_TOKEN_LENGTH + 1);
     while (p < stop && !isSpaceByte(b[p])) p++;
-    if (p - start > MAX_TOKEN_LENGTH) this.fail(`a word of more than ${MAX_TOKEN_LENGTH} characters, where a keyword or value was expected`);
+    if (p - start > MAX_TOKEN_LENGTH)
+      this.fail(`a word of more than ${MAX_TOKEN_LENGTH} characters, where a keyword or value was expected`);
     this.pos = p;
     return latin1(b, start, p);
   }
@@ -259,7 +260,7 @@ export class TextScanner {
       // At most 9 letters ("infinity" and one more): a long run of letters is not read whole.
       let e = p;
       const stop = Math.min(n, p + 9);
-      while (e < stop && ((b[e] | 32) >= 97 && (b[e] | 32) <= 122)) e++;
+      while (e < stop && (b[e] | 32) >= 97 && (b[e] | 32) <= 122) e++;
       const word = latin1(b, p, e).toLowerCase();
       if ((e >= n || isSpaceByte(b[e])) && (word === 'nan' || word === 'inf' || word === 'infinity')) {
         this.pos = e;

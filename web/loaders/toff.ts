@@ -54,7 +54,10 @@ function checkCutShort(s: TextScanner, c: number, ncells: number): void {
   const last = s.b[s.b.length - 1];
   const endsLine = last === 10 || last === 13;
   if (!nextContentLine(s) && (c < ncells - 1 || !endsLine)) {
-    throw new ZSweepError('PARSE_ERROR', `TOFF: the file is truncated: ${c} of ${ncells} cells present (cell ${c}'s line is cut short)`);
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `TOFF: the file is truncated: ${c} of ${ncells} cells present (cell ${c}'s line is cut short)`,
+    );
   }
 }
 
@@ -76,7 +79,10 @@ export function parseToff(bytes: Uint8Array): ParsedMesh {
     k = lineNumbers(s, vals, 1, 'the cell count');
     ncells = vals[0];
   }
-  for (const [v, what] of [[npoints, 'point count'], [ncells, 'cell count']] as const) {
+  for (const [v, what] of [
+    [npoints, 'point count'],
+    [ncells, 'cell count'],
+  ] as const) {
     if (!Number.isInteger(v) || v < 0) {
       throw new ZSweepError('PARSE_ERROR', `TOFF line ${headerLine}: the ${what} must be a non-negative integer, found ${v}`);
     }

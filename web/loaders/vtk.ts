@@ -79,7 +79,8 @@ function unknownKeyword(s: TextScanner, key: string, where: string): never {
  * the file is truncated, which is what it nearly always is.
  */
 function truncation(e: unknown, s: TextScanner): unknown {
-  if (!(e instanceof ZSweepError) || e.code !== 'PARSE_ERROR' || !s.atLastWord() || /truncated|end of file/.test(e.message)) return e;
+  if (!(e instanceof ZSweepError) || e.code !== 'PARSE_ERROR' || !s.atLastWord() || /truncated|end of file/.test(e.message))
+    return e;
   const at = e.message.indexOf(': ') + 2;
   return new ZSweepError(e.code, `${e.message.slice(0, at)}the file is truncated: ${e.message.slice(at)}`);
 }
@@ -118,12 +119,16 @@ class LegacyReader {
       if (type === 'string' || type === 'variant') return;
       const size = type === 'bit' ? Math.ceil(count / 8) : count * DTYPE_SIZE[type];
       if (size > s.remaining) {
-        s.fail(`${what}: ${count} ${type} values need ${size} bytes, but only ${s.remaining} bytes remain (truncated file or wrong count?)`);
+        s.fail(
+          `${what}: ${count} ${type} values need ${size} bytes, but only ${s.remaining} bytes remain (truncated file or wrong count?)`,
+        );
       }
     } else {
       if (type === 'string') s.restOfLine();
       if (count > 0 && count * 2 - 1 > s.remaining) {
-        s.fail(`${what}: ${count} values need at least ${count * 2 - 1} bytes of text, but only ${s.remaining} bytes remain (truncated file or wrong count?)`);
+        s.fail(
+          `${what}: ${count} values need at least ${count * 2 - 1} bytes of text, but only ${s.remaining} bytes remain (truncated file or wrong count?)`,
+        );
       }
     }
   }
@@ -152,7 +157,8 @@ class LegacyReader {
         return;
       }
       if (type === 'variant') {
-        for (let i = 0; i < 2 * count; i++) if (s.token() === '') s.fail(`${what}: the file ends after ${i >> 1} of ${count} values`);
+        for (let i = 0; i < 2 * count; i++)
+          if (s.token() === '') s.fail(`${what}: the file ends after ${i >> 1} of ${count} values`);
         return;
       }
       s.pos += type === 'bit' ? Math.ceil(count / 8) : count * DTYPE_SIZE[type];
@@ -204,7 +210,10 @@ class LegacyReader {
       return out;
     }
     const out = new Float64Array(count);
-    const name = what === 'POINTS' ? (i: number) => `coordinate ${'xyz'[i % 3]} of point ${Math.floor(i / 3)}` : (i: number) => `value ${i} of ${count} of ${what}`;
+    const name =
+      what === 'POINTS'
+        ? (i: number) => `coordinate ${'xyz'[i % 3]} of point ${Math.floor(i / 3)}`
+        : (i: number) => `value ${i} of ${count} of ${what}`;
     for (let i = 0; i < count; i++) out[i] = s.number(name(i));
     return out;
   }
@@ -321,7 +330,10 @@ function readHeader(s: TextScanner): { reader: LegacyReader; dataset: Dataset; w
   const first = s.restOfLine();
   const m = /^# vtk DataFile Version\s+([0-9]+(?:\.[0-9]+)?)/i.exec(first);
   if (!m) {
-    throw new ZSweepError('PARSE_ERROR', `VTK line 1: not a legacy VTK file: expected "# vtk DataFile Version x.x", found ${showToken(first)}`);
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `VTK line 1: not a legacy VTK file: expected "# vtk DataFile Version x.x", found ${showToken(first)}`,
+    );
   }
   const warnings: string[] = [];
   if (Number(m[1]) > 5.1) warnings.push(`VTK file version ${m[1]} is newer than 5.1; read as 5.1`);
@@ -378,7 +390,8 @@ function geometryKeyword(k: string, dataset: Dataset, g: Geometry, r: LegacyRead
   }
   if (k === 'POINTS' && (dataset === 'UNSTRUCTURED_GRID' || dataset === 'STRUCTURED_GRID')) {
     const n = s.count('the point count');
-    if (g.dims && n !== gridPointCount(g.dims)) s.fail(`POINTS has ${n} points, but DIMENSIONS ${g.dims.join(' x ')} make ${gridPointCount(g.dims)}`);
+    if (g.dims && n !== gridPointCount(g.dims))
+      s.fail(`POINTS has ${n} points, but DIMENSIONS ${g.dims.join(' x ')} make ${gridPointCount(g.dims)}`);
     g.points = r.points(r.type(s.token(), 'POINTS'), n * 3, 'POINTS');
     r.metadata();
     return true;
@@ -443,7 +456,10 @@ function readCells(r: LegacyReader, g: Geometry): void {
  * CONNECTIVITY alike (what vtkUnstructuredGridWriter 9.x writes). The faces go to `polyhedra`;
  * the cell's connectivity becomes its distinct points, in first-use order.
  */
-function splitPolyhedra(g: Required<Pick<Geometry, 'offsets' | 'connectivity' | 'cellTypes'>> & { badId?: BadId }, fail: (m: string) => never) {
+function splitPolyhedra(
+  g: Required<Pick<Geometry, 'offsets' | 'connectivity' | 'cellTypes'>> & { badId?: BadId },
+  fail: (m: string) => never,
+) {
   const { offsets, connectivity: conn, cellTypes } = g;
   const polyhedra = new Map<number, number[][]>();
   const offOut = new Uint32Array(offsets.length);
@@ -463,13 +479,17 @@ function splitPolyhedra(g: Required<Pick<Geometry, 'offsets' | 'connectivity' | 
       continue;
     }
     const nFaces = idAt(s);
-    if (!(nFaces >= 4 && nFaces <= e - s - 1)) fail(`polyhedron cell ${c} declares ${nFaces} faces in a face stream of ${e - s} values`);
+    if (!(nFaces >= 4 && nFaces <= e - s - 1))
+      fail(`polyhedron cell ${c} declares ${nFaces} faces in a face stream of ${e - s} values`);
     const faces: number[][] = [];
     const seen = new Set<number>();
     let q = s + 1;
     for (let f = 0; f < nFaces; f++) {
       const k = q < e ? idAt(q) : -1;
-      if (!(k >= 3 && q + 1 + k <= e)) fail(`polyhedron cell ${c}: face ${f} of ${nFaces} declares ${k} points, but ${Math.max(e - q - 1, 0)} values of its face stream remain`);
+      if (!(k >= 3 && q + 1 + k <= e))
+        fail(
+          `polyhedron cell ${c}: face ${f} of ${nFaces} declares ${k} points, but ${Math.max(e - q - 1, 0)} values of its face stream remain`,
+        );
       const face: number[] = [];
       for (let j = q + 1; j <= q + k; j++) {
         const v = idAt(j);
@@ -518,7 +538,8 @@ function attribute(k: string, assoc: Assoc, n: number, r: LegacyReader, out: Sec
       let ncomp = 1;
       if (t.toUpperCase() !== 'LOOKUP_TABLE') {
         ncomp = Number(t);
-        if (!Number.isInteger(ncomp) || ncomp < 1 || ncomp > 4) r.unexpected(t, `SCALARS '${name}': expected a component count (1-4) or LOOKUP_TABLE`);
+        if (!Number.isInteger(ncomp) || ncomp < 1 || ncomp > 4)
+          r.unexpected(t, `SCALARS '${name}': expected a component count (1-4) or LOOKUP_TABLE`);
         t = s.token();
       }
       if (t.toUpperCase() !== 'LOOKUP_TABLE') r.unexpected(t, `SCALARS '${name}' must be followed by LOOKUP_TABLE`);
@@ -575,9 +596,19 @@ function attribute(k: string, assoc: Assoc, n: number, r: LegacyReader, out: Sec
 }
 
 /** A numeric array of `n` tuples: the ghost array, or a candidate scalar. */
-function keep(r: LegacyReader, out: Sections, a: { assoc: Assoc; name: string; type: DType; components: number; n: number; what: string }): void {
+function keep(
+  r: LegacyReader,
+  out: Sections,
+  a: { assoc: Assoc; name: string; type: DType; components: number; n: number; what: string },
+): void {
   if (a.name === GHOST_ARRAY && a.components === 1) out.ghost[a.assoc] = r.values(a.type, a.n, a.what);
-  else out.arrays.push({ name: a.name, association: a.assoc, ...(a.components > 1 ? { components: a.components } : {}), read: r.values(a.type, a.n * a.components, a.what) });
+  else
+    out.arrays.push({
+      name: a.name,
+      association: a.assoc,
+      ...(a.components > 1 ? { components: a.components } : {}),
+      read: r.values(a.type, a.n * a.components, a.what),
+    });
 }
 
 function isNumeric(t: VtkType): t is DType {
@@ -602,7 +633,9 @@ function field(r: LegacyReader, assoc: Assoc | undefined, n: number, out: Sectio
       keep(r, out, { assoc, name, type, components: ncomp, n, what });
     } else {
       if (assoc && ntuples !== n) {
-        out.warnings.push(`FIELD array '${name}' has ${ntuples} tuples, not the ${n} of its ${assoc === 'point' ? 'POINT_DATA' : 'CELL_DATA'}; ignored`);
+        out.warnings.push(
+          `FIELD array '${name}' has ${ntuples} tuples, not the ${n} of its ${assoc === 'point' ? 'POINT_DATA' : 'CELL_DATA'}; ignored`,
+        );
       }
       r.skip(type, ncomp * ntuples, what);
     }
@@ -618,20 +651,26 @@ function structuredMesh(dataset: Dataset, g: Geometry, fail: (m: string) => neve
   // Sections may come in any order: DIMENSIONS after the coordinates is checked here.
   if (dataset === 'STRUCTURED_GRID') {
     if (!g.points) fail('DATASET STRUCTURED_GRID has no POINTS section (truncated?)');
-    if (g.points.length / 3 !== npts) fail(`POINTS has ${g.points.length / 3} points, but DIMENSIONS ${dims.join(' x ')} make ${npts}`);
+    if (g.points.length / 3 !== npts)
+      fail(`POINTS has ${g.points.length / 3} points, but DIMENSIONS ${dims.join(' x ')} make ${npts}`);
   }
   if (dataset === 'RECTILINEAR_GRID') {
     for (let i = 0; i < 3; i++) {
       const a = g.axes[i];
       if (!a) fail(`DATASET RECTILINEAR_GRID has no ${'XYZ'[i]}_COORDINATES section (truncated?)`);
-      if (a.length !== dims[i]) fail(`${'XYZ'[i]}_COORDINATES has ${a.length} values, but DIMENSIONS has ${dims[i]} in ${'xyz'[i]}`);
+      if (a.length !== dims[i])
+        fail(`${'XYZ'[i]}_COORDINATES has ${a.length} values, but DIMENSIONS has ${dims[i]} in ${'xyz'[i]}`);
     }
   }
   checkGridSize(dims, fileBytes, `DIMENSIONS ${dims.join(' x ')}`, fail);
   const voxels = dataset !== 'STRUCTURED_GRID';
   const cells = gridCells(dims, voxels, `DATASET ${dataset}`);
   const points =
-    dataset === 'STRUCTURED_POINTS' ? imagePoints(dims, g.origin, g.spacing) : dataset === 'RECTILINEAR_GRID' ? rectilinearPoints(g.axes[0]!, g.axes[1]!, g.axes[2]!) : g.points!;
+    dataset === 'STRUCTURED_POINTS'
+      ? imagePoints(dims, g.origin, g.spacing)
+      : dataset === 'RECTILINEAR_GRID'
+        ? rectilinearPoints(g.axes[0]!, g.axes[1]!, g.axes[2]!)
+        : g.points!;
   return { points, ...cells };
 }
 
@@ -669,7 +708,11 @@ function readSections(s: TextScanner): Sections & { r: LegacyReader; dataset: Da
       // Checked here too (not only at the end) so a wrong count fails before reading data.
       const have = section === 'point' ? nPoints() : nCells();
       if (have !== undefined && n !== have) {
-        s.fail(section === 'point' ? `POINT_DATA declares ${n} values, but POINTS has ${have} points` : `CELL_DATA declares ${n} values, but CELLS has ${have} cells`);
+        s.fail(
+          section === 'point'
+            ? `POINT_DATA declares ${n} values, but POINTS has ${have} points`
+            : `CELL_DATA declares ${n} values, but CELLS has ${have} cells`,
+        );
       }
       out.declared[section] = n;
       continue;
@@ -684,7 +727,11 @@ function readSections(s: TextScanner): Sections & { r: LegacyReader; dataset: Da
 }
 
 /** The mesh of what was read: cells and points of the dataset, counts cross-checked, hidden cells. */
-function datasetMesh(s: TextScanner, read: Sections & { r: LegacyReader; dataset: Dataset; g: Geometry }, fileBytes: number): ParsedMesh {
+function datasetMesh(
+  s: TextScanner,
+  read: Sections & { r: LegacyReader; dataset: Dataset; g: Geometry },
+  fileBytes: number,
+): ParsedMesh {
   const { r, dataset, g } = read;
   const fail = (m: string): never => s.fail(m);
   let mesh: Pick<ParsedMesh, 'points' | 'cellTypes' | 'offsets' | 'connectivity' | 'badId' | 'polyhedra'>;
@@ -694,14 +741,23 @@ function datasetMesh(s: TextScanner, read: Sections & { r: LegacyReader; dataset
     if (!g.points) s.fail('the file has no POINTS section (truncated?)');
     if (!g.offsets || !g.connectivity) s.fail('the file has no CELLS section (truncated?)');
     if (!g.cellTypes) s.fail('the file has no CELL_TYPES section (truncated?)');
-    if (g.cellTypes.length !== g.offsets.length - 1) s.fail(`CELL_TYPES lists ${g.cellTypes.length} cells, but CELLS has ${g.offsets.length - 1}`);
-    const poly = g.cellTypes.includes(42) ? splitPolyhedra({ offsets: g.offsets, connectivity: g.connectivity, cellTypes: g.cellTypes, badId: g.badId }, fail) : undefined;
-    mesh = { points: g.points, cellTypes: g.cellTypes, ...(poly ?? { offsets: g.offsets, connectivity: g.connectivity, badId: g.badId }) };
+    if (g.cellTypes.length !== g.offsets.length - 1)
+      s.fail(`CELL_TYPES lists ${g.cellTypes.length} cells, but CELLS has ${g.offsets.length - 1}`);
+    const poly = g.cellTypes.includes(42)
+      ? splitPolyhedra({ offsets: g.offsets, connectivity: g.connectivity, cellTypes: g.cellTypes, badId: g.badId }, fail)
+      : undefined;
+    mesh = {
+      points: g.points,
+      cellTypes: g.cellTypes,
+      ...(poly ?? { offsets: g.offsets, connectivity: g.connectivity, badId: g.badId }),
+    };
   }
   const npoints = mesh.points.length / 3;
   const ncells = mesh.cellTypes.length;
-  if (read.declared.point !== undefined && read.declared.point !== npoints) fail(`POINT_DATA declares ${read.declared.point} values, but POINTS has ${npoints} points`);
-  if (read.declared.cell !== undefined && read.declared.cell !== ncells) fail(`CELL_DATA declares ${read.declared.cell} values, but CELLS has ${ncells} cells`);
+  if (read.declared.point !== undefined && read.declared.point !== npoints)
+    fail(`POINT_DATA declares ${read.declared.point} values, but POINTS has ${npoints} points`);
+  if (read.declared.cell !== undefined && read.declared.cell !== ncells)
+    fail(`CELL_DATA declares ${read.declared.cell} values, but CELLS has ${ncells} cells`);
   const hiddenCells = hiddenGridCells(mesh, read.ghost.cell?.(), read.ghost.point?.());
   return {
     format: r.binary ? 'vtk-binary' : 'vtk-ascii',

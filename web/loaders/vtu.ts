@@ -68,7 +68,10 @@ class Base64Reader {
 
   read(count: number): Uint8Array {
     if (count > this.available()) {
-      throw new ZSweepError('PARSE_ERROR', `${this.label} ${this.what()}: needs ${count} more bytes, but the base64 text holds at most ${this.available()} (truncated or wrong count?)`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${this.label} ${this.what()}: needs ${count} more bytes, but the base64 text holds at most ${this.available()} (truncated or wrong count?)`,
+      );
     }
     const out = new Uint8Array(count);
     let w = 0;
@@ -126,7 +129,10 @@ class Base64Reader {
   }
 
   private bad(c: number, at: number): never {
-    throw new ZSweepError('PARSE_ERROR', `${this.label} line ${lineOf(this.b, at)}: ${this.what()}: invalid base64 character ${showToken(String.fromCharCode(c))}`);
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${this.label} line ${lineOf(this.b, at)}: ${this.what()}: invalid base64 character ${showToken(String.fromCharCode(c))}`,
+    );
   }
 }
 
@@ -187,7 +193,10 @@ class RawSource implements ByteSource {
   }
   read(count: number): Uint8Array {
     if (count > this.available()) {
-      throw new ZSweepError('PARSE_ERROR', `${this.label} ${this.what()}: needs ${count} more bytes of appended data, but only ${Math.max(0, this.available())} remain (truncated or wrong count?)`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${this.label} ${this.what()}: needs ${count} more bytes of appended data, but only ${Math.max(0, this.available())} remain (truncated or wrong count?)`,
+      );
     }
     const out = this.b.subarray(this.pos, this.pos + count);
     this.pos += count;
@@ -211,7 +220,10 @@ class VtuReader {
     const d = t === undefined ? undefined : TYPES[t];
     if (!d) {
       if (t === 'String' || t === 'Bit') {
-        throw new ZSweepError('UNSUPPORTED_FORMAT', `${this.f.label} line ${lineOf(this.f.b, el.start)}: ${this.describe(el)} of type ${t} cannot be read as numbers`);
+        throw new ZSweepError(
+          'UNSUPPORTED_FORMAT',
+          `${this.f.label} line ${lineOf(this.f.b, el.start)}: ${this.describe(el)} of type ${t} cannot be read as numbers`,
+        );
       }
       this.fail(el, `${this.describe(el)} has ${t === undefined ? 'no type' : `an unknown type '${t}'`}`);
     }
@@ -224,7 +236,8 @@ class VtuReader {
     const n = Number(c);
     if (!Number.isInteger(n) || n < 1) this.fail(el, `${this.describe(el)} has NumberOfComponents="${c}"`);
     // Each component becomes a scalar label: a corrupt count would make billions of them.
-    if (n > MAX_COMPONENTS) this.fail(el, `${this.describe(el)} has NumberOfComponents="${c}", more than zsweep reads (${MAX_COMPONENTS})`);
+    if (n > MAX_COMPONENTS)
+      this.fail(el, `${this.describe(el)} has NumberOfComponents="${c}", more than zsweep reads (${MAX_COMPONENTS})`);
     return n;
   }
 
@@ -237,7 +250,8 @@ class VtuReader {
     if (format === 'binary') {
       src = new Base64Reader(f.b, el.textStart, el.textEnd, what, f.label);
     } else {
-      if (f.appendedStart === undefined) this.fail(el, `${this.describe(el)} is format="appended" but the file has no <AppendedData>`);
+      if (f.appendedStart === undefined)
+        this.fail(el, `${this.describe(el)} is format="appended" but the file has no <AppendedData>`);
       const off = Number(el.attrs.offset);
       if (!Number.isInteger(off) || off < 0) this.fail(el, `${this.describe(el)} has a bad offset "${el.attrs.offset}"`);
       const at = f.appendedStart + off;
@@ -251,20 +265,30 @@ class VtuReader {
         }
         src = new Base64Reader(f.b, at, f.appendedEnd, what, f.label);
       } else {
-        throw new ZSweepError('UNSUPPORTED_FORMAT', `${f.label}: AppendedData encoding "${f.appendedEncoding}" is not supported (raw or base64)`);
+        throw new ZSweepError(
+          'UNSUPPORTED_FORMAT',
+          `${f.label}: AppendedData encoding "${f.appendedEncoding}" is not supported (raw or base64)`,
+        );
       }
     }
     const size = DTYPE_SIZE[type];
     const checkNeed = (count: number) => {
       const need = count * size;
       if (need > MAX_ARRAY_BYTES) {
-        throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: ${count} ${el.attrs.type} values need ${need} bytes, more than one array may take (${MAX_ARRAY_BYTES}, the WebAssembly memory limit)`);
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${f.label} ${what()}: ${count} ${el.attrs.type} values need ${need} bytes, more than one array may take (${MAX_ARRAY_BYTES}, the WebAssembly memory limit)`,
+        );
       }
       return need;
     };
     /** The count the header gives when the caller does not know it. */
     const countOf = (nbytes: number) => {
-      if (nbytes % size !== 0) throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: its header says ${nbytes} bytes, not a whole number of ${el.attrs.type} values`);
+      if (nbytes % size !== 0)
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${f.label} ${what()}: its header says ${nbytes} bytes, not a whole number of ${el.attrs.type} values`,
+        );
       return nbytes / size;
     };
     let count = wanted ?? 0;
@@ -275,7 +299,10 @@ class VtuReader {
       const nbytes = header(h, 0, f, 0, what);
       if (wanted === undefined) need = (count = countOf(nbytes)) * size;
       if (nbytes !== need) {
-        throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: its header says ${nbytes} bytes, but ${count} ${el.attrs.type} values need ${need}`);
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${f.label} ${what()}: its header says ${nbytes} bytes, but ${count} ${el.attrs.type} values need ${need}`,
+        );
       }
       return src.read(checkNeed(count));
     }
@@ -284,12 +311,18 @@ class VtuReader {
     const blockSize = header(h3, 0, f, 1, what);
     const lastSize = header(h3, 0, f, 2, what);
     if (nblocks * hs > src.available()) {
-      throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: its compression header lists ${nblocks} blocks, more than the data can hold`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${f.label} ${what()}: its compression header lists ${nblocks} blocks, more than the data can hold`,
+      );
     }
     const total = nblocks === 0 ? 0 : (nblocks - 1) * blockSize + (lastSize === 0 ? blockSize : lastSize);
     if (wanted === undefined && !(nblocks > 0 && lastSize > blockSize)) need = (count = countOf(total)) * size;
     if (total !== need || (nblocks > 0 && lastSize > blockSize)) {
-      throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: its compression header gives ${total} bytes (${nblocks} blocks of ${blockSize}, last ${lastSize}), but ${count} ${el.attrs.type} values need ${need}`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${f.label} ${what()}: its compression header gives ${total} bytes (${nblocks} blocks of ${blockSize}, last ${lastSize}), but ${count} ${el.attrs.type} values need ${need}`,
+      );
     }
     const hc = src.read(nblocks * hs);
     const csizes: number[] = [];
@@ -299,10 +332,16 @@ class VtuReader {
       csum += csizes[i];
     }
     if (csum > src.available()) {
-      throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: its ${nblocks} compressed blocks total ${csum} bytes, but only ${src.available()} remain (truncated?)`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${f.label} ${what()}: its ${nblocks} compressed blocks total ${csum} bytes, but only ${src.available()} remain (truncated?)`,
+      );
     }
     if (need > csum * MAX_ZLIB_RATIO + 64 * nblocks) {
-      throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: ${csum} compressed bytes cannot inflate to the ${need} bytes declared`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${f.label} ${what()}: ${csum} compressed bytes cannot inflate to the ${need} bytes declared`,
+      );
     }
     const out = new Uint8Array(checkNeed(count));
     const scratch = new Uint8Array(Math.min(blockSize, need) + 1); // one block: blockSize may exceed the data
@@ -314,10 +353,16 @@ class VtuReader {
       try {
         got = unzlibSync(block, { out: scratch });
       } catch (e) {
-        throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: zlib block ${i} of ${nblocks} is corrupt (${(e as Error).message})`);
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${f.label} ${what()}: zlib block ${i} of ${nblocks} is corrupt (${(e as Error).message})`,
+        );
       }
       if (got.length !== expect) {
-        throw new ZSweepError('PARSE_ERROR', `${f.label} ${what()}: zlib block ${i} of ${nblocks} inflates to ${got.length > blockSize ? `more than ${blockSize}` : got.length} bytes, expected ${expect}`);
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${f.label} ${what()}: zlib block ${i} of ${nblocks} inflates to ${got.length > blockSize ? `more than ${blockSize}` : got.length} bytes, expected ${expect}`,
+        );
       }
       out.set(got, w);
       w += expect;
@@ -335,7 +380,9 @@ class VtuReader {
       return Float64Array.from(all);
     }
     if (count > 0 && count * 2 - 1 > el.textEnd - el.textStart) {
-      s.fail(`${what}: ${count} values need at least ${count * 2 - 1} bytes of text, but the element holds ${el.textEnd - el.textStart} (wrong count?)`);
+      s.fail(
+        `${what}: ${count} values need at least ${count * 2 - 1} bytes of text, but the element holds ${el.textEnd - el.textStart} (wrong count?)`,
+      );
     }
     const out = new Float64Array(count);
     for (let i = 0; i < count; i++) out[i] = s.number(`value ${i} of ${count} of ${what}`);
@@ -346,9 +393,13 @@ class VtuReader {
 
   private format(el: XmlElement): string {
     const fmt = el.attrs.format ?? 'ascii';
-    if (fmt !== 'ascii' && fmt !== 'binary' && fmt !== 'appended') this.fail(el, `${this.describe(el)} has an unknown format "${fmt}"`);
+    if (fmt !== 'ascii' && fmt !== 'binary' && fmt !== 'appended')
+      this.fail(el, `${this.describe(el)} has an unknown format "${fmt}"`);
     if (fmt !== 'ascii' && this.f.compressor && !this.f.compressed) {
-      throw new ZSweepError('UNSUPPORTED_FORMAT', `${this.f.label}: compressor "${this.f.compressor}" is not supported; zsweep reads vtkZLibDataCompressor`);
+      throw new ZSweepError(
+        'UNSUPPORTED_FORMAT',
+        `${this.f.label}: compressor "${this.f.compressor}" is not supported; zsweep reads vtkZLibDataCompressor`,
+      );
     }
     return fmt;
   }
@@ -376,7 +427,8 @@ class VtuReader {
 
   ids(el: XmlElement, count: number): { ids: Uint32Array; bad?: BadId } {
     const type = this.dtype(el);
-    if (type === 'float32' || type === 'float64') this.fail(el, `${this.describe(el)} must have an integer type, not ${el.attrs.type}`);
+    if (type === 'float32' || type === 'float64')
+      this.fail(el, `${this.describe(el)} must have an integer type, not ${el.attrs.type}`);
     if (this.format(el) === 'ascii') {
       const v = this.asciiValues(el, count, this.describe(el));
       const ids = new Uint32Array(count);
@@ -403,10 +455,16 @@ function count(el: XmlElement, attr: string, f: FileInfo): number {
   const v = el.attrs[attr];
   const n = v === undefined || v.trim() === '' ? NaN : Number(v); // Number('') is 0
   if (!Number.isInteger(n) || n < 0) {
-    throw new ZSweepError('PARSE_ERROR', `${f.label} line ${lineOf(f.b, el.start)}: <${el.name}> needs a non-negative integer ${attr}, found ${v === undefined ? 'none' : `"${v}"`}`);
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${f.label} line ${lineOf(f.b, el.start)}: <${el.name}> needs a non-negative integer ${attr}, found ${v === undefined ? 'none' : `"${v}"`}`,
+    );
   }
   if (n > 0xffffffff) {
-    throw new ZSweepError('PARSE_ERROR', `${f.label} line ${lineOf(f.b, el.start)}: ${attr}="${v}" is more than zsweep supports (2^32 - 1)`);
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${f.label} line ${lineOf(f.b, el.start)}: ${attr}="${v}" is more than zsweep supports (2^32 - 1)`,
+    );
   }
   return n;
 }
@@ -423,7 +481,10 @@ interface PieceData {
 /** The numeric PointData and CellData arrays of a piece (read on demand), ghost arrays apart. */
 function pieceData(piece: XmlElement, r: VtuReader, np: number, nc: number): PieceData {
   const out: PieceData = { arrays: [] };
-  for (const [tag, association, n] of [['PointData', 'point', np], ['CellData', 'cell', nc]] as const) {
+  for (const [tag, association, n] of [
+    ['PointData', 'point', np],
+    ['CellData', 'cell', nc],
+  ] as const) {
     const sec = child(piece, tag);
     if (!sec) continue;
     sec.children.forEach((el, i) => {
@@ -455,17 +516,24 @@ function openVtkXml(bytes: Uint8Array, label: string, type: string): { f: FileIn
   const doc = parseXml(bytes, label);
   const root = doc.root;
   if (root.name !== 'VTKFile') {
-    throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(bytes, root.start)}: the root element is <${root.name}>, expected <VTKFile>`);
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${label} line ${lineOf(bytes, root.start)}: the root element is <${root.name}>, expected <VTKFile>`,
+    );
   }
   if (root.attrs.type !== type) {
-    throw new ZSweepError('UNSUPPORTED_FORMAT', `${label}: VTKFile type "${root.attrs.type ?? ''}" is not supported; expected ${type}`);
+    throw new ZSweepError(
+      'UNSUPPORTED_FORMAT',
+      `${label}: VTKFile type "${root.attrs.type ?? ''}" is not supported; expected ${type}`,
+    );
   }
   const order = root.attrs.byte_order ?? 'LittleEndian';
   if (order !== 'LittleEndian' && order !== 'BigEndian') {
     throw new ZSweepError('PARSE_ERROR', `${label}: unknown byte_order "${order}"`);
   }
   const ht = root.attrs.header_type ?? 'UInt32';
-  if (ht !== 'UInt32' && ht !== 'UInt64') throw new ZSweepError('UNSUPPORTED_FORMAT', `${label}: header_type "${ht}" is not supported (UInt32 or UInt64)`);
+  if (ht !== 'UInt32' && ht !== 'UInt64')
+    throw new ZSweepError('UNSUPPORTED_FORMAT', `${label}: header_type "${ht}" is not supported (UInt32 or UInt64)`);
   const compressor = root.attrs.compressor;
   const f: FileInfo = {
     b: bytes,
@@ -484,7 +552,8 @@ function openVtkXml(bytes: Uint8Array, label: string, type: string): { f: FileIn
 
 function pieces(grid: XmlElement, f: FileInfo): XmlElement[] {
   const els = grid.children.filter((c) => c.name === 'Piece');
-  if (els.length === 0) throw new ZSweepError('PARSE_ERROR', `${f.label} line ${lineOf(f.b, grid.start)}: <${grid.name}> has no <Piece>`);
+  if (els.length === 0)
+    throw new ZSweepError('PARSE_ERROR', `${f.label} line ${lineOf(f.b, grid.start)}: <${grid.name}> has no <Piece>`);
   return els;
 }
 
@@ -499,7 +568,10 @@ function ends(r: VtuReader, el: XmlElement, n: number | undefined, where: () => 
   if (n !== undefined && v.length === n + 1 && v[0] === 0) v = v.subarray(1);
   for (let i = 0; i < v.length; i++) {
     if (!Number.isInteger(v[i]) || v[i] < (i > 0 ? v[i - 1] : 0)) {
-      throw new ZSweepError('PARSE_ERROR', `${where()}: ${r.describe(el)} value ${i} (${v[i]}) is not an integer at least the previous one`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${where()}: ${r.describe(el)} value ${i} (${v[i]}) is not an integer at least the previous one`,
+      );
     }
   }
   return v;
@@ -511,7 +583,12 @@ function ends(r: VtuReader, el: XmlElement, n: number | undefined, where: () => 
  * stream [nfaces, n0, ids..., n1, ids...], faceoffsets the end of each cell's stream, -1 for
  * other cells).
  */
-function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes: Uint8Array, where: () => string): Map<number, number[][]> | undefined {
+function readPolyhedra(
+  cellsEl: XmlElement | undefined,
+  r: VtuReader,
+  cellTypes: Uint8Array,
+  where: () => string,
+): Map<number, number[][]> | undefined {
   const nc = cellTypes.length;
   const polyCells: number[] = [];
   for (let c = 0; c < nc; c++) if (cellTypes[c] === 42) polyCells.push(c);
@@ -522,18 +599,27 @@ function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes:
     const foffEl = cellArray(cellsEl, 'face_offsets', 'FaceOffsets');
     const p2fEl = cellArray(cellsEl, 'polyhedron_to_faces', 'PolyhedronToFaces');
     const poffEl = cellArray(cellsEl, 'polyhedron_offsets', 'PolyhedronOffsets');
-    if (!foffEl || !p2fEl || !poffEl) throw new ZSweepError('PARSE_ERROR', `${where()}: polyhedra need face_connectivity, face_offsets, polyhedron_to_faces and polyhedron_offsets`);
+    if (!foffEl || !p2fEl || !poffEl)
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${where()}: polyhedra need face_connectivity, face_offsets, polyhedron_to_faces and polyhedron_offsets`,
+      );
     const foff = ends(r, foffEl, undefined, where);
     const nfaces = foff.length;
     const conn = r.values(fconn, nfaces > 0 ? foff[nfaces - 1] : 0);
     const poff = ends(r, poffEl, undefined, where);
-    if (poff.length !== nc) throw new ZSweepError('PARSE_ERROR', `${where()}: ${r.describe(poffEl)} has ${poff.length} values for ${nc} cells`);
+    if (poff.length !== nc)
+      throw new ZSweepError('PARSE_ERROR', `${where()}: ${r.describe(poffEl)} has ${poff.length} values for ${nc} cells`);
     const p2f = r.values(p2fEl, nc > 0 ? poff[nc - 1] : 0);
     for (const c of polyCells) {
       const faces: number[][] = [];
       for (let k = c > 0 ? poff[c - 1] : 0; k < poff[c]; k++) {
         const fi = p2f[k];
-        if (!(Number.isInteger(fi) && fi >= 0 && fi < nfaces)) throw new ZSweepError('PARSE_ERROR', `${where()}: polyhedron cell ${c} names face ${fi}, but the file has ${nfaces} faces`);
+        if (!(Number.isInteger(fi) && fi >= 0 && fi < nfaces))
+          throw new ZSweepError(
+            'PARSE_ERROR',
+            `${where()}: polyhedron cell ${c} names face ${fi}, but the file has ${nfaces} faces`,
+          );
         faces.push(Array.from(conn.subarray(fi > 0 ? foff[fi - 1] : 0, foff[fi])));
       }
       out.set(c, faces);
@@ -542,14 +628,22 @@ function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes:
   }
   const facesEl = cellArray(cellsEl, 'faces');
   const offEl = cellArray(cellsEl, 'faceoffsets');
-  if (!facesEl || !offEl) throw new ZSweepError('PARSE_ERROR', `${where()}: the piece has polyhedron cells (VTK 42) but no face arrays (faces/faceoffsets or face_connectivity/...)`);
+  if (!facesEl || !offEl)
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${where()}: the piece has polyhedron cells (VTK 42) but no face arrays (faces/faceoffsets or face_connectivity/...)`,
+    );
   const offs = r.values(offEl, nc);
   const stream = r.values(facesEl, undefined);
   let start = 0;
   for (let c = 0; c < nc; c++) {
     const end = offs[c];
     if (end < 0) continue;
-    if (!(Number.isInteger(end) && end >= start && end <= stream.length)) throw new ZSweepError('PARSE_ERROR', `${where()}: faceoffsets value ${c} (${end}) is not between ${start} and the ${stream.length} values of faces`);
+    if (!(Number.isInteger(end) && end >= start && end <= stream.length))
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${where()}: faceoffsets value ${c} (${end}) is not between ${start} and the ${stream.length} values of faces`,
+      );
     if (cellTypes[c] === 42) {
       const faces: number[][] = [];
       let p = start;
@@ -560,12 +654,17 @@ function readPolyhedra(cellsEl: XmlElement | undefined, r: VtuReader, cellTypes:
         faces.push(Array.from(stream.subarray(p, p + n)));
         p += n;
       }
-      if (faces.length !== nf || p !== end) throw new ZSweepError('PARSE_ERROR', `${where()}: the face stream of polyhedron cell ${c} (faces ${start}..${end}) is malformed`);
+      if (faces.length !== nf || p !== end)
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${where()}: the face stream of polyhedron cell ${c} (faces ${start}..${end}) is malformed`,
+        );
       out.set(c, faces);
     }
     start = end;
   }
-  for (const c of polyCells) if (!out.has(c)) throw new ZSweepError('PARSE_ERROR', `${where()}: polyhedron cell ${c} has no faces (faceoffsets is -1)`);
+  for (const c of polyCells)
+    if (!out.has(c)) throw new ZSweepError('PARSE_ERROR', `${where()}: polyhedron cell ${c} has no faces (faceoffsets is -1)`);
   return out;
 }
 
@@ -577,7 +676,8 @@ function readPiece(piece: XmlElement, r: VtuReader, f: FileInfo): ParsedMesh {
   const pointsEl = child(piece, 'Points');
   const pa = pointsEl && child(pointsEl, 'DataArray');
   if (!pa) throw new ZSweepError('PARSE_ERROR', `${where(piece)}: <Piece> has no <Points> DataArray`);
-  if (r.components(pa) !== 3) throw new ZSweepError('PARSE_ERROR', `${where(pa)}: Points must have 3 components, found ${r.components(pa)}`);
+  if (r.components(pa) !== 3)
+    throw new ZSweepError('PARSE_ERROR', `${where(pa)}: Points must have 3 components, found ${r.components(pa)}`);
   const points = r.points(pa, np * 3);
 
   const cellsEl = child(piece, 'Cells');
@@ -591,14 +691,21 @@ function readPiece(piece: XmlElement, r: VtuReader, f: FileInfo): ParsedMesh {
   let polyhedra: Map<number, number[][]> | undefined;
   if (nc > 0 || connEl) {
     if (!connEl || !offEl || !typesEl) {
-      throw new ZSweepError('PARSE_ERROR', `${where(cellsEl ?? piece)}: <Cells> needs DataArrays named connectivity, offsets and types`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${where(cellsEl ?? piece)}: <Cells> needs DataArrays named connectivity, offsets and types`,
+      );
     }
     const off = r.ids(offEl, nc);
     if (off.bad) throw new ZSweepError('PARSE_ERROR', `${where(offEl)}: offsets value ${off.bad.position} is ${off.bad.value}`);
     offsets = new Uint32Array(nc + 1);
     offsets.set(off.ids, 1);
     for (let c = 0; c < nc; c++) {
-      if (offsets[c + 1] < offsets[c]) throw new ZSweepError('PARSE_ERROR', `${where(offEl)}: offsets decrease at cell ${c} (${offsets[c]} then ${offsets[c + 1]})`);
+      if (offsets[c + 1] < offsets[c])
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${where(offEl)}: offsets decrease at cell ${c} (${offsets[c]} then ${offsets[c + 1]})`,
+        );
     }
     const conn = r.ids(connEl, offsets[nc]);
     connectivity = conn.ids;
@@ -689,9 +796,16 @@ export function gridOf(mesh: ParsedMesh): GridFile | undefined {
 function numbers(el: XmlElement, attr: string, n: number, label: string, b: Uint8Array, fallback?: number[]): number[] {
   const v = el.attrs[attr];
   if (v === undefined && fallback) return fallback;
-  const parts = (v ?? '').trim().split(/\s+/).filter((s) => s !== '').map(Number);
+  const parts = (v ?? '')
+    .trim()
+    .split(/\s+/)
+    .filter((s) => s !== '')
+    .map(Number);
   if (parts.length !== n || parts.some((x) => !Number.isFinite(x))) {
-    throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(b, el.start)}: <${el.name}> needs ${attr} of ${n} numbers, found ${v === undefined ? 'none' : `"${v.length > 60 ? v.slice(0, 60) + '...' : v}"`}`);
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${label} line ${lineOf(b, el.start)}: <${el.name}> needs ${attr} of ${n} numbers, found ${v === undefined ? 'none' : `"${v.length > 60 ? v.slice(0, 60) + '...' : v}"`}`,
+    );
   }
   return parts;
 }
@@ -700,7 +814,10 @@ export function extentOf(el: XmlElement, attr: string, label: string, b: Uint8Ar
   const e = numbers(el, attr, 6, label, b);
   for (let a = 0; a < 3; a++) {
     if (!Number.isInteger(e[2 * a]) || !Number.isInteger(e[2 * a + 1]) || e[2 * a + 1] < e[2 * a]) {
-      throw new ZSweepError('PARSE_ERROR', `${label} line ${lineOf(b, el.start)}: ${attr} "${el.attrs[attr]}" is not an integer extent (x0 x1 y0 y1 z0 z1, each pair ascending)`);
+      throw new ZSweepError(
+        'PARSE_ERROR',
+        `${label} line ${lineOf(b, el.start)}: ${attr} "${el.attrs[attr]}" is not an integer extent (x0 x1 y0 y1 z0 z1, each pair ascending)`,
+      );
     }
   }
   return e as Extent;
@@ -732,7 +849,13 @@ function readGridPiece(el: XmlElement, format: StructuredFormat, r: VtuReader, f
   const dims = extentDims(extent);
   // Compressed arrays hold up to MAX_ZLIB_RATIO bytes a file byte; a piece without arrays holds none.
   const inflation = f.compressed && hasDataArray(el) ? MAX_ZLIB_RATIO : 1;
-  const np = checkGridSize(dims, f.b.length, `${f.label} line ${lineOf(f.b, el.start)}: Extent "${el.attrs.Extent}"`, undefined, inflation);
+  const np = checkGridSize(
+    dims,
+    f.b.length,
+    `${f.label} line ${lineOf(f.b, el.start)}: Extent "${el.attrs.Extent}"`,
+    undefined,
+    inflation,
+  );
   const cd = cellDims(dims);
   const nc = dims.some((n) => n > 1) ? cd[0] * cd[1] * cd[2] : 0;
   const piece: GridPiece = { name, extent, data: pieceData(el, r, np, nc) };
@@ -740,11 +863,13 @@ function readGridPiece(el: XmlElement, format: StructuredFormat, r: VtuReader, f
   if (format === 'vts') {
     const pa = child(el, 'Points') && child(child(el, 'Points')!, 'DataArray');
     if (!pa) throw new ZSweepError('PARSE_ERROR', `${where()}: <Piece> has no <Points> DataArray`);
-    if (r.components(pa) !== 3) throw new ZSweepError('PARSE_ERROR', `${where()}: Points must have 3 components, found ${r.components(pa)}`);
+    if (r.components(pa) !== 3)
+      throw new ZSweepError('PARSE_ERROR', `${where()}: Points must have 3 components, found ${r.components(pa)}`);
     piece.points = r.points(pa, np * 3);
   } else if (format === 'vtr') {
     const arrs = child(el, 'Coordinates')?.children.filter((c) => c.name === 'DataArray') ?? [];
-    if (arrs.length !== 3) throw new ZSweepError('PARSE_ERROR', `${where()}: <Coordinates> needs 3 DataArrays (x, y, z), found ${arrs.length}`);
+    if (arrs.length !== 3)
+      throw new ZSweepError('PARSE_ERROR', `${where()}: <Coordinates> needs 3 DataArrays (x, y, z), found ${arrs.length}`);
     piece.coords = [r.points(arrs[0], dims[0]), r.points(arrs[1], dims[1]), r.points(arrs[2], dims[2])];
   }
   return piece;
@@ -765,12 +890,21 @@ export function parseVtkXml(bytes: Uint8Array, format: StructuredFormat, opts: X
 }
 
 /** Copies piece-local tuples into the whole grid's array, tuple (i, j, k) by (i, j, k). */
-function scatter(out: NumArray, whole: [number, number, number], wholeStart: number[], v: NumArray, dims: [number, number, number], start: number[], ncomp: number): void {
+function scatter(
+  out: NumArray,
+  whole: [number, number, number],
+  wholeStart: number[],
+  v: NumArray,
+  dims: [number, number, number],
+  start: number[],
+  ncomp: number,
+): void {
   const [nx, ny, nz] = dims;
   for (let k = 0; k < nz; k++) {
     for (let j = 0; j < ny; j++) {
       const src = (j + ny * k) * nx;
-      const dst = start[0] - wholeStart[0] + whole[0] * (start[1] - wholeStart[1] + j + whole[1] * (start[2] - wholeStart[2] + k));
+      const dst =
+        start[0] - wholeStart[0] + whole[0] * (start[1] - wholeStart[1] + j + whole[1] * (start[2] - wholeStart[2] + k));
       for (let t = 0; t < nx * ncomp; t++) out[dst * ncomp + t] = v[src * ncomp + t];
     }
   }
@@ -784,19 +918,38 @@ export function assembleGrid(g: GridFile, label: string, wanted?: string): Parse
   // Each piece passed checkGridSize against its file; pieces that cover the whole extent hold
   // at least its points, so fewer is refused before the coverage mask is allocated.
   const inPieces = ps.reduce((n, p) => n + extentDims(p.extent).reduce((a, b) => a * b, 1), 0);
-  if (np > inPieces) throw new ZSweepError('PARSE_ERROR', `${label}: the pieces do not cover the WholeExtent ${whole.join(' ')} (${inPieces} points in pieces for ${np})`);
+  if (np > inPieces)
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${label}: the pieces do not cover the WholeExtent ${whole.join(' ')} (${inPieces} points in pieces for ${np})`,
+    );
   const covered = new Uint8Array(np);
   for (const p of ps) {
     for (let a = 0; a < 3; a++) {
       if (p.extent[2 * a] < whole[2 * a] || p.extent[2 * a + 1] > whole[2 * a + 1]) {
-        throw new ZSweepError('PARSE_ERROR', `${label}: ${p.name}'s Extent ${p.extent.join(' ')} lies outside the WholeExtent ${whole.join(' ')}`);
+        throw new ZSweepError(
+          'PARSE_ERROR',
+          `${label}: ${p.name}'s Extent ${p.extent.join(' ')} lies outside the WholeExtent ${whole.join(' ')}`,
+        );
       }
     }
     const d = extentDims(p.extent);
-    scatter(covered, wdims, [whole[0], whole[2], whole[4]], new Uint8Array(d[0] * d[1] * d[2]).fill(1), d, [p.extent[0], p.extent[2], p.extent[4]], 1);
+    scatter(
+      covered,
+      wdims,
+      [whole[0], whole[2], whole[4]],
+      new Uint8Array(d[0] * d[1] * d[2]).fill(1),
+      d,
+      [p.extent[0], p.extent[2], p.extent[4]],
+      1,
+    );
   }
   const missing = covered.indexOf(0);
-  if (missing >= 0) throw new ZSweepError('PARSE_ERROR', `${label}: the pieces do not cover the WholeExtent ${whole.join(' ')} (point ${missing} is in none)`);
+  if (missing >= 0)
+    throw new ZSweepError(
+      'PARSE_ERROR',
+      `${label}: the pieces do not cover the WholeExtent ${whole.join(' ')} (point ${missing} is in none)`,
+    );
 
   const start = [whole[0], whole[2], whole[4]];
   let points: Float64Array;
@@ -815,7 +968,8 @@ export function assembleGrid(g: GridFile, label: string, wanted?: string): Parse
     points = rectilinearPoints(axes[0], axes[1], axes[2]);
   } else {
     points = new Float64Array(np * 3);
-    for (const p of ps) scatter(points, wdims, start, p.points!, extentDims(p.extent), [p.extent[0], p.extent[2], p.extent[4]], 3);
+    for (const p of ps)
+      scatter(points, wdims, start, p.points!, extentDims(p.extent), [p.extent[0], p.extent[2], p.extent[4]], 3);
   }
   const cells = gridCells(wdims, g.format !== 'vts', label);
   const wcells = cellDims(wdims);
@@ -828,16 +982,39 @@ export function assembleGrid(g: GridFile, label: string, wanted?: string): Parse
       const read = reads[i];
       if (!read) return; // a piece without ghost array: nothing hidden there
       const d = extentDims(p.extent);
-      scatter(out, association === 'point' ? wdims : wcells, start, read(), association === 'point' ? d : cellDims(d), [p.extent[0], p.extent[2], p.extent[4]], ncomp);
+      scatter(
+        out,
+        association === 'point' ? wdims : wcells,
+        start,
+        read(),
+        association === 'point' ? d : cellDims(d),
+        [p.extent[0], p.extent[2], p.extent[4]],
+        ncomp,
+      );
     });
     return out;
   };
   const warnings: string[] = [];
-  const arrays = commonArrays(ps.map((p) => ({ name: p.name, arrays: p.data.arrays })), warnings, wanted).map((parts) => ({
+  const arrays = commonArrays(
+    ps.map((p) => ({ name: p.name, arrays: p.data.arrays })),
+    warnings,
+    wanted,
+  ).map((parts) => ({
     ...parts[0],
-    read: merged(parts.map((a) => a.read), parts[0].association, parts[0].components ?? 1),
+    read: merged(
+      parts.map((a) => a.read),
+      parts[0].association,
+      parts[0].components ?? 1,
+    ),
   }));
-  const ghost = (k: 'pointGhost' | 'cellGhost', assoc: 'point' | 'cell') => (ps.some((p) => p.data[k]) ? merged(ps.map((p) => p.data[k]), assoc, 1)() : undefined);
+  const ghost = (k: 'pointGhost' | 'cellGhost', assoc: 'point' | 'cell') =>
+    ps.some((p) => p.data[k])
+      ? merged(
+          ps.map((p) => p.data[k]),
+          assoc,
+          1,
+        )()
+      : undefined;
   const hiddenCells = hiddenGridCells(cells, ghost('cellGhost', 'cell'), ghost('pointGhost', 'point'));
   const mesh: ParsedMesh = {
     format: g.format,

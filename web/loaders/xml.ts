@@ -122,7 +122,9 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
     }
     // Text between p and lt belongs to the innermost open element.
     if (stack.length === 0) {
-      for (let i = p; i < lt; i++) if (!isWs(b[i]) && !(i < 3 && (b[i] === 0xef || b[i] === 0xbb || b[i] === 0xbf))) fail(`text outside the root element: ${showToken(latin1(b, i, Math.min(lt, i + 20)))}`, i);
+      for (let i = p; i < lt; i++)
+        if (!isWs(b[i]) && !(i < 3 && (b[i] === 0xef || b[i] === 0xbb || b[i] === 0xbf)))
+          fail(`text outside the root element: ${showToken(latin1(b, i, Math.min(lt, i + 20)))}`, i);
     }
     p = lt;
     if (startsAt('<?', p)) {
@@ -201,7 +203,8 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
       if (q >= n) fail(`unterminated value of attribute ${aname} in <${name}>`, v0);
       if (q - v0 > MAX_XML_VALUE) fail(`attribute ${aname} of <${name}> is ${q - v0} bytes long, more than ${MAX_XML_VALUE}`, v0);
       for (let i = v0; i < q; i++) {
-        if (b[i] < 32 && !isWs(b[i])) fail(`attribute ${aname} of <${name}> holds the control byte ${showToken(String.fromCharCode(b[i]))}`, i);
+        if (b[i] < 32 && !isWs(b[i]))
+          fail(`attribute ${aname} of <${name}> holds the control byte ${showToken(String.fromCharCode(b[i]))}`, i);
       }
       attrs[aname] = normalizeValue(decodeEntities(latin1(b, v0, q)));
       q++;
@@ -231,6 +234,10 @@ export function parseXml(b: Uint8Array, label = 'VTU'): XmlDocument {
     }
   }
   if (!root) fail('no XML element found', 0);
-  if (stack.length) fail(`the file ends inside <${stack[stack.length - 1].name}> (opened on line ${lineOf(b, stack[stack.length - 1].start)})`, n);
+  if (stack.length)
+    fail(
+      `the file ends inside <${stack[stack.length - 1].name}> (opened on line ${lineOf(b, stack[stack.length - 1].start)})`,
+      n,
+    );
   return { root: root!, appendedStart, appendedEncoding };
 }

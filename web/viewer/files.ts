@@ -6,7 +6,8 @@ import { COLLECTION_FORMATS, FORMATS, detectFormat } from '../loaders';
  *  server with a fallback page, such as Vite's, answers for a file it does not have). */
 export function responseProblem(res: Response): string | null {
   if (!res.ok) return `HTTP ${res.status}`;
-  if (/^text\/html\b/i.test(res.headers.get('content-type') ?? '')) return 'the server sent an HTML page, not a mesh file (is the path right?)';
+  if (/^text\/html\b/i.test(res.headers.get('content-type') ?? ''))
+    return 'the server sent an HTML page, not a mesh file (is the path right?)';
   return null;
 }
 

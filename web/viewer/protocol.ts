@@ -50,7 +50,7 @@ export type Phase = 'read' | 'parse' | 'preprocess' | 'render';
 
 export type ToWorker =
   | { type: 'init'; id: number; canvas?: OffscreenCanvas; wasmUrl?: string; options: CoreOptions }
-  | {
+  | ({
       type: 'load';
       id: number;
       /** The main file's bytes and name; without them the last file loaded is read again
@@ -64,7 +64,7 @@ export type ToWorker =
         files?: Map<string, Blob>;
         format?: MeshFormat;
       };
-    } & WorkerLoadOptions
+    } & WorkerLoadOptions)
   /** Back to the mesh shown before the last load (read again), when its camera or TF was refused. */
   | { type: 'revert'; id: number }
   | { type: 'tf'; id: number; tf: TransferFunctionJSON }

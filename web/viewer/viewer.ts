@@ -10,7 +10,16 @@ import { defaultTransferFunction } from './defaults';
 import { InteractionController } from './interaction';
 import { pathOfFile, relatedFiles, responseProblem } from './files';
 import type { MeshFormat } from '../loaders';
-import type { CoreOptions, FromWorker, LoadReport, Phase, RenderReply, SerializedError, ToWorker, WorkerLoadOptions } from './protocol';
+import type {
+  CoreOptions,
+  FromWorker,
+  LoadReport,
+  Phase,
+  RenderReply,
+  SerializedError,
+  ToWorker,
+  WorkerLoadOptions,
+} from './protocol';
 
 export type { LoadReport, Phase } from './protocol';
 
@@ -191,7 +200,10 @@ export class Viewer extends EventTarget {
       this.ctx = canvas.getContext('2d', { alpha: false });
     }
     const wasmUrl = options.wasmUrl === undefined ? undefined : String(options.wasmUrl);
-    this.ready = this.call({ type: 'init', id: 0, canvas: offscreen, wasmUrl, options: coreOptions }, offscreen ? [offscreen] : []);
+    this.ready = this.call(
+      { type: 'init', id: 0, canvas: offscreen, wasmUrl, options: coreOptions },
+      offscreen ? [offscreen] : [],
+    );
     // A failed start is reported once through 'error'; every later call rejects with it.
     this.ready.catch((err: ZSweepError) => {
       this.failure ??= err;
@@ -291,7 +303,9 @@ export class Viewer extends EventTarget {
 
   /** Loads in the worker, then gives the new mesh its camera and transfer function. */
   private async accept(msg: ToWorker & { type: 'load' }, transfer: Transferable[], opts: LoadOptions): Promise<LoadReport> {
-    const report = (await this.call(msg, transfer, (phase, fraction) => this.emit('progress', { phase, fraction }))) as LoadReport;
+    const report = (await this.call(msg, transfer, (phase, fraction) =>
+      this.emit('progress', { phase, fraction }),
+    )) as LoadReport;
     const before = { report: this.state.report, readOpts: this.readOpts, camera: this.state.camera };
     this.state.report = report;
     this.readOpts = { scalar: msg.scalar, higherOrder: msg.higherOrder, timeStep: report.mesh.timeStep ?? msg.timeStep };
@@ -307,7 +321,10 @@ export class Viewer extends EventTarget {
       // The worker holds the new mesh already: back to the one before, so that the viewer is
       // never half-loaded (a new mesh with the old camera, or one with no camera at all).
       // If even that fails (the file before cannot be read again), the viewer shows no mesh.
-      const back = await this.call({ type: 'revert', id: 0 }).then(() => before, () => ({ report: null, readOpts: {}, camera: null }));
+      const back = await this.call({ type: 'revert', id: 0 }).then(
+        () => before,
+        () => ({ report: null, readOpts: {}, camera: null }),
+      );
       this.state.report = back.report;
       this.readOpts = back.readOpts;
       if (back.camera && back.camera !== this.state.camera) await this.setCameraState(back.camera);
@@ -391,7 +408,11 @@ export class Viewer extends EventTarget {
       const img = this.lastFullImage;
       return new ImageData(img.data.slice(), img.width, img.height);
     }
-    const v = (await this.call({ type: 'pixels', id: 0 })) as { width: number; height: number; pixels: Uint8ClampedArray<ArrayBuffer> };
+    const v = (await this.call({ type: 'pixels', id: 0 })) as {
+      width: number;
+      height: number;
+      pixels: Uint8ClampedArray<ArrayBuffer>;
+    };
     return new ImageData(v.pixels, v.width, v.height);
   }
 
@@ -615,7 +636,10 @@ function filesMap(source: MeshSource, files: readonly File[] | ReadonlyMap<strin
   const list = files as readonly File[];
   // Files given with a URL or bytes are taken as relative to the main file's folder.
   const mainPath = typeof File !== 'undefined' && source instanceof File ? pathOfFile(source) : '';
-  return relatedFiles(mainPath, list.map((f) => ({ path: pathOfFile(f), file: f })));
+  return relatedFiles(
+    mainPath,
+    list.map((f) => ({ path: pathOfFile(f), file: f })),
+  );
 }
 
 function defaultName(source: unknown): string {
