@@ -439,9 +439,10 @@ describe('deep and wide collections (fix round)', () => {
     expect(Array.from(m.scalars)).toEqual(new Array(8).fill(0));
   });
 
-  it('blocks without any array keep the generic warning', () => {
+  it('blocks without any array keep the generic warning (and the same block twice is a mesh that cancels)', () => {
     const m = loadMesh(vtmOf(['a.vtu', 'a.vtu']), { fileName: 'none.vtm', related: new Map([['a.vtu', tetVtu(0, {})]]) });
     expect(m.report.warnings).toEqual([
+      expect.stringMatching(/^1 of 2 cells coincide with another cell through points of their own/),
       'the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape',
     ]);
   });

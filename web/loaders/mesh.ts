@@ -8,6 +8,7 @@ import type { MeshData, MeshLoadReport } from '../core/types';
 import { cellTypeCount, cellTypeName } from './celltypes';
 import { LOWER_DIMENSIONAL, toLinearCells } from './cells';
 import type { LinearCells } from './cells';
+import { coincidentCells } from './overlap';
 import { computeScalars } from './scalars';
 
 export type NumArray = Float32Array | Float64Array | Int8Array | Uint8Array | Int16Array | Uint16Array | Int32Array | Uint32Array;
@@ -226,6 +227,13 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
   const { points, map, used } = compactPoints(p.points, lin, mode === 'corners');
   const dropped = nFilePoints + (lin.derived.offsets.length - 1) - used;
   if (dropped > 0) conversions.push(`dropped ${dropped} points that no rendered cell uses; points renumbered in file order`);
+  const coincident = coincidentCells(points, lin.cellTypes, lin.connectivity);
+  if (coincident > 0) {
+    warnings.push(
+      `${coincident} of ${lin.cellTypes.length} cells coincide with another cell through points of their own (the same mesh written twice, ` +
+        'e.g. a parallel file whose every piece holds the whole mesh?): overlapping cells cancel, and the image shows less than the cells',
+    );
+  }
 
   const scalar = computeScalars(p.arrays, opts.scalar, {
     nFilePoints,
