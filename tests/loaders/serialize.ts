@@ -5,6 +5,7 @@
  * checks the loaders. They also generate the fixtures in tests/loaders/fixtures.
  */
 import { zlibSync } from 'fflate';
+import { DTYPE_SIZE } from '../../web/loaders/binary';
 
 export type NumType = 'int8' | 'uint8' | 'int16' | 'uint16' | 'int32' | 'uint32' | 'int64' | 'uint64' | 'float32' | 'float64';
 
@@ -36,18 +37,7 @@ export interface SerialMesh {
   fieldData?: NamedArray[];
 }
 
-const SIZE: Record<NumType, number> = {
-  int8: 1,
-  uint8: 1,
-  int16: 2,
-  uint16: 2,
-  int32: 4,
-  uint32: 4,
-  int64: 8,
-  uint64: 8,
-  float32: 4,
-  float64: 8,
-};
+const SIZE: Readonly<Record<NumType, number>> = DTYPE_SIZE;
 const LEGACY_NAME: Record<NumType, string> = {
   int8: 'char',
   uint8: 'unsigned_char',

@@ -13,7 +13,7 @@ import { ZSweepError } from '../core/errors';
 import { cellTypeName } from './celltypes';
 import { MAX_RELATED_FILES, resolveRelative } from './index';
 import type { NumArray, ParsedMesh, ScalarArrayInfo, TimeStepInfo } from './mesh';
-import { assembleGrid, extentOf, gridOf, imageGeometry, MAX_ARRAY_BYTES } from './vtu';
+import { assembleGrid, extentOf, gridOf, imageGeometry, MAX_ARRAY_BYTES, VTK_XML_TYPE } from './vtu';
 import type { GridFile, GridPiece } from './vtu';
 import { lineOf, parseXml } from './xml';
 import type { XmlElement } from './xml';
@@ -273,14 +273,12 @@ function withLeaves(n: number, m: ParsedMesh): ParsedMesh {
   return m;
 }
 
-const PARALLEL: Record<'pvtu' | 'pvti' | 'pvts' | 'pvtr', { type: string; piece: 'vtu' | 'vti' | 'vts' | 'vtr' }> = {
-  pvtu: { type: 'PUnstructuredGrid', piece: 'vtu' },
-  pvti: { type: 'PImageData', piece: 'vti' },
-  pvts: { type: 'PStructuredGrid', piece: 'vts' },
-  pvtr: { type: 'PRectilinearGrid', piece: 'vtr' },
+const PARALLEL: Record<'pvtu' | 'pvti' | 'pvts' | 'pvtr', { piece: 'vtu' | 'vti' | 'vts' | 'vtr' }> = {
+  pvtu: { piece: 'vtu' },
+  pvti: { piece: 'vti' },
+  pvts: { piece: 'vts' },
+  pvtr: { piece: 'vtr' },
 };
-
-const ROOT_TYPE: Record<'vtm' | 'pvd', string> = { vtm: 'vtkMultiBlockDataSet', pvd: 'Collection' };
 
 interface Doc {
   b: Uint8Array;
@@ -296,7 +294,7 @@ function fail(d: Doc, el: XmlElement, msg: string): never {
 function openDoc(bytes: Uint8Array, format: CollectionFormat): Doc {
   const label = format.toUpperCase();
   const { root } = parseXml(bytes, label);
-  const type = format === 'vtm' || format === 'pvd' ? ROOT_TYPE[format] : PARALLEL[format].type;
+  const type = VTK_XML_TYPE[format];
   if (root.name !== 'VTKFile')
     throw new ZSweepError(
       'PARSE_ERROR',

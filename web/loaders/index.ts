@@ -28,7 +28,7 @@ import { finalizeMesh } from './mesh';
 import type { FinalizeOptions, ParsedMesh } from './mesh';
 import { parseToff } from './toff';
 import { parseLegacyVtk } from './vtk';
-import { parseVtkXml, parseVtu } from './vtu';
+import { parseVtkXml, parseVtu, VTK_XML_TYPE } from './vtu';
 
 /** Every format, by the file extensions that select it. */
 export const FORMATS = {
@@ -93,19 +93,8 @@ function sniffXmlType(bytes: Uint8Array): MeshFormat {
   if (/<Xdmf[\s>/]/.test(head)) refuse('xdmf');
   const type = /<VTKFile[^>]*\btype\s*=\s*["']([A-Za-z]+)["']/.exec(head)?.[1];
   if (type === 'PolyData' || type === 'PPolyData') refuse('polydata');
-  const byType: Record<string, MeshFormat> = {
-    UnstructuredGrid: 'vtu',
-    ImageData: 'vti',
-    StructuredGrid: 'vts',
-    RectilinearGrid: 'vtr',
-    PUnstructuredGrid: 'pvtu',
-    PImageData: 'pvti',
-    PStructuredGrid: 'pvts',
-    PRectilinearGrid: 'pvtr',
-    vtkMultiBlockDataSet: 'vtm',
-    Collection: 'pvd',
-  };
-  return (type && byType[type]) || 'vtu';
+  const byType = Object.entries(VTK_XML_TYPE).find(([, t]) => t === type)?.[0] as MeshFormat | undefined;
+  return byType ?? 'vtu';
 }
 
 /**

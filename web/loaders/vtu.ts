@@ -741,7 +741,7 @@ export interface XmlParseOptions {
 }
 
 export function parseVtu(bytes: Uint8Array, opts: XmlParseOptions = {}): ParsedMesh {
-  const { f, r, grid } = openVtkXml(bytes, 'VTU', 'UnstructuredGrid');
+  const { f, r, grid } = openVtkXml(bytes, 'VTU', VTK_XML_TYPE.vtu);
   const els = pieces(grid, f);
   const parts = els.map((p, i) => ({ name: `piece ${i}`, mesh: readPiece(p, r, f) }));
   if (parts.length === 1) return parts[0].mesh;
@@ -754,10 +754,24 @@ type StructuredFormat = 'vti' | 'vts' | 'vtr';
 /** [x0, x1, y0, y1, z0, z1], inclusive point indices. */
 export type Extent = [number, number, number, number, number, number];
 
+/** The VTKFile type attribute of each VTK XML format: the one table the readers and detection use. */
+export const VTK_XML_TYPE = {
+  vtu: 'UnstructuredGrid',
+  vti: 'ImageData',
+  vts: 'StructuredGrid',
+  vtr: 'RectilinearGrid',
+  pvtu: 'PUnstructuredGrid',
+  pvti: 'PImageData',
+  pvts: 'PStructuredGrid',
+  pvtr: 'PRectilinearGrid',
+  vtm: 'vtkMultiBlockDataSet',
+  pvd: 'Collection',
+} as const;
+
 const STRUCTURED: Record<StructuredFormat, { type: string; label: string }> = {
-  vti: { type: 'ImageData', label: 'VTI' },
-  vts: { type: 'StructuredGrid', label: 'VTS' },
-  vtr: { type: 'RectilinearGrid', label: 'VTR' },
+  vti: { type: VTK_XML_TYPE.vti, label: 'VTI' },
+  vts: { type: VTK_XML_TYPE.vts, label: 'VTS' },
+  vtr: { type: VTK_XML_TYPE.vtr, label: 'VTR' },
 };
 
 /** One piece of a structured dataset: its extent and what it holds over it. */
