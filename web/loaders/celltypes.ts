@@ -1,4 +1,5 @@
 /** VTK cell type ids, names, and what zsweep accepts. */
+import { CELL_VERTEX_COUNT } from '../core/validate';
 import { ZSweepError } from '../core/errors';
 
 /** Names of VTK's cell types (vtkCellType.h), for error messages. */
@@ -312,4 +313,11 @@ export function checkCellTypeValue(cell: number, t: number): void {
   if (!Number.isInteger(t) || t < 0 || t > 255) {
     throw new ZSweepError('UNSUPPORTED_FORMAT', `cell ${cell} has VTK type ${t}, which is not a VTK cell type`);
   }
+}
+
+/** Start of each output cell's vertices in the connectivity (linear cells only). */
+export function vertexStarts(types: Uint8Array): Uint32Array {
+  const starts = new Uint32Array(types.length + 1);
+  for (let c = 0; c < types.length; c++) starts[c + 1] = starts[c] + CELL_VERTEX_COUNT[types[c]];
+  return starts;
 }

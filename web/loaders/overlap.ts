@@ -6,7 +6,7 @@
  * as in a parallel file whose every piece holds the whole mesh, it cannot: this finds them.
  * Linear in the points and cells; a mesh without coincident points costs one hash pass.
  */
-import { CELL_VERTEX_COUNT } from '../core/validate';
+import { vertexStarts } from './celltypes';
 
 /** Mixes one 32-bit word into a hash; the shifts bring high bits down (float32 coordinates stored as doubles have all-zero low words). */
 function mix(h: number, w: number): number {
@@ -56,8 +56,7 @@ export function coincidentCells(points: Float64Array, types: Uint8Array, connect
   const canon = canonicalPoints(points);
   if (!canon) return 0;
   const n = types.length;
-  const starts = new Uint32Array(n + 1);
-  for (let c = 0; c < n; c++) starts[c + 1] = starts[c] + CELL_VERTEX_COUNT[types[c]];
+  const starts = vertexStarts(types);
   // Each cell's canonical ids, sorted, as its key.
   const keys = new Int32Array(connectivity.length);
   for (let c = 0; c < n; c++) {

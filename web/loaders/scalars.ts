@@ -13,7 +13,7 @@
  */
 import { ZSweepError } from '../core/errors';
 import type { LinearCells } from './cells';
-import { LINEAR_POINT_COUNT } from './celltypes';
+import { vertexStarts } from './celltypes';
 import type { NumArray, ScalarArrayInfo } from './mesh';
 
 export interface ArrayReport {
@@ -231,11 +231,4 @@ export function computeScalars(arrays: ScalarArrayInfo[], wanted: string | undef
     }
   }
   return { values, name: label, labels, arrays: report, warnings, conversions };
-}
-
-/** Start of each output cell's vertices in the connectivity (linear cells only). */
-function vertexStarts(types: Uint8Array): Uint32Array {
-  const starts = new Uint32Array(types.length + 1);
-  for (let c = 0; c < types.length; c++) starts[c + 1] = starts[c] + LINEAR_POINT_COUNT[types[c]];
-  return starts;
 }
