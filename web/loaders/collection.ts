@@ -61,8 +61,6 @@ function lackingNames(parts: { name: string }[], at: number[]): string[] {
 const MAX_LEFT_OUT_WARNINGS = 10;
 
 /** Starts the warning that no array is common to the parts (index.ts drops the generic "no data array" one after it). */
-export const NO_COMMON_ARRAY = 'no array is present in every ';
-
 /**
  * The arrays every part has (same name, association and component count), each as its
  * parts' infos in part order. Others are left out with a warning naming the parts that lack
@@ -73,7 +71,6 @@ export function commonArrays(
   parts: { name: string; arrays: ScalarArrayInfo[] }[],
   warnings: string[],
   wanted?: string,
-  kind = 'parts',
 ): ScalarArrayInfo[][] {
   // Per array: its infos and the (ascending) indices of the parts that have it.
   const byKey = new Map<string, { infos: ScalarArrayInfo[]; at: number[] }>();
@@ -111,11 +108,6 @@ export function commonArrays(
   if (leftOut > MAX_LEFT_OUT_WARNINGS) {
     warnings.push(
       `${leftOut - MAX_LEFT_OUT_WARNINGS} more arrays are left out: each is missing from some of the ${parts.length} parts or has different component counts`,
-    );
-  }
-  if (out.length === 0 && byKey.size > 0) {
-    warnings.push(
-      `${NO_COMMON_ARRAY}${kind.replace(/s$/, '')} (${parts.length} ${kind}): the mesh renders with the constant scalar 0, so the transfer function shows its shape`,
     );
   }
   return out;
@@ -250,9 +242,13 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     parts.map((p) => ({ name: p.name, arrays: p.mesh.arrays })),
     warnings,
     wanted,
-    kind,
   ).map((list) => ({ ...list[0], read: concatRead(list) }));
   conversions.push(`${parts.length} ${kind} merged into one mesh`);
+  // Parts with arrays but none in common: the scalar warning says why there is none.
+  const noArrays =
+    arrays.length === 0 && parts.some((p) => p.mesh.arrays.length > 0)
+      ? `no array is present in every ${kind.replace(/s$/, '')} (${parts.length} ${kind})`
+      : undefined;
   return withLeaves(leaves, {
     format,
     points,
@@ -263,6 +259,7 @@ export function mergeParts(parts: Part[], format: ParsedMesh['format'], kind: 'p
     ...(hiddenCells ? { hiddenCells } : {}),
     arrays,
     blocks: parts.map((p) => p.name),
+    ...(noArrays ? { noArrays } : {}),
     warnings,
     conversions,
   });

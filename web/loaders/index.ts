@@ -21,7 +21,7 @@
  */
 import { ZSweepError } from '../core/errors';
 import type { MeshData } from '../core/types';
-import { parseCollection, collectionReferences, NO_COMMON_ARRAY } from './collection';
+import { parseCollection, collectionReferences } from './collection';
 import type { CollectionFormat } from './collection';
 import { parseGmsh } from './gmsh';
 import { finalizeMesh } from './mesh';
@@ -294,17 +294,6 @@ function named(e: unknown, fileName: string | undefined): unknown {
   return new ZSweepError(e.code, `${fileName}: ${e.message}`);
 }
 
-/**
- * Parts that have arrays but none in common end with collection.ts's warning saying so; the
- * generic "the file has no data array" that scalars.ts adds after it would contradict it.
- */
-function withoutContradiction(m: MeshData): MeshData {
-  const w = m.report.warnings;
-  if (w.some((x) => x.startsWith(NO_COMMON_ARRAY)))
-    m.report.warnings = w.filter((x) => !x.startsWith('the file has no data array'));
-  return m;
-}
-
 /** Parses a mesh file's bytes into MeshData, validated (see the module comment). */
 export function loadMesh(data: ArrayBuffer | Uint8Array, opts?: LoadMeshOptions | null): MeshData {
   const options = checkOptions(opts);
@@ -312,7 +301,7 @@ export function loadMesh(data: ArrayBuffer | Uint8Array, opts?: LoadMeshOptions 
     const bytes = asBytes(data);
     const format = options.format ?? detectFormat(bytes, options.fileName);
     const key = baseName(options.fileName ?? `mesh.${FORMATS[format]?.[0] ?? format}`);
-    return withoutContradiction(finalizeMesh(parseMeshFile(bytes, key, format, options), options));
+    return finalizeMesh(parseMeshFile(bytes, key, format, options), options);
   } catch (e) {
     throw named(e, options.fileName);
   }

@@ -60,6 +60,8 @@ export interface ParsedMesh {
   badId?: { position: number; value: number; piece?: string };
   /** Data arrays in file order. */
   arrays: ScalarArrayInfo[];
+  /** Why `arrays` is empty though the file has arrays (merged parts with none in common). */
+  noArrays?: string;
   /** Blocks (.vtm), pieces (.pvtu, multi-piece .vtu) or element blocks merged, for the report. */
   blocks?: string[];
   /** The file's time steps, if it has several, and which one was read. */
@@ -242,6 +244,7 @@ export function finalizeMesh(p: ParsedMesh, opts: FinalizeOptions): MeshData {
     map,
     npoints: used,
     ranges: opts.arrayRanges,
+    noArrays: p.noArrays,
   });
   warnings.push(...scalar.warnings);
   conversions.push(...scalar.conversions);

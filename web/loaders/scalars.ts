@@ -136,6 +136,8 @@ export interface ScalarContext {
   npoints: number;
   /** Compute each array's range for the report. */
   ranges?: boolean;
+  /** ParsedMesh.noArrays: why there is no array, for the warning. */
+  noArrays?: string;
 }
 
 export interface ScalarResult {
@@ -167,7 +169,7 @@ export function computeScalars(arrays: ScalarArrayInfo[], wanted: string | undef
   const choice = wanted === undefined ? defaultChoice(choices) : findChoice(choices, wanted);
   if (!choice) {
     warnings.push(
-      'the file has no data array: the mesh renders with the constant scalar 0, so the transfer function shows its shape',
+      `${ctx.noArrays ?? 'the file has no data array'}: the mesh renders with the constant scalar 0, so the transfer function shows its shape`,
     );
     return { values, name: '', labels, arrays: report, warnings, conversions };
   }
