@@ -205,7 +205,7 @@ function showMesh(r: LoadReport): void {
   const lines = [
     `${r.fileName} (${r.mesh.format}, ${(r.bytes / 1024).toFixed(0)} KiB)`,
     `${r.mesh.points.toLocaleString('en')} points; ${kinds}`,
-    `Scalar ${r.mesh.scalarName}: ${formatNumber(r.scalarRange[0])} .. ${formatNumber(r.scalarRange[1])}`,
+    `Scalar ${r.mesh.scalarName || '(none: constant 0)'}: ${formatNumber(r.scalarRange[0])} .. ${formatNumber(r.scalarRange[1])}`,
     `Parse ${r.parseMs.toFixed(0)} ms, preprocess ${r.preprocessMs.toFixed(0)} ms; ${r.core.boundaryTriangles.toLocaleString('en')} boundary of ${r.core.triangles.toLocaleString('en')} triangles`,
     ...(r.mesh.blocks?.length ? [`${r.mesh.blocks.length} blocks or pieces: ${r.mesh.blocks.join(', ')}`] : []),
     ...r.mesh.conversions,
